@@ -1,0 +1,8 @@
+"""Machine profiles: strict TOML loading into frozen dataclasses, derived loop figures, atomic save."""
+
+from console.profile.errors import ProfileError
+from console.profile.loader import DEFAULT_PROFILE, PROFILE_DIR, load_profile, parse_profile, resolve_profile_path
+from console.profile.schema import AXES, Axis, AxisModel, Profile
+
+__all__ = ["AXES", "Axis", "AxisModel", "DEFAULT_PROFILE", "PROFILE_DIR", "Profile", "ProfileError",
+           "load_profile", "parse_profile", "resolve_profile_path"]

@@ -1,0 +1,61 @@
+"""`mill-console` entry point: one subcommand per module in console/commands/, imported lazily."""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+# name -> (module, one-line help). Modules expose add_arguments(parser) and run(args) -> int.
+SUBCOMMANDS = {
+    "ui": ("console.commands.ui", "start the operator console"),
+    "verify": ("console.commands.verify", "check a part program without moving anything"),
+    "simulate": ("console.commands.simulate", "run a program on the simulated mill (virtual clock)"),
+    "run": ("console.commands.run", "verify, home and run a program through the engine process"),
+    "accuracy": ("console.commands.accuracy", "repeat the seed's chapter 4 accuracy tests"),
+    "calibrate": ("console.commands.calibrate", "calibration wizards: backlash, tau, gains, pid, pitch"),
+    "profile": ("console.commands.profile", "check a machine profile and print its derived figures"),
+    "bench": ("console.commands.bench", "run the benchmarks"),
+    "card-emulator": ("console.commands.card_emulator", "serve the simulated mill over the serial protocol"),
+}
+
+EXIT_OK, EXIT_REFUSED, EXIT_USAGE = 0, 1, 2
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str):  # usage errors exit 2 with a one-line reason
+        self.print_usage(sys.stderr)
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {message}\n")
+
+
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    parser = _Parser(prog="mill-console", description="PC-based three-axis CNC controller")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    for name, (module_name, help_text) in SUBCOMMANDS.items():
+        p = sub.add_parser(name, help=help_text, description=help_text)
+        if only is None or name == only:
+            _module(module_name).add_arguments(p)
+    return parser
+
+
+def _module(module_name: str):
+    return importlib.import_module(module_name)
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    chosen = next((a for a in argv if not a.startswith("-")), None)
+    if chosen is not None and chosen not in SUBCOMMANDS:
+        build_parser(only="").parse_args(argv)  # prints the usage error, exits 2
+    parser = build_parser(only=chosen or "")
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help(sys.stderr)
+        return EXIT_USAGE
+    try:
+        return int(_module(SUBCOMMANDS[args.command][0]).run(args) or 0)
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return EXIT_USAGE
+    except BrokenPipeError:
+        return EXIT_USAGE

@@ -1,0 +1,68 @@
+"""Shared CLI helpers: --profile/--dialect/--json options, loading a profile with a clean error, JSON out."""
+
+from __future__ import annotations
+
+import json
+import sys
+from typing import Any
+
+from console.profile import DEFAULT_PROFILE, Profile, ProfileError, load_profile
+
+EXIT_OK, EXIT_REFUSED, EXIT_USAGE = 0, 1, 2
+
+
+def add_profile_option(parser) -> None:
+    parser.add_argument("--profile", default=DEFAULT_PROFILE, metavar="NAME|PATH",
+                        help=f"machine profile (default: {DEFAULT_PROFILE})")
+
+
+def add_dialect_option(parser) -> None:
+    parser.add_argument("--dialect", choices=("ngc", "rs274d"), default=None,
+                        help="G-code dialect (default: the profile's)")
+
+
+def add_json_option(parser) -> None:
+    parser.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+
+
+class CliError(Exception):
+    """A user-facing failure with its exit code; the message is printed without a traceback."""
+
+    def __init__(self, message: str, code: int = EXIT_USAGE):
+        super().__init__(message)
+        self.code = code
+
+
+def profile_or_exit(name: str) -> Profile:
+    """Load the profile; a bad profile is refused input (exit 1) with every problem listed."""
+    try:
+        return load_profile(name)
+    except ProfileError as exc:
+        raise CliError(str(exc), EXIT_REFUSED if "file not found" not in exc.problems else EXIT_USAGE) from None
+
+
+def emit_json(obj: Any) -> None:
+    sys.stdout.write(json.dumps(obj, indent=2, sort_keys=False, allow_nan=False, default=_jsonable) + "\n")
+
+
+def _jsonable(value):
+    if hasattr(value, "item"):
+        return value.item()
+    if hasattr(value, "tolist"):
+        return value.tolist()
+    raise TypeError(f"not JSON serialisable: {type(value).__name__}")
+
+
+def guarded(run):
+    """Decorator for a command's run(): CliError becomes its message on stderr and its exit code."""
+
+    def wrapper(args) -> int:
+        try:
+            return run(args)
+        except CliError as exc:
+            print(f"mill-console {args.command}: {exc}", file=sys.stderr)
+            return exc.code
+
+    wrapper.__name__ = run.__name__
+    wrapper.__doc__ = run.__doc__
+    return wrapper

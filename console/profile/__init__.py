@@ -2,7 +2,8 @@
 
 from console.profile.errors import ProfileError
 from console.profile.loader import DEFAULT_PROFILE, PROFILE_DIR, load_profile, parse_profile, resolve_profile_path
+from console.profile.save import save_profile_values
 from console.profile.schema import AXES, Axis, AxisModel, Profile
 
 __all__ = ["AXES", "Axis", "AxisModel", "DEFAULT_PROFILE", "PROFILE_DIR", "Profile", "ProfileError",
-           "load_profile", "parse_profile", "resolve_profile_path"]
+           "load_profile", "parse_profile", "resolve_profile_path", "save_profile_values"]

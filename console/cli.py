@@ -34,12 +34,20 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     for name, (module_name, help_text) in SUBCOMMANDS.items():
         p = sub.add_parser(name, help=help_text, description=help_text)
         if only is None or name == only:
-            _module(module_name).add_arguments(p)
+            module = _module(module_name)
+            if module is not None:
+                module.add_arguments(p)
     return parser
 
 
 def _module(module_name: str):
-    return importlib.import_module(module_name)
+    """The subcommand's module, or None while that part of the product is not built yet."""
+    try:
+        return importlib.import_module(module_name)
+    except ModuleNotFoundError as exc:
+        if exc.name != module_name:
+            raise
+        return None
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -52,8 +60,12 @@ def main(argv: list[str] | None = None) -> int:
     if args.command is None:
         parser.print_help(sys.stderr)
         return EXIT_USAGE
+    module = _module(SUBCOMMANDS[args.command][0])
+    if module is None:
+        print(f"mill-console {args.command}: not built yet in this version", file=sys.stderr)
+        return EXIT_USAGE
     try:
-        return int(_module(SUBCOMMANDS[args.command][0]).run(args) or 0)
+        return int(module.run(args) or 0)
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return EXIT_USAGE

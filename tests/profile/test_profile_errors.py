@@ -1,0 +1,61 @@
+"""Bad profiles: every kind of mistake is a clear error naming file and key, exit 1, no traceback."""
+
+import subprocess
+import sys
+
+import pytest
+
+from console.profile import PROFILE_DIR, ProfileError, parse_profile
+
+GOOD = (PROFILE_DIR / "lc30a.toml").read_text()
+
+
+def _replace(old: str, new: str) -> str:
+    assert old in GOOD, old
+    return GOOD.replace(old, new, 1)
+
+
+CASES = {
+    "unknown key": (_replace("ppr = 100  ", "pprr = 100  "), ["axes.x.encoder.pprr", "axes.x.encoder.ppr"]),
+    "missing key": (_replace("sample_hz = 150.0", ""), ["machine.sample_hz", "missing"]),
+    "wrong type": (_replace("ppr = 100  ", 'ppr = "a hundred"  '), ["axes.x.encoder.ppr"]),
+    "out of range": (_replace("bits = 8 ", "bits = 99 "), ["dac.bits"]),
+    "bad choice": (_replace('units = "inch"', 'units = "furlong"'), ["machine.units", "inch"]),
+    "not toml": ("[machine\nname = 1", ["not valid TOML"]),
+}
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_bad_profile_is_a_clear_error(name):
+    text, must_mention = CASES[name]
+    with pytest.raises(ProfileError) as info:
+        parse_profile(text, "bad.toml")
+    message = str(info.value)
+    assert "bad.toml" in message
+    for word in must_mention:
+        assert word in message, (word, message)
+
+
+def test_all_problems_reported_at_once():
+    text = _replace("ppr = 100  ", "ppr = -5  ").replace("bits = 8 ", "bits = 99 ", 1)
+    with pytest.raises(ProfileError) as info:
+        parse_profile(text, "bad.toml")
+    assert len(info.value.problems) >= 2
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_bad_profile_cli_exit_1_without_traceback(name, tmp_path):
+    path = tmp_path / "bad.toml"
+    path.write_text(CASES[name][0])
+    proc = subprocess.run([sys.executable, "-m", "console", "profile", "check", str(path)],
+                          capture_output=True, text=True)
+    assert proc.returncode == 1
+    assert "Traceback" not in proc.stderr and "Traceback" not in proc.stdout
+    assert "bad.toml" in proc.stderr
+
+
+def test_missing_profile_is_usage_error(tmp_path):
+    proc = subprocess.run([sys.executable, "-m", "console", "profile", "check", str(tmp_path / "none.toml")],
+                          capture_output=True, text=True)
+    assert proc.returncode == 2
+    assert "file not found" in proc.stderr and "Traceback" not in proc.stderr

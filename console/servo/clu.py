@@ -1,0 +1,90 @@
+"""The control loops unit (seed §3.4): three axis loops, raw counters in, DAC counts out."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from console.profile import AXES
+from console.servo.counter import CounterUnwrapper
+from console.servo.pid import Pid, PidGains
+
+
+class Clu:
+    """Per sample: unwrap counters, error = reference - actual, PID, quantise and clip for the DAC.
+
+    Timing: the command computed at sample k holds during the period k..k+1
+    (zero-order hold). The feedforward therefore uses the reference velocity
+    at the middle of that period, vel + acc*Ts/2, not the velocity at k;
+    otherwise FF1 would lag the reference by half a sample.
+    """
+
+    def __init__(self, profile):
+        self.profile = profile
+        self.period_s = profile.period_s
+        self.dac_max_counts = profile.dac_max_counts
+        self.counts_per_unit = np.array([profile.axes[a].counts_per_unit for a in AXES], dtype=float)
+        self._pids = [Pid(PidGains.of_axis(profile.axes[a]), self.period_s, self.dac_max_counts) for a in AXES]
+        self._unwrap = [CounterUnwrapper(profile.counter_bits) for _ in AXES]
+        self._half_ts = 0.5 * self.period_s
+        self._actual = [0.0, 0.0, 0.0]
+        self._ferror = [0.0, 0.0, 0.0]
+        self._dac = [0, 0, 0]
+
+    # --- the per-sample path ---
+    def update(self, raw_counters, ref_counts, vel_counts_per_s=None, acc_counts_per_s2=None) -> np.ndarray:
+        """One sample; returns the DAC counts (int, clipped to +-dac_max_counts)."""
+        return np.array(self.update_list(raw_counters, ref_counts, vel_counts_per_s, acc_counts_per_s2),
+                        dtype=np.int64)
+
+    def update_list(self, raw_counters, ref_counts, vel_counts_per_s=None, acc_counts_per_s2=None) -> list[int]:
+        """update() returning a plain list (the cheaper form for the 1 kHz loop)."""
+        dac = self._dac
+        dmax = self.dac_max_counts
+        half_ts = self._half_ts
+        for i in range(3):
+            actual = self._unwrap[i].update(int(raw_counters[i]))
+            err = float(ref_counts[i]) - actual
+            self._actual[i] = actual
+            self._ferror[i] = err
+            vel = float(vel_counts_per_s[i]) if vel_counts_per_s is not None else 0.0
+            acc = float(acc_counts_per_s2[i]) if acc_counts_per_s2 is not None else 0.0
+            q = self._pids[i].update(err, vel + acc * half_ts, acc)
+            # quantise: nearest count, halves away from zero, clipped (servo.dac.quantise_dac inlined)
+            n = math.floor(q + 0.5) if q >= 0.0 else -math.floor(0.5 - q)
+            dac[i] = dmax if n > dmax else (-dmax if n < -dmax else int(n))
+        return list(dac)
+
+    # --- status ---
+    @property
+    def actual_counts(self) -> np.ndarray:
+        return np.array(self._actual, dtype=float)
+
+    @property
+    def ferror_counts(self) -> np.ndarray:
+        return np.array(self._ferror, dtype=float)
+
+    @property
+    def dac_counts(self) -> np.ndarray:
+        return np.array(self._dac, dtype=np.int64)
+
+    def gains(self, axis: int) -> PidGains:
+        return self._pids[axis].gains
+
+    # --- configuration ---
+    def set_axis(self, axis: int, **params) -> None:
+        """Change gains of one axis (kp, ki, kd, ff1, ff2, i_limit, deadband, gain_factor)."""
+        pid = self._pids[axis]
+        pid.set_gains(pid.gains.with_(**params))
+
+    def reset(self, raw_counters, counts=None) -> None:
+        """Re-seat the unwrappers (raw i now means counts[i], default: keep the present count)."""
+        for i in range(3):
+            unwrap = self._unwrap[i]
+            target = unwrap.counts if counts is None else int(round(float(counts[i])))
+            unwrap.reset(int(raw_counters[i]), target)
+            self._actual[i] = float(target)
+            self._ferror[i] = 0.0
+            self._dac[i] = 0
+            self._pids[i].reset()

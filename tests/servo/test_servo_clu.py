@@ -1,0 +1,49 @@
+"""The CLU: three loops from a profile, unwrapping, quantised clipped output, set_axis, reset."""
+
+import numpy as np
+import pytest
+
+from console.profile import load_profile
+from console.servo import Clu
+
+
+@pytest.fixture(scope="module")
+def lc30a():
+    return load_profile("lc30a")
+
+
+def test_proportional_output_is_quantised_and_clipped(lc30a):
+    clu = Clu(lc30a)
+    clu.set_axis(0, kd=0.0)
+    clu.set_axis(1, kd=0.0)
+    clu.set_axis(2, kd=0.0)
+    clu.reset([0, 0, 0], [0, 0, 0])
+    dac = clu.update([0, 0, 0], [10.4, -1000.0, 0.6])
+    assert isinstance(dac, np.ndarray)
+    assert dac.tolist() == [10, -127, 1]
+    assert clu.ferror_counts.tolist() == [10.4, -1000.0, 0.6]
+
+
+def test_unwraps_the_profile_counter_width(lc30a):
+    clu = Clu(lc30a)
+    clu.reset([4095, 0, 0], [5000, 0, 0])
+    clu.update([3, 0, 0], [5004, 0, 0])
+    assert clu.actual_counts[0] == 5004
+    assert clu.counts_per_unit.tolist() == [10000.0, 10000.0, 10000.0]
+
+
+def test_feedforward_uses_mid_period_velocity(lc30a):
+    clu = Clu(lc30a)
+    clu.set_axis(0, kp=0.0, kd=0.0, ff1=0.01, ff2=0.0)
+    clu.reset([0, 0, 0], [0, 0, 0])
+    dac = clu.update([0, 0, 0], [0, 0, 0], [1000.0, 0, 0], [1500.0, 0, 0])
+    # (1000 + 1500 * Ts/2) * 0.01 = 10.05
+    assert dac[0] == 10
+
+
+def test_reset_clears_derivative_memory(lc30a):
+    clu = Clu(lc30a)
+    clu.reset([0, 0, 0], [0, 0, 0])
+    clu.update([0, 0, 0], [50, 0, 0])
+    clu.reset([0, 0, 0], [0, 0, 0])
+    assert clu.update([0, 0, 0], [0, 0, 0]).tolist() == [0, 0, 0]

@@ -1,0 +1,79 @@
+"""Host side of the link: a pyserial port (device path or URL) with deadline reads and bounded writes."""
+
+from __future__ import annotations
+
+import select
+import time
+
+import serial
+
+DEFAULT_BAUD = 921600
+
+
+class LinkLost(ConnectionError):
+    """The port is gone (device unplugged, pty closed, socket reset)."""
+
+
+class Port:
+    """Wraps pyserial so that nothing but LinkLost ever escapes, and no call blocks past a deadline."""
+
+    def __init__(self, path_or_url: str, *, baudrate: int = DEFAULT_BAUD, write_timeout_s: float = 0.05):
+        self.path = path_or_url
+        self.baudrate = baudrate
+        self.write_timeout_s = write_timeout_s
+        self.tx_timeouts = 0
+        self._serial = None
+        self._fd: int | None = None
+
+    def open(self) -> None:
+        try:
+            # serial_for_url takes plain device paths as well as socket://, loop://, rfc2217://.
+            self._serial = serial.serial_for_url(self.path, baudrate=self.baudrate, timeout=0,
+                                                 write_timeout=self.write_timeout_s)
+            self._serial.reset_input_buffer()          # stale frames from before we opened
+        except (serial.SerialException, OSError, ValueError) as exc:
+            raise LinkLost(f"cannot open {self.path}: {exc}") from None
+        try:
+            self._fd = self._serial.fileno()
+        except (AttributeError, NotImplementedError, serial.SerialException, OSError):
+            self._fd = None                             # loop:// has no descriptor: poll instead
+
+    def close(self) -> None:
+        if self._serial is not None:
+            try:
+                self._serial.close()
+            except (serial.SerialException, OSError):
+                pass
+            self._serial = None
+
+    def write(self, data: bytes) -> None:
+        try:
+            self._serial.write(data)
+        except serial.SerialTimeoutException:
+            self.tx_timeouts += 1                       # receiver not draining; it resyncs at a delimiter
+        except (serial.SerialException, OSError, AttributeError, TypeError) as exc:
+            raise LinkLost(f"write failed: {exc}") from None
+
+    def read_until(self, deadline: float) -> bytes:
+        """Bytes available now, else wait until some arrive or the monotonic deadline passes."""
+        data = self._read_now()
+        if data:
+            return data
+        remaining = deadline - time.monotonic()
+        if remaining <= 0:
+            return b""
+        if self._fd is not None:
+            try:
+                select.select([self._fd], [], [], remaining)
+            except (OSError, ValueError) as exc:
+                raise LinkLost(f"read failed: {exc}") from None
+        else:
+            time.sleep(min(remaining, 0.0002))
+        return self._read_now()
+
+    def _read_now(self) -> bytes:
+        try:
+            waiting = self._serial.in_waiting
+            return self._serial.read(max(1, waiting))
+        except (serial.SerialException, OSError, AttributeError, TypeError) as exc:
+            raise LinkLost(f"read failed: {exc}") from None

@@ -18,11 +18,12 @@ class SimCard:
     The raw counters start at 0 at power-on wherever the axes stand, as the
     HCTL-2000 does when reset (seed §3.4.1): the controller learns absolute
     position by homing, or a caller seats the CLU with `power_on_counts()`.
+    `start` (x, y, z) overrides the table's power-on position from `[sim]`.
     """
 
     name = "sim"
 
-    def __init__(self, profile, *, seed=None):
+    def __init__(self, profile, *, seed=None, start=None):
         self.profile = profile
         self.period_s = profile.period_s
         self._kdac = profile.kdac_v_per_count
@@ -36,7 +37,7 @@ class SimCard:
         self._cpr = [ax.counts_per_motor_rev for ax in self._axes]
         self._search_neg = [ax.homing.search_vel < 0 for ax in self._axes]
         starts = [s.start if s is not None else 0.5 * (ax.soft_min + ax.soft_max)
-                  for s, ax in zip(self._sim_axes, self._axes)]
+                  for s, ax in zip(self._sim_axes, self._axes)] if start is None else [float(v) for v in start]
         self.plants = [AxisPlant(PlantParams.of(profile, a), self.period_s, x0) for a, x0 in zip(AXES, starts)]
         self._counts = [self._count_of(i) for i in range(AXIS_COUNT)]
         self._offset = list(self._counts)            # raw counter = 0 at power-on

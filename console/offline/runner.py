@@ -1,0 +1,144 @@
+"""The offline runner: planner + CLU + SimCard, one sample at a time on a virtual clock, deterministic.
+
+Each sample, in the engine's order: read the card (positions at t_k), advance
+the planner to t_k, run the CLU, write the card (the DAC holds over
+t_k..t_k+1 while the plant advances). After the planner is done the loop
+runs `settle_s` more with the final reference so overshoot and the final
+position show.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from console.cards.sim import SimCard
+from console.offline.contour import contour_errors
+from console.offline.result import SimResult, Trace, per_axis
+from console.profile import AXES
+from console.servo import Clu
+
+SETTLE_S = 0.5            # ~18 closed-loop time constants on lc30a
+MAX_SIM_S = 24 * 3600.0   # a run that never ends is cut here
+
+
+def model_feedforward(profile, clu: Clu) -> None:
+    """FF1 = 1/Kt and FF2 = tau_m/Kt per axis, from the profile's nominal model (gain factor divided out)."""
+    for i, a in enumerate(AXES):
+        m = profile.axis_model(a)
+        k = m.kt_per_s * profile.axes[a].gain_factor
+        clu.set_axis(i, ff1=1.0 / k, ff2=m.tau_s / k)
+
+
+def default_start(profile) -> tuple[float, float, float]:
+    if profile.sim is not None:
+        return tuple(float(profile.sim.axes[a].start) for a in AXES)
+    return tuple(0.5 * (profile.axes[a].soft_min + profile.axes[a].soft_max) for a in AXES)
+
+
+def make_planner(profile, blocks, start, dialect=None):
+    from console.motion import Planner
+    return Planner(profile, blocks, start, dialect=dialect)
+
+
+def simulate(profile, blocks, *, start=None, ff=False, trace=False, dialect=None, planner=None,
+             settle_s=SETTLE_S, contour_source="table", card=None) -> SimResult:
+    """Run `blocks` on the simulated mill; figures as the `simulate --json` object.
+
+    contour_source "table" measures the true table position (what the cut
+    shows, backlash and all); "encoder" measures what the encoders show
+    minus the planner's backlash offset (the seed's software test, §4.3).
+    """
+    start = default_start(profile) if start is None else tuple(float(v) for v in start)
+    card = card if card is not None else SimCard(profile, start=start)
+    planner = planner if planner is not None else make_planner(profile, blocks, start, dialect)
+    clu = Clu(profile)
+    if ff:
+        model_feedforward(profile, clu)
+    clu.reset(card.read().counters, card.power_on_counts())
+    wall0 = time.perf_counter()
+    rec, planned = _loop(profile, planner, card, clu, ff, settle_s)
+    wall = time.perf_counter() - wall0
+    return _result(profile, blocks, start, rec, planned, wall, trace, contour_source, card)
+
+
+def _loop(profile, planner, card, clu, ff, settle_s):
+    """The sample loop; returns per-sample rows and the number of planner samples."""
+    cpu = clu.counts_per_unit.tolist()
+    c0, c1, c2 = cpu
+    settle = int(math.ceil(settle_s * profile.sample_hz))
+    limit = int(MAX_SIM_S * profile.sample_hz)
+    plants = card.plants
+    rows = []
+    append = rows.append
+    update = clu.update_list
+    actual = clu._actual                       # read-only view of the CLU's unwrapped counts
+    planned = None
+    k = 0
+    while k < limit:
+        reading = card.read()
+        tx, ty, tz = plants[0].table_pos, plants[1].table_pos, plants[2].table_pos
+        if planned is None and not planner.tick():
+            planned = k
+        r = planner.ref.tolist()
+        refc = (r[0] * c0, r[1] * c1, r[2] * c2)
+        if ff:
+            v, a = planner.vel.tolist(), planner.acc.tolist()
+            dac = update(reading.counters, refc, (v[0] * c0, v[1] * c1, v[2] * c2),
+                         (a[0] * c0, a[1] * c1, a[2] * c2))
+        else:
+            dac = update(reading.counters, refc)
+        card.write(dac, True)
+        p = planner.path_ref.tolist()
+        append((r[0], r[1], r[2], p[0], p[1], p[2], actual[0] / c0, actual[1] / c1, actual[2] / c2,
+                tx, ty, tz, dac[0], dac[1], dac[2], planner.block_index,
+                reading.limit_min[0] or reading.limit_min[1] or reading.limit_min[2]
+                or reading.limit_max[0] or reading.limit_max[1] or reading.limit_max[2]))
+        k += 1
+        if planned is not None and k >= planned + settle:
+            break
+    return rows, (k if planned is None else planned)
+
+
+def _result(profile, blocks, start, rows, planned, wall, want_trace, contour_source, card) -> SimResult:
+    n = len(rows)
+    arr = np.array(rows, dtype=float).reshape(n, 17)
+    ref, path_ref, actual, table = arr[:, 0:3], arr[:, 3:6], arr[:, 6:9], arr[:, 9:12]
+    block_index = arr[:, 15].astype(np.int64)
+    points = table if contour_source == "table" else actual - (ref - path_ref)
+    contour = contour_errors(blocks, start, block_index, points)
+    ferr = np.abs(ref - actual).max(axis=0) if n else np.zeros(3)
+    final_table = np.array(card.true_table_pos())
+    final_path = path_ref[-1] if n else np.asarray(start, dtype=float)
+    problems = _problems(profile, arr, ferr)
+    trace = None
+    if want_trace:
+        trace = Trace(np.arange(n) * profile.period_s, ref, path_ref, actual, table,
+                      arr[:, 12:15].astype(np.int64), block_index, contour)
+    return SimResult(
+        ok=not problems, samples=n, sim_time_s=n * profile.period_s, wall_time_s=wall,
+        estimated_time_s=_estimate(profile, blocks, start, planned),
+        max_following_error=per_axis(ferr), max_contour_error=float(np.abs(contour).max()) if n else 0.0,
+        rms_contour_error=float(np.sqrt(np.mean(contour ** 2))) if n else 0.0,
+        final_position_error=per_axis(final_table - final_path), units=profile.units,
+        problems=problems, trace=trace)
+
+
+def _problems(profile, arr, ferr) -> list[str]:
+    out = []
+    if len(arr) and arr[:, 16].any():
+        out.append("a limit switch was made (the engine would have stopped)")
+    for a, e in zip(AXES, ferr):
+        if e > profile.ferror:
+            out.append(f"{a} following error {e:.6g} exceeded the trip level {profile.ferror:g}")
+    return out
+
+
+def _estimate(profile, blocks, start, planned) -> float:
+    try:
+        from console.motion import estimate_time_s
+        return float(estimate_time_s(profile, blocks, start))
+    except ImportError:
+        return planned * profile.period_s

@@ -1,0 +1,116 @@
+"""Step 1 of a block (grbl's gc_execute_line shape): read its words, check groups and values, change nothing."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from console.gcode.codes import G_GROUPS, G_REFUSED, M_GROUPS, M_REFUSED, MOTION, NON_MODAL, g_name
+from console.gcode.errors import BlockError
+from console.gcode.lexer import Word
+
+AXIS_LETTERS = ("X", "Y", "Z")
+CYCLES = (810, 820, 830)
+
+
+@dataclass
+class Block:
+    """The words of one block, sorted by kind; G codes are x10 integers."""
+
+    g: dict[int, tuple[int, int]] = field(default_factory=dict)   # group -> (code x10, col)
+    m: dict[int, tuple[int, int]] = field(default_factory=dict)   # group -> (M number, col)
+    w: dict[str, Word] = field(default_factory=dict)              # other letters -> word
+    first_col: int = 1
+
+    def has_axes(self) -> bool:
+        w = self.w
+        return "X" in w or "Y" in w or "Z" in w
+
+    def gcode(self, group: int) -> int | None:
+        entry = self.g.get(group)
+        return entry[0] if entry else None
+
+    def col_of(self, letter: str, default: int | None = None) -> int:
+        word = self.w.get(letter)
+        return word.col if word else (default if default is not None else self.first_col)
+
+
+def collect(words: list[Word]) -> Block:
+    block = Block(first_col=words[0].col if words else 1)
+    for word in words:
+        if word.letter == "G":
+            _add_g(block, word)
+        elif word.letter == "M":
+            _add_m(block, word)
+        elif word.letter in block.w:
+            raise BlockError("E006", word.col, f"{word.letter} appears twice in this block")
+        else:
+            block.w[word.letter] = word
+    _check_values(block)
+    return block
+
+
+def _add_g(block: Block, word: Word) -> None:
+    code10 = round(word.value * 10)
+    if abs(word.value * 10 - code10) > 1e-6 or word.value < 0:
+        raise BlockError("E008", word.col, f"G{word.value:g} is not a G-code")
+    if code10 in G_REFUSED:
+        raise BlockError("E009", word.col, f"{g_name(code10)} ({G_REFUSED[code10]}) is not supported "
+                                           "by this controller")
+    group = G_GROUPS.get(code10)
+    if group is None:
+        raise BlockError("E008", word.col, f"{g_name(code10)} is not a G-code this controller knows")
+    if group in block.g:
+        other = g_name(block.g[group][0])
+        raise BlockError("E007", word.col, f"{g_name(code10)} and {other} are in the same modal group: "
+                                           "use only one of them in a block")
+    block.g[group] = (code10, word.col)
+
+
+def _add_m(block: Block, word: Word) -> None:
+    number = round(word.value)
+    if abs(word.value - number) > 1e-9 or word.value < 0:
+        raise BlockError("E010", word.col, f"M{word.value:g} is not an M-code")
+    if number in M_REFUSED:
+        raise BlockError("E011", word.col, f"M{number} ({M_REFUSED[number]}) is not supported by this controller")
+    group = M_GROUPS.get(number)
+    if group is None:
+        raise BlockError("E010", word.col, f"M{number} is not an M-code this controller knows")
+    if group in block.m:
+        raise BlockError("E007", word.col, f"M{number} and M{block.m[group][0]} are in the same modal group: "
+                                           "use only one of them in a block")
+    block.m[group] = (number, word.col)
+
+
+def _check_values(block: Block) -> None:
+    w = block.w
+    for letter in ("F", "S", "P"):
+        if letter in w and w[letter].value < 0:
+            raise BlockError("E026", w[letter].col, f"{letter} cannot be negative ({letter}{w[letter].value:g})")
+    for letter in ("T", "L"):
+        if letter in w:
+            value = w[letter].value
+            if value < 0 or value != int(value) or value > 1e9:
+                raise BlockError("E027", w[letter].col, f"{letter} must be a whole number, 0 or more "
+                                                        f"({letter}{value:g})")
+    if block.has_axes() and block.gcode(NON_MODAL) == 920 and MOTION in block.g:
+        raise BlockError("E025", block.g[MOTION][1], f"{g_name(block.g[MOTION][0])} and G92 both use the axis "
+                                                     "words: put them in separate blocks")
+
+
+def uses(block: Block, motion: int) -> None:
+    """Reject I/J/K/R/P/Q/L words that no code of the block (or the modal motion) uses."""
+    w = block.w
+    nonmodal = block.gcode(NON_MODAL)
+    arc = motion in (20, 30) and nonmodal != 920
+    cycle = motion in CYCLES and nonmodal != 920
+    for letter in ("I", "J", "K"):
+        if letter in w and not arc:
+            raise BlockError("E033", w[letter].col, f"{letter} word with no G2 or G3 to use it")
+    if "R" in w and not (arc or cycle):
+        raise BlockError("E033", w["R"].col, "R word with no G2, G3 or canned cycle to use it")
+    if "P" in w and not (arc or nonmodal == 40 or motion == 820 and cycle or block.gcode(13) == 640):
+        raise BlockError("E033", w["P"].col, "P word with no G2, G3, G4, G64 or G82 to use it")
+    if "Q" in w and not ((motion == 830 and cycle) or block.gcode(13) == 640):
+        raise BlockError("E033", w["Q"].col, "Q word with no G83 or G64 to use it")
+    if "L" in w and not cycle:
+        raise BlockError("E033", w["L"].col, "L word with no canned cycle to use it")

@@ -1,0 +1,102 @@
+"""Canned drilling cycles G81, G82, G83 (XY plane, G98/G99, L repeats) expanded into canonical moves."""
+
+from __future__ import annotations
+
+from console.gcode.canon import Kind
+from console.gcode.errors import BlockError
+from console.gcode.records import rec as _rec
+
+PECK_CLEARANCE_INCH = 0.010     # LinuxCNC G83_RAPID_DELTA: rapid back down to this far above the last peck
+MAX_REPEATS = 10000
+MAX_PECKS = 10000
+
+
+def run_cycle(interp, st, block, motion: int, sc: float, line: int, out: list) -> None:
+    """Expand one canned-cycle block at the programmed X/Y (LinuxCNC convert_cycle_xy's order of moves)."""
+    w = block.w
+    col = block.g[1][1] if 1 in block.g else block.first_col
+    if st.plane != 170:
+        raise BlockError("E032", col, "canned cycles work only in the XY plane: select G17 first")
+    _sticky(st, block, motion, sc, col)
+    repeats = int(w["L"].value) if "L" in w else 1
+    if repeats > MAX_REPEATS:
+        raise BlockError("E026", w["L"].col, f"L{repeats} repeats is more than {MAX_REPEATS}")
+    interp.need_feed(st, block, motion)
+    off = st.offset()
+    x, y, z0 = st.pos
+    if st.absolute:
+        r = st.cycle_r + off[2]
+        bottom = st.cycle_z + off[2]
+    else:
+        r = z0 + st.cycle_r
+        bottom = r + st.cycle_z
+    if bottom > r:
+        raise BlockError("E031", block.col_of("Z", col), "canned cycle: the bottom Z is above the R plane")
+    rapid = interp.rapid_feed(st)
+    feed = st.feed_per_min
+
+    def move(kind, end):
+        out.append(_rec(kind, st, line, end=end, feed=rapid if kind == Kind.RAPID else feed))
+
+    old_z = z0
+    if old_z < r:
+        move(Kind.RAPID, (x, y, r))
+        old_z = r
+    clear = r if st.retract_r else old_z
+    for _ in range(repeats):
+        x, y = _hole_xy(st, block, sc, off, x, y)
+        move(Kind.RAPID, (x, y, old_z))
+        if old_z != r:
+            move(Kind.RAPID, (x, y, r))
+        if motion == 830:
+            _pecks(interp, st, block, sc, x, y, r, bottom, move, col)
+        move(Kind.LINE, (x, y, bottom))
+        if motion == 820 and st.cycle_p > 0:
+            out.append(_rec(Kind.DWELL, st, line, end=(x, y, bottom), p=st.cycle_p))
+        move(Kind.RAPID, (x, y, clear))
+        old_z = clear
+    st.pos = (x, y, clear)
+
+
+def _sticky(st, block, motion: int, sc: float, col: int) -> None:
+    """R, Z, P, Q stay in effect while the cycle repeats on later blocks."""
+    w = block.w
+    if "R" in w:
+        st.cycle_r = w["R"].value * sc
+    elif st.cycle_r is None:
+        raise BlockError("E031", col, "canned cycle needs an R word: the height to feed from and retract to")
+    if "Z" in w:
+        st.cycle_z = w["Z"].value * sc
+    elif st.cycle_z is None:
+        raise BlockError("E031", col, "canned cycle needs a Z word: the bottom of the hole")
+    if "P" in w:
+        st.cycle_p = w["P"].value
+    if motion == 830:
+        if "Q" in w:
+            if w["Q"].value <= 0:
+                raise BlockError("E031", w["Q"].col, "G83 peck depth Q must be more than zero")
+            st.cycle_q = w["Q"].value * sc
+        elif st.cycle_q is None:
+            raise BlockError("E031", col, "G83 needs a Q word: the depth of each peck")
+
+
+def _hole_xy(st, block, sc: float, off, x: float, y: float) -> tuple[float, float]:
+    w = block.w
+    if st.absolute:
+        hx = w["X"].value * sc + off[0] if "X" in w else x
+        hy = w["Y"].value * sc + off[1] if "Y" in w else y
+        return hx, hy
+    return (x + w["X"].value * sc if "X" in w else x), (y + w["Y"].value * sc if "Y" in w else y)
+
+
+def _pecks(interp, st, block, sc, x, y, r, bottom, move, col) -> None:
+    q = st.cycle_q
+    if (r - bottom) / q > MAX_PECKS:
+        raise BlockError("E031", col, f"G83 would need more than {MAX_PECKS} pecks: make Q larger")
+    clearance = PECK_CLEARANCE_INCH * (25.4 if interp.machine_metric else 1.0)
+    depth = r - q
+    while depth > bottom:
+        move(Kind.LINE, (x, y, depth))
+        move(Kind.RAPID, (x, y, r))
+        move(Kind.RAPID, (x, y, depth + clearance))
+        depth -= q

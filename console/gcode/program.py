@@ -1,0 +1,137 @@
+"""Decoding a whole program (text or file) or MDI lines into a Program of canonical blocks."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from console.gcode.errors import GcodeError
+from console.gcode.interp import Interp
+from console.gcode.records import to_array
+
+PROGRESS_EVERY_LINES = 20000
+
+
+@dataclass
+class Program:
+    blocks: np.ndarray               # BLOCK_DTYPE, machine units, absolute machine coordinates
+    errors: list[GcodeError] = field(default_factory=list)
+    warnings: list[GcodeError] = field(default_factory=list)
+    lines: int = 0
+    dialect: str = "ngc"
+    units: str = "inch"
+
+    @property
+    def ok(self) -> bool:
+        return not self.errors
+
+
+def as_text(data) -> str:
+    """Bytes are read as UTF-8; undecodable bytes become U+FFFD, which the lexer then reports."""
+    if isinstance(data, (bytes, bytearray, memoryview)):
+        return bytes(data).decode("utf-8", errors="replace")
+    return data if isinstance(data, str) else str(data)
+
+
+def split_lines(text: str) -> list[str]:
+    """File lines as an editor counts them: split on \\n only, no empty line after a final newline."""
+    lines = text.split("\n")
+    if lines and lines[-1] == "":
+        lines.pop()
+    return lines
+
+
+def decode_text(text, profile, dialect: str | None = None, *, start=(0.0, 0.0, 0.0), max_errors: int = 100,
+                progress=None, work_offsets=None, fast: bool = True) -> Program:
+    """Decode a part program. Never raises for any text or bytes: problems come back as errors."""
+    dialect = dialect or profile.dialect
+    lines = split_lines(as_text(text))
+    interp = Interp(profile, dialect, start, work_offsets)
+    try:
+        run_lines(interp, lines, max_errors, progress, fast and dialect == "ngc")
+    except Exception as exc:   # a bug of ours must still not become a traceback for the machinist
+        interp.errors.append(GcodeError(0, 0, "E098", f"internal decoder error, please report: "
+                                                      f"{type(exc).__name__}: {exc}"))
+    return Program(to_array(interp.out), interp.errors, interp.warnings, len(lines), dialect, profile.units)
+
+
+def decode_file(path, profile, dialect: str | None = None, *, start=(0.0, 0.0, 0.0), max_errors: int = 100,
+                progress=None, work_offsets=None, fast: bool = True) -> Program:
+    """Decode a file; OSError (missing, unreadable) propagates for the caller to report."""
+    data = Path(path).read_bytes()
+    return decode_text(data, profile, dialect, start=start, max_errors=max_errors, progress=progress,
+                       work_offsets=work_offsets, fast=fast)
+
+
+def run_lines(interp: Interp, lines: list[str], max_errors: int, progress, fast: bool) -> None:
+    """Feed the lines to the interpreter (through the fast path where it applies), then end-of-program checks."""
+    from console.gcode.fastpath import FastPath
+    total = len(lines)
+    fastpath = FastPath(interp, lines) if fast else None
+    tape_open = False
+    i = 0
+    next_report = PROGRESS_EVERY_LINES
+    while i < total:
+        if fastpath is not None:
+            i = fastpath.run_from(i)
+            if i >= total:
+                break
+        if interp.state.ended:
+            _after_end(interp, lines, i)
+            break
+        status = interp.execute_line(lines[i], i + 1)
+        if status == "tape":
+            if tape_open or _has_content_before(lines, i):
+                break                    # the closing % ends the program
+            tape_open = True
+        if len(interp.errors) >= max_errors:
+            interp.errors.append(GcodeError(i + 1, 1, "E099", f"more than {max_errors} errors: "
+                                                              "checking stopped here"))
+            break
+        i += 1
+        if progress is not None and i >= next_report:
+            progress(i, total)
+            next_report = i + PROGRESS_EVERY_LINES
+    if interp.state.ended is False and not interp.errors:
+        interp.warnings.append(GcodeError(total, 1, "W001", "program has no M2 or M30 at its end"))
+    if progress is not None:
+        progress(total, total)
+
+
+def _has_content_before(lines: list[str], i: int) -> bool:
+    return any(line.strip() for line in lines[:i])
+
+
+def _after_end(interp: Interp, lines: list[str], i: int) -> None:
+    for j in range(i, len(lines)):
+        text = lines[j].strip()
+        if text and text != "%":
+            interp.warnings.append(GcodeError(j + 1, 1, "W002", "text after the program end (M2/M30) "
+                                                                "is ignored"))
+            return
+
+
+class MdiSession:
+    """Keeps modal state between MDI lines; each execute() returns the blocks of that line only."""
+
+    def __init__(self, profile, dialect: str | None = None, work_offsets=None):
+        self.profile = profile
+        self.dialect = dialect or profile.dialect
+        self.interp = Interp(profile, self.dialect, (0.0, 0.0, 0.0), work_offsets)
+
+    def execute(self, text, pos) -> Program:
+        interp = self.interp
+        interp.state.pos = tuple(float(v) for v in pos)
+        interp.state.ended = False
+        interp.out, interp.errors, interp.warnings = [], [], []
+        lines = split_lines(as_text(text))
+        try:
+            for n, line in enumerate(lines, start=1):
+                if interp.execute_line(line, n) == "error":
+                    break
+        except Exception as exc:
+            interp.errors.append(GcodeError(0, 0, "E098", f"internal decoder error: {type(exc).__name__}: {exc}"))
+        return Program(to_array(interp.out), interp.errors, interp.warnings, len(lines), self.dialect,
+                       self.profile.units)

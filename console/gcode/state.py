@@ -1,0 +1,52 @@
+"""Modal state of the interpreter: everything a block can leave behind for the next one."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+Vec3 = tuple[float, float, float]
+ZERO: Vec3 = (0.0, 0.0, 0.0)
+
+
+@dataclass
+class ModalState:
+    """Immutable-valued fields only (tuples), so a shallow copy is a full scratch copy."""
+
+    motion: int = 800                # group 1, G code x10 (800 = G80, no motion mode)
+    plane: int = 170                 # 170 G17, 180 G18, 190 G19
+    absolute: bool = True            # G90 (True) / G91
+    ijk_absolute: bool = False       # G90.1 (True) / G91.1 (default)
+    metric: bool = False             # program units: G21 (True) / G20
+    coord_index: int = 0             # 0..5 for G54..G59
+    retract_r: bool = False          # G99 (True: back to R) / G98 (back to the start height)
+    exact_stop: bool = False         # G61 / G64
+    feed_per_min: float = 0.0        # machine units per minute
+    speed_rpm: float = 0.0
+    tool_selected: int = 0
+    spindle_dir: int = 0             # +1 M3, -1 M4, 0 off
+    pos: Vec3 = ZERO                 # machine coordinates, machine units
+    coord_offsets: tuple[Vec3, ...] = field(default_factory=lambda: (ZERO,) * 6)
+    g92: Vec3 = ZERO
+    cycle_r: float | None = None     # last canned-cycle R (program value x units scale, no offset)
+    cycle_z: float | None = None
+    cycle_p: float = 0.0
+    cycle_q: float | None = None
+    ended: bool = False
+
+    def copy(self) -> "ModalState":
+        return replace(self)
+
+    def offset(self) -> Vec3:
+        """Total work offset (active G54..G59 plus G92): machine = program + offset."""
+        c = self.coord_offsets[self.coord_index]
+        g = self.g92
+        return (c[0] + g[0], c[1] + g[1], c[2] + g[2])
+
+
+def initial_state(profile, start=ZERO, work_offsets=None) -> ModalState:
+    """Power-on state: G80 G17 G90 G91.1 G94 G54 G64 G98, units as the profile's machine units."""
+    offsets = tuple(tuple(float(v) for v in o) for o in work_offsets) if work_offsets else (ZERO,) * 6
+    if len(offsets) < 6:
+        offsets = offsets + (ZERO,) * (6 - len(offsets))
+    return ModalState(metric=(profile.units == "mm"), pos=tuple(float(v) for v in start),
+                      coord_offsets=offsets[:6])

@@ -49,6 +49,7 @@ class LoopStats:
     lateness_p50_us: float = 0.0
     lateness_p99_us: float = 0.0
     lateness_max_us: float = 0.0
+    lateness_p999_us: float = 0.0   # added by the engine owner (additive)
     overruns: int = 0
     cpu_p50_us: float = 0.0
     cpu_p99_us: float = 0.0
@@ -89,6 +90,11 @@ class Status:
     loop: LoopStats = field(default_factory=LoopStats)
     card: str = ""
     engine_alive: bool = True              # False: the client lost the engine (reason in fault)
+    # --- added by the engine owner (additive) ---
+    motion: str = ""                       # active motion source: "", "jog", "homing", "program", "mdi", "open_loop"
+    program_name: str = ""
+    estop_input: bool = False              # the card's hardware E-stop chain is open
+    limits: tuple[str, ...] = ()           # active limit switches, e.g. ("x-",)
 
 
 @dataclass(frozen=True)
@@ -108,6 +114,11 @@ TRACE_DTYPE = np.dtype([
     ("dac", np.int32, 3),
     ("line", np.int32),
 ])
+
+
+# Standard incremental jog steps (jog_increment accepts any non-zero step).
+JOG_STEPS_INCH = (0.0001, 0.001, 0.01, 0.1)
+JOG_STEPS_MM = (0.001, 0.01, 0.1, 1.0)
 
 
 class EngineClient(Protocol):

@@ -1,0 +1,241 @@
+"""The task state machine: each command checks the state, then acts, or is refused with the reason."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+from console.engine.api import AutoState, TaskState
+from console.engine.faults import axis_max_feed
+from console.engine.homing import HomingSource
+from console.engine.jog import JogSource
+from console.engine.openloop import OpenLoopSource
+
+S = TaskState
+AXES = ("x", "y", "z")
+AMPS_ON = (S.IDLE, S.JOG, S.HOMING, S.AUTO, S.MDI)
+CLU_PARAMS = {"kp", "ki", "kd", "ff1", "ff2", "gain_factor", "i_limit", "deadband"}
+
+
+class Refused(Exception):
+    """A command that does not fit: the message is the reason in the Ack."""
+
+
+def why_not(eng, allowed) -> str:
+    """The reason a command is refused in the present state ("" when it fits)."""
+    state = eng.state
+    if state in allowed:
+        return ""
+    return {
+        S.ESTOP: "E-stop is active",
+        S.OFF: "machine is off",
+        S.FAULT: f"fault latched: {eng.fault} (reset first)",
+        S.HOMING: "homing in progress",
+        S.JOG: "axis is jogging",
+        S.AUTO: "program is running",
+        S.MDI: "MDI command is running",
+        S.IDLE: "machine is idle",
+    }[state]
+
+
+def need(eng, *allowed) -> None:
+    reason = why_not(eng, allowed)
+    if reason:
+        raise Refused(reason)
+
+
+def axis_index(axis) -> int:
+    if isinstance(axis, str) and axis.lower() in AXES:
+        return AXES.index(axis.lower())
+    if isinstance(axis, int) and not isinstance(axis, bool) and 0 <= axis < 3:
+        return axis
+    raise Refused(f"unknown axis {axis!r} (expected x, y or z)")
+
+
+def number(value, name: str, lo: float, hi: float) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise Refused(f"{name} must be a number, got {value!r}") from None
+    if not math.isfinite(v) or not lo <= v <= hi:
+        raise Refused(f"{name} {v:g} is outside {lo:g}..{hi:g}")
+    return v
+
+
+# ---------------------------------------------------------------- machine
+def estop(eng):
+    eng.enter_estop("E-stop command")
+
+
+def estop_reset(eng):
+    need(eng, S.ESTOP)
+    if eng.estop_input:
+        raise Refused("E-stop input is still open (release the button first)")
+    eng.fault = ""
+    eng.set_state(S.OFF)
+
+
+def machine_on(eng):
+    if eng.state in AMPS_ON:
+        raise Refused("machine is already on")
+    need(eng, S.OFF)
+    eng.ref[:] = eng.actual
+    eng.path_ref[:] = eng.actual
+    eng.clu.reset(eng.raw)
+    eng.enabled = True
+    eng.client_lost = False
+    eng.set_state(S.IDLE)
+
+
+def machine_off(eng):
+    if eng.state == S.OFF:
+        raise Refused("machine is already off")
+    need(eng, *AMPS_ON)
+    eng.drop_amps()
+    eng.set_state(S.OFF)
+
+
+def reset(eng):
+    if eng.state != S.FAULT:
+        raise Refused("no fault to reset")
+    eng.fault = ""
+    eng.faults.overruns_in_row = 0
+    eng.set_state(S.OFF)
+
+
+def abort(eng):
+    """Always accepted: whatever moves decelerates to a stop."""
+    src = eng.source
+    if src is not None:
+        src.stop()
+
+
+# ---------------------------------------------------------------- homing and jog
+def home(eng, axis=None):
+    need(eng, S.IDLE)
+    if axis is None:
+        order = [axis_index(a) for a in eng.profile.homing_order]
+        order += [i for i in range(3) if i not in order]
+    else:
+        order = [axis_index(axis)]
+    eng.source = HomingSource(eng, order)
+    eng.set_state(S.HOMING)
+
+
+def _jog_source(eng) -> JogSource:
+    need(eng, S.IDLE, S.JOG)
+    if not isinstance(eng.source, JogSource):
+        eng.source = JogSource(eng.profile, eng.ref, eng.homed)
+    eng.set_state(S.JOG)
+    return eng.source
+
+
+def _jog_speed_per_s(eng, axis: int, rapid: bool) -> float:
+    if not eng.homed[axis]:
+        return min(eng.jog_feed, eng.profile.jog_unhomed_feed) / 60.0
+    feed = eng.profile.rapid_feed if rapid else eng.jog_feed
+    return min(feed, axis_max_feed(eng.profile, eng.profile.axes[AXES[axis]])) / 60.0
+
+
+def jog(eng, axis, direction, rapid=False):
+    i = axis_index(axis)
+    if direction not in (1, -1):
+        raise Refused(f"jog direction must be +1 or -1, got {direction!r}")
+    src = _jog_source(eng)
+    src.continuous(i, direction, _jog_speed_per_s(eng, i, bool(rapid)), eng.time_s, eng.profile.jog_ttl_s)
+
+
+def jog_increment(eng, axis, step):
+    i = axis_index(axis)
+    step = number(step, "step", -1e4, 1e4)
+    if step == 0.0:
+        raise Refused("step must not be zero")
+    src = _jog_source(eng)
+    if src.increment(i, step, _jog_speed_per_s(eng, i, False)):
+        eng.emit("warning", f"{AXES[i]} jog stops at the soft limit", axis=AXES[i])
+
+
+def jog_stop(eng, axis=None):
+    i = None if axis is None else axis_index(axis)
+    if isinstance(eng.source, JogSource):
+        eng.source.stop(i)
+    elif eng.state not in (S.IDLE, S.OFF):
+        raise Refused(f"not jogging ({eng.state.value})")
+
+
+def set_jog_feed(eng, feed):
+    eng.jog_feed = number(feed, "jog feed", 1e-6, eng.profile.max_feed)
+
+
+# ---------------------------------------------------------------- calibration and configuration
+def open_loop(eng, axis, dac_counts, duration_s):
+    need(eng, S.IDLE)
+    i = axis_index(axis)
+    dmax = eng.profile.dac_max_counts
+    counts = int(number(dac_counts, "dac_counts", -dmax, dmax))
+    duration_s = number(duration_s, "duration_s", eng.period_s, 60.0)
+    eng.source = OpenLoopSource(eng, i, counts, duration_s)
+    eng.set_state(S.JOG)
+
+
+def set_axis(eng, axis, **params):
+    need(eng, S.ESTOP, S.OFF, S.IDLE, S.FAULT)
+    i = axis_index(axis)
+    unknown = set(params) - CLU_PARAMS - {"backlash", "pitch_map"}
+    if unknown:
+        raise Refused(f"unknown axis parameter(s): {', '.join(sorted(unknown))}")
+    clu = {k: number(v, k, -1e6, 1e6) for k, v in params.items() if k in CLU_PARAMS}
+    changes = {}
+    if "backlash" in params:
+        changes["backlash"] = number(params["backlash"], "backlash", 0.0, 1.0)
+    if "gain_factor" in params:
+        changes["gain_factor"] = clu["gain_factor"]
+    if "pitch_map" in params:
+        changes["pitch_map"] = tuple(params["pitch_map"])
+    if clu:
+        eng.clu.set_axis(i, **clu)
+    if changes:
+        name = AXES[i]
+        axes = dict(eng.profile.axes)
+        axes[name] = dataclasses.replace(axes[name], **changes)
+        eng.profile = dataclasses.replace(eng.profile, axes=axes)
+
+
+def set_backlash_comp(eng, enabled):
+    need(eng, S.ESTOP, S.OFF, S.IDLE, S.FAULT)
+    mode = eng.backlash_mode_configured if enabled else "none"
+    eng.profile = dataclasses.replace(eng.profile, backlash_mode=mode)
+
+
+def touch_off(eng, axis, value):
+    need(eng, S.OFF, S.IDLE)
+    i = axis_index(axis)
+    value = number(value, "value", -1e6, 1e6)
+    machine = float(eng.actual[i] - (eng.ref[i] - eng.path_ref[i]))
+    eng.work_offset[i] = machine - value
+    eng.emit("message", f"G54 {AXES[i]} offset set: {AXES[i]} now reads {value:g}",
+             axis=AXES[i], offset=eng.work_offset[i])
+
+
+def spindle(eng, rpm, direction):
+    need(eng, *AMPS_ON)
+    rpm = number(rpm, "rpm", 0.0, 1e5)
+    if direction not in (-1, 0, 1):
+        raise Refused(f"spindle direction must be -1, 0 or 1, got {direction!r}")
+    eng.spindle_rpm = rpm if direction else 0.0
+    eng.spindle_dir = int(direction) if rpm else 0
+
+
+def set_feed_override(eng, value):
+    eng.feed_override = number(value, "feed override", 0.0, 1.5)
+    eng.apply_overrides()
+
+
+def set_rapid_override(eng, value):
+    eng.rapid_override = number(value, "rapid override", 0.0, 1.0)
+    eng.apply_overrides()
+
+
+def set_single_block(eng, on):
+    eng.single_block = bool(on)
+    eng.apply_overrides()

@@ -1,0 +1,284 @@
+"""The engine's fixed cycle (DESIGN.md "The engine process"), one call per sample, for both clocks."""
+
+from __future__ import annotations
+
+from collections import deque
+
+import numpy as np
+
+from console.engine.api import AutoState, TaskState
+from console.engine.faults import FaultMonitor
+from console.servo.counter import CounterUnwrapper
+
+AXES = ("x", "y", "z")
+EVENT_BACKLOG = 4096     # events kept for a slow client before the oldest are dropped
+
+
+def _default_clu(profile):
+    from console.servo import Clu
+    return Clu(profile)
+
+
+class Engine:
+    """Everything the cycle needs, preallocated. Commands live in commands.py; sources in jog/homing/program.
+
+    The cycle, in order: read the card, unwrap the counters, check faults (a fault
+    zeroes the DAC and drops enable in this same sample), advance the motion
+    source, run the CLU, write the card. Publishing (status, trace, events) and
+    command handling are the clock's job (virtual_client.py, process_main.py).
+    """
+
+    def __init__(self, profile, card, clu=None):
+        self.profile = profile
+        self.card = card
+        self.clu = clu if clu is not None else _default_clu(profile)
+        self.period_s = profile.period_s
+        self.upc = np.array([profile.axes[a].units_per_count for a in AXES])   # units per count
+        self.cpu = 1.0 / self.upc                                             # counts per unit
+        self.unwrap = [CounterUnwrapper(profile.counter_bits) for _ in AXES]
+        self.faults = FaultMonitor(profile)
+        self.seated = False
+        # state
+        self.state = TaskState.ESTOP
+        self.auto_state = AutoState.NONE
+        self.enabled = False
+        self.fault = ""
+        self.homed = [False, False, False]
+        self.source = None                   # JogSource | HomingSource | ProgramSource | OpenLoopSource
+        self.jog_feed = profile.jog_feed
+        self.work_offset = [0.0, 0.0, 0.0]
+        self.feed_override = 1.0
+        self.rapid_override = 1.0
+        self.single_block = False
+        self.spindle_rpm = 0.0
+        self.spindle_dir = 0
+        self.program = None                  # ProgramBuffer once loaded
+        self.client_lost = False
+        # per-sample numbers (units, units/s, units/s^2)
+        self.ref = np.zeros(3)
+        self.path_ref = np.zeros(3)
+        self.vel = np.zeros(3)
+        self.acc = np.zeros(3)
+        self.actual = np.zeros(3)
+        self.actual_prev = np.zeros(3)
+        self.ferr = np.zeros(3)
+        self.dac = [0, 0, 0]
+        self.raw = [0, 0, 0]
+        self.reading = None
+        self.table_pos = [None, None, None]
+        self.limits_active: tuple[str, ...] = ()
+        self.estop_input = False
+        self.feed_actual = 0.0
+        self.sample = 0
+        self.time_s = 0.0
+        self.events: deque = deque(maxlen=EVENT_BACKLOG)
+        self.text_gen = 0                    # bumps when a text field of the status changes
+        self.policy = "virtual"
+        self.backlash_mode_configured = profile.backlash_mode
+        self.planner_factory = None          # tests may swap the motion planner
+        from console.gcode.canon import BLOCK_DTYPE
+        self.block_dtype = BLOCK_DTYPE
+
+    # ------------------------------------------------------------------ helpers for the sources
+    def make_planner(self, blocks):
+        if self.planner_factory is not None:
+            return self.planner_factory(self.profile, blocks, tuple(self.path_ref))
+        from console.engine.program import make_planner
+        return make_planner(self.profile, blocks, self.path_ref)
+
+    def apply_overrides(self, src=None) -> None:
+        src = src if src is not None else self.source
+        planner = getattr(src, "planner", None)
+        if planner is not None:
+            planner.set_feed_override(self.feed_override)
+            planner.set_rapid_override(self.rapid_override)
+            planner.set_single_block(self.single_block)
+
+    def program_numbers(self) -> tuple:
+        """(line, block_index, blocks_total, feed_cmd, distance_to_go) of the running program or MDI."""
+        src = self.source
+        if src is not None and hasattr(src, "numbers"):
+            return src.numbers()
+        total = len(self.program.blocks) if self.program is not None else 0
+        return (0, 0, total, 0.0, 0.0)
+
+    def lose_client(self) -> None:
+        """The client's heartbeat stopped: stop all motion, then turn the amplifiers off."""
+        if not self.client_lost:
+            self.client_lost = True
+            self.emit("warning", "client lost: stopping motion, then machine off")
+            if self.source is not None:
+                self.source.stop()
+
+    # ------------------------------------------------------------------ events
+    def emit(self, kind: str, text: str, **data) -> None:
+        self.events.append((kind, self.time_s, text, data))
+
+    def touch_text(self) -> None:
+        self.text_gen += 1
+
+    # ------------------------------------------------------------------ cycle
+    def cycle(self, now_s: float, overrun: bool = False) -> None:
+        self.sample += 1
+        self.time_s = now_s
+        # 1. read the card
+        error = ""
+        try:
+            rd = self.card.read()
+        except Exception as exc:  # a broken card must fault, never kill the loop
+            rd, error = None, f"{type(exc).__name__}: {exc}"
+        if rd is None:
+            self._lost_card(error or "no reading")
+            return
+        self.reading = rd
+        raw = self.raw = rd.counters
+        # 2. unwrap the counters (seed §3.4.1)
+        if not self.seated:
+            self._seat(raw)
+        self.actual_prev[:] = self.actual
+        for i in range(3):
+            self.actual[i] = self.unwrap[i].update(raw[i]) * self.upc[i]
+        self.table_pos = rd.table_pos
+        # 3. faults: each zeroes the DAC and drops enable in this same sample
+        self._check_faults(rd, error, overrun)
+        # 4. advance the motion source
+        if self.enabled:
+            self._advance()
+        else:
+            self.ref[:] = self.actual        # amps off: the reference follows the axis
+            self.path_ref[:] = self.actual
+            self.vel[:] = 0.0
+            self.acc[:] = 0.0
+        # 5. CLU: PID per axis -> DAC counts
+        dac = self.clu.update_list(raw, self.ref * self.cpu, self.vel * self.cpu, self.acc * self.cpu)
+        if self.enabled:
+            self.dac = [int(dac[0]), int(dac[1]), int(dac[2])]
+            src = self.source
+            if src is not None and src.name == "open_loop":
+                self.dac[src.axis] = src.dac_counts
+        else:
+            self.dac = [0, 0, 0]
+        self.ferr[:] = self.ref - self.actual
+        # 6. write the card
+        try:
+            self.card.write(self.dac, self.enabled)
+        except Exception as exc:
+            self._lost_card(f"{type(exc).__name__}: {exc}")
+        self._measure_feed()
+
+    def _seat(self, raw) -> None:
+        """First sample: the power-up position reads zero on every axis (nothing homed yet)."""
+        for i in range(3):
+            self.unwrap[i].reset(raw[i], 0)
+        self.clu.reset(raw, np.zeros(3))
+        self.actual[:] = 0.0
+        self.seated = True
+
+    def _check_faults(self, rd, error: str, overrun: bool) -> None:
+        monitor = self.faults
+        reason = monitor.check_card(rd, error)
+        estop_now = bool(rd.status.estop_input)
+        if estop_now != self.estop_input:
+            self.estop_input = estop_now
+            self.touch_text()
+        if estop_now and self.state != TaskState.ESTOP:
+            self.enter_estop("E-stop input opened")
+        self._note_limits(rd)
+        if self.enabled and not reason:
+            reason = monitor.check_limits(rd, self.vel)
+            if not reason:
+                skip = self.source.axis if self.source is not None and self.source.name == "open_loop" else -1
+                # LinuxCNC: the previous sample's command against this sample's feedback
+                reason = monitor.check_ferror(self.ref - self.actual, self.vel, skip)
+        else:
+            monitor.check_limits(rd, self.vel)   # keep the edge memory current
+        reason = monitor.check_overrun(overrun) or reason
+        if reason:
+            self.enter_fault(reason)
+
+    def _note_limits(self, rd) -> None:
+        active = tuple(f"{AXES[i]}{s}" for i in range(3)
+                       for s, on in (("-", rd.limit_min[i]), ("+", rd.limit_max[i])) if on)
+        if active != self.limits_active:
+            self.limits_active = active
+            self.touch_text()
+
+    def _advance(self) -> None:
+        src = self.source
+        if src is None:
+            self.vel[:] = 0.0
+            self.acc[:] = 0.0
+            if self.client_lost:
+                self.drop_amps()
+                self.set_state(TaskState.OFF)
+            return
+        still = src.tick(self)
+        if not still:
+            self.source = None
+            self.vel[:] = 0.0
+            self.acc[:] = 0.0
+            src.finished(self)
+            if self.state in (TaskState.JOG, TaskState.HOMING, TaskState.AUTO, TaskState.MDI):
+                self.set_state(TaskState.IDLE)
+        if self.source is None or self.source.name not in ("program", "mdi"):
+            self.path_ref[:] = self.ref
+        if self.client_lost and self.source is None and self.enabled:
+            self.drop_amps()
+            self.set_state(TaskState.OFF)
+
+    def _measure_feed(self) -> None:
+        step = self.actual - self.actual_prev
+        speed_per_min = float(np.sqrt(step @ step)) / self.period_s * 60.0
+        self.feed_actual += 0.2 * (speed_per_min - self.feed_actual)   # ~5-sample smoothing
+
+    # ------------------------------------------------------------------ transitions
+    def set_state(self, state: TaskState, auto_state: AutoState = AutoState.NONE) -> None:
+        if state != self.state or auto_state != self.auto_state:
+            self.state = state
+            self.auto_state = auto_state
+            self.touch_text()
+
+    def drop_amps(self) -> None:
+        self.enabled = False
+        self.source = None
+        self.vel[:] = 0.0
+        self.acc[:] = 0.0
+        self.dac = [0, 0, 0]
+
+    def enter_fault(self, reason: str) -> None:
+        if self.state == TaskState.FAULT:
+            return
+        self.drop_amps()
+        self.fault = reason
+        self.set_state(TaskState.FAULT)
+        self.emit("fault", reason, sample=self.sample)
+
+    def enter_estop(self, reason: str) -> None:
+        self.drop_amps()
+        if self.state != TaskState.ESTOP:
+            self.fault = reason
+            self.set_state(TaskState.ESTOP)
+            self.emit("fault", reason, sample=self.sample)
+
+    def _lost_card(self, reason: str) -> None:
+        self.homed = [False, False, False]   # counts may have been missed: homing is no longer valid
+        self.enter_fault(f"card lost: {reason}")
+        try:
+            self.card.write([0, 0, 0], False)
+        except Exception:
+            pass
+
+    def rehome_axis(self, axis: int, counts: int) -> None:
+        """Homing: from this sample on, this axis's current raw counter means `counts`."""
+        raw = self.raw
+        old = self.unwrap[axis].counts
+        self.unwrap[axis].reset(raw[axis], counts)
+        all_counts = np.array([u.counts for u in self.unwrap], dtype=float)
+        self.clu.reset(raw, all_counts)
+        delta = (counts - old) * self.upc[axis]
+        self.actual[axis] += delta
+        self.actual_prev[axis] += delta
+        self.ref[axis] += delta              # no jump in following error
+        self.path_ref[axis] += delta
+        if self.source is not None and hasattr(self.source, "shift"):
+            self.source.shift(axis, delta)

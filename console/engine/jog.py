@@ -1,0 +1,79 @@
+"""Jog motion source: continuous jog with an engine-enforced time-to-live, incremental steps, soft limits."""
+
+from __future__ import annotations
+
+from console.engine.mover import AxisMover
+
+FAR_UNITS = 1.0e6   # continuous jog target before homing (no soft limits yet)
+
+
+class JogSource:
+    """Three AxisMovers. A continuous jog keeps going only while renewed before its deadline."""
+
+    name = "jog"
+
+    def __init__(self, profile, ref, homed):
+        period_s = profile.period_s
+        self.profile = profile
+        self.homed = homed                          # the engine's list, read live
+        self.movers = [AxisMover(ref[i], profile.accel, profile.decel, period_s) for i in range(3)]
+        self.deadline_s = [None, None, None]        # continuous jog: stop after this engine time
+        self.limits = [(a.soft_min, a.soft_max) for a in profile.axes.values()]
+
+    def _clamp(self, axis: int, target: float) -> tuple[float, bool]:
+        if not self.homed[axis]:
+            return target, False
+        lo, hi = self.limits[axis]
+        clamped = min(max(target, lo), hi)
+        return clamped, clamped != target
+
+    def continuous(self, axis: int, direction: int, speed_per_s: float, now_s: float, ttl_s: float) -> None:
+        far = FAR_UNITS if direction > 0 else -FAR_UNITS
+        target, _ = self._clamp(axis, far)
+        mover = self.movers[axis]
+        if (target - mover.pos) * direction < 0.0:
+            target = mover.stopping_point()  # already past the limit: never jog further out
+        mover.go(target, speed_per_s)
+        self.deadline_s[axis] = now_s + ttl_s
+
+    def increment(self, axis: int, step: float, speed_per_s: float) -> bool:
+        """Add a step to the axis's target; returns True when a soft limit cut it short."""
+        mover = self.movers[axis]
+        base = mover.target if self.deadline_s[axis] is None else mover.stopping_point()
+        self.deadline_s[axis] = None
+        target, clamped = self._clamp(axis, base + step)
+        if (target - base) * step < 0.0:
+            target = base                    # already past the limit: never jog further out
+        mover.go(target, speed_per_s)
+        return clamped
+
+    def stop(self, axis: int | None = None) -> None:
+        for i in range(3) if axis is None else (axis,):
+            self.deadline_s[i] = None
+            self.movers[i].stop()
+
+    def shift(self, axis: int, delta: float) -> None:
+        """Homing re-seated this axis's position: move the whole reference with it."""
+        m = self.movers[axis]
+        m.pos += delta
+        m.target += delta
+
+    @property
+    def moving(self) -> bool:
+        return any(m.moving for m in self.movers)
+
+    def tick(self, eng) -> bool:
+        """Advance one sample into the engine's ref/vel/acc; False once every axis is at rest."""
+        now_s, ref, vel, acc = eng.time_s, eng.ref, eng.vel, eng.acc
+        for i, m in enumerate(self.movers):
+            deadline = self.deadline_s[i]
+            if deadline is not None and now_s > deadline:
+                self.deadline_s[i] = None    # renewals stopped: the engine stops the axis
+                m.stop()
+            ref[i] = m.tick()
+            vel[i] = m.vel
+            acc[i] = m.acc
+        return self.moving or any(d is not None for d in self.deadline_s)
+
+    def finished(self, eng) -> None:
+        pass

@@ -1,0 +1,104 @@
+"""Program motion source: the loaded canonical blocks (received in chunks) run through the motion planner."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from console.engine.api import AutoState, TaskState
+from console.gcode.canon import BLOCK_DTYPE, Kind
+
+PLANNER_TO_AUTO = {"RUNNING": AutoState.RUNNING, "HOLDING": AutoState.RUNNING, "HELD": AutoState.HELD,
+                   "STEP_WAIT": AutoState.STEP_WAIT, "STOPPED": AutoState.STOPPED, "DONE": AutoState.NONE}
+
+
+class ProgramBuffer:
+    """Blocks arrive in chunks into one preallocated array; complete once every block has come."""
+
+    def __init__(self, name: str, total: int):
+        self.name = name
+        self.blocks = np.zeros(total, dtype=BLOCK_DTYPE)
+        self.filled = 0
+        self.complete = False
+
+    def add(self, chunk: bytes) -> None:
+        rows = np.frombuffer(chunk, dtype=BLOCK_DTYPE)
+        end = self.filled + len(rows)
+        if end > len(self.blocks):
+            raise ValueError(f"program chunk overflows the announced {len(self.blocks)} blocks")
+        self.blocks[self.filled:end] = rows
+        self.filled = end
+
+
+def make_planner(profile, blocks, start):
+    from console.motion import Planner    # the motion layer (issue 4)
+    return Planner(profile, blocks, start=tuple(float(v) for v in start))
+
+
+class ProgramSource:
+    """AUTO (a loaded program) or MDI (one line's blocks). Maps the planner's states onto the task state."""
+
+    def __init__(self, eng, blocks: np.ndarray, *, mdi: bool, first_block: int = 0, planner=None):
+        self.name = "mdi" if mdi else "program"
+        self.mdi = mdi
+        self.blocks = blocks
+        self.first_block = first_block
+        self.planner = planner if planner is not None else make_planner(eng.profile, blocks, eng.path_ref)
+        self.aborted = False
+        self.last_block = -1
+        self.auto_state = AutoState.RUNNING
+        eng.apply_overrides(self)
+
+    def numbers(self) -> tuple:
+        p = self.planner
+        return (p.line, p.block_index + self.first_block, len(self.blocks) + self.first_block,
+                p.feed_per_min, p.distance_to_go)
+
+    def stop(self) -> None:
+        self.aborted = True
+        self.planner.abort()
+
+    def shift(self, axis: int, delta: float) -> None:
+        pass
+
+    def tick(self, eng) -> bool:
+        p = self.planner
+        more = p.tick()
+        eng.ref[:] = p.ref
+        eng.path_ref[:] = p.path_ref
+        eng.vel[:] = p.vel
+        eng.acc[:] = p.acc
+        for kind, line, value in p.pop_events():
+            self._event(eng, kind, line, value)
+        if p.block_index != self.last_block:
+            self.last_block = p.block_index
+            eng.emit("block", f"block {p.block_index + self.first_block} line {p.line}",
+                     block=int(p.block_index + self.first_block), line=int(p.line))
+        state = PLANNER_TO_AUTO.get(getattr(p.state, "name", str(p.state)), AutoState.RUNNING)
+        if more and state != self.auto_state:
+            self.auto_state = state
+            eng.set_state(TaskState.MDI if self.mdi else TaskState.AUTO, state)
+        return more
+
+    def _event(self, eng, kind: str, line: int, value: float) -> None:
+        if kind == "spindle":
+            eng.spindle_rpm = float(value)
+            eng.spindle_dir = self._spindle_direction(line) if value else 0
+        elif kind in ("stop", "optional_stop"):
+            eng.emit("message", f"program stop (line {line}): resume to continue", line=int(line))
+        elif kind == "tool":
+            eng.emit("message", f"tool change to T{int(value)} (line {line})", line=int(line), tool=int(value))
+        elif kind == "coolant":
+            eng.emit("message", f"coolant {int(value)} (line {line})", line=int(line))
+
+    def _spindle_direction(self, line: int) -> int:
+        hits = self.blocks[(self.blocks["line"] == line) & (self.blocks["kind"] == Kind.SPINDLE)]
+        return int(hits["direction"][0]) if len(hits) else 1
+
+    def finished(self, eng) -> None:
+        eng.auto_state = AutoState.NONE
+        what = "MDI" if self.mdi else "program"
+        if self.aborted:
+            eng.emit("message", f"{what} aborted at line {self.planner.line}", line=int(self.planner.line))
+        elif not self.mdi:
+            eng.emit("program_end", f"program {eng.program.name if eng.program else ''} ended",
+                     line=int(self.planner.line))

@@ -1,0 +1,115 @@
+"""The status snapshot as a flat float64 vector plus rarely-changing texts, and back to api.Status."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from console.engine.api import AutoState, LoopStats, Status, TaskState
+
+STATES = list(TaskState)
+AUTO_STATES = list(AutoState)
+
+# name -> (first index, length) in the status vector
+FIELDS = {}
+_n = 0
+for _name, _len in (("heartbeat", 1), ("time_s", 1), ("state", 1), ("auto_state", 1), ("enabled", 1),
+                    ("homed", 3), ("machine_pos", 3), ("commanded_pos", 3), ("work_offset", 3),
+                    ("ferror", 3), ("dac", 3), ("table_pos", 3), ("feed_override", 1),
+                    ("rapid_override", 1), ("single_block", 1), ("line", 1), ("block_index", 1),
+                    ("blocks_total", 1), ("feed_cmd", 1), ("feed_actual", 1), ("distance_to_go", 1),
+                    ("spindle_rpm", 1), ("spindle_dir", 1), ("text_gen", 1), ("estop_input", 1),
+                    ("rate_hz", 1)):
+    FIELDS[_name] = (_n, _len)
+    _n += _len
+VECTOR_LEN = _n
+IDX = {k: v[0] for k, v in FIELDS.items()}
+
+
+def pack(eng, vec: np.ndarray) -> None:
+    """Write the engine's numbers into vec (preallocated, VECTOR_LEN float64)."""
+    i = IDX
+    vec[i["heartbeat"]] = eng.sample
+    vec[i["time_s"]] = eng.time_s
+    vec[i["state"]] = STATES.index(eng.state)
+    vec[i["auto_state"]] = AUTO_STATES.index(eng.auto_state)
+    vec[i["enabled"]] = eng.enabled
+    k = i["homed"]
+    vec[k:k + 3] = eng.homed
+    k = i["machine_pos"]
+    # DRO: actual motor position less the backlash correction the planner is adding
+    vec[k:k + 3] = eng.actual - (eng.ref - eng.path_ref)
+    k = i["commanded_pos"]
+    vec[k:k + 3] = eng.path_ref
+    k = i["work_offset"]
+    vec[k:k + 3] = eng.work_offset
+    k = i["ferror"]
+    vec[k:k + 3] = eng.ferr
+    k = i["dac"]
+    vec[k:k + 3] = eng.dac
+    k = i["table_pos"]
+    for a in range(3):
+        t = eng.table_pos[a]
+        vec[k + a] = math.nan if t is None else t
+    vec[i["feed_override"]] = eng.feed_override
+    vec[i["rapid_override"]] = eng.rapid_override
+    vec[i["single_block"]] = eng.single_block
+    prog = eng.program_numbers()
+    vec[i["line"]] = prog[0]
+    vec[i["block_index"]] = prog[1]
+    vec[i["blocks_total"]] = prog[2]
+    vec[i["feed_cmd"]] = prog[3]
+    vec[i["distance_to_go"]] = prog[4]
+    vec[i["feed_actual"]] = eng.feed_actual
+    vec[i["spindle_rpm"]] = eng.spindle_rpm
+    vec[i["spindle_dir"]] = eng.spindle_dir
+    vec[i["text_gen"]] = eng.text_gen
+    vec[i["estop_input"]] = eng.estop_input
+    vec[i["rate_hz"]] = 1.0 / eng.period_s
+
+
+def texts(eng) -> dict:
+    """The string fields (they change rarely; text_gen tells when)."""
+    src = eng.source
+    homing = src if src is not None and src.name == "homing" else None
+    return {
+        "fault": eng.fault,
+        "homing_axis": "xyz"[homing.axis] if homing is not None and homing.axis >= 0 else "",
+        "homing_phase": homing.phase if homing is not None else "",
+        "motion": src.name if src is not None else "",
+        "program_name": eng.program.name if eng.program is not None else "",
+        "limits": list(eng.limits_active),
+        "card": getattr(eng.card, "name", ""),
+        "policy": eng.policy,
+    }
+
+
+def _xyz(vec, name, cast=float):
+    k = IDX[name]
+    return tuple(cast(v) for v in vec[k:k + 3])
+
+
+def unpack(vec: np.ndarray, txt: dict, seq: int = 0, loop: LoopStats | None = None,
+           alive: bool = True, lost_reason: str = "") -> Status:
+    i = IDX
+    table = tuple(None if math.isnan(v) else float(v) for v in vec[i["table_pos"]:i["table_pos"] + 3])
+    return Status(
+        seq=seq, heartbeat=int(vec[i["heartbeat"]]), time_s=float(vec[i["time_s"]]),
+        state=STATES[int(vec[i["state"]])], auto_state=AUTO_STATES[int(vec[i["auto_state"]])],
+        enabled=bool(vec[i["enabled"]]) and alive, homed=_xyz(vec, "homed", bool),
+        machine_pos=_xyz(vec, "machine_pos"), commanded_pos=_xyz(vec, "commanded_pos"),
+        work_offset=_xyz(vec, "work_offset"), ferror=_xyz(vec, "ferror"), dac=_xyz(vec, "dac", int),
+        table_pos=table, feed_override=float(vec[i["feed_override"]]),
+        rapid_override=float(vec[i["rapid_override"]]), single_block=bool(vec[i["single_block"]]),
+        line=int(vec[i["line"]]), block_index=int(vec[i["block_index"]]),
+        blocks_total=int(vec[i["blocks_total"]]), feed_cmd=float(vec[i["feed_cmd"]]),
+        feed_actual=float(vec[i["feed_actual"]]), distance_to_go=float(vec[i["distance_to_go"]]),
+        spindle_rpm=float(vec[i["spindle_rpm"]]), spindle_dir=int(vec[i["spindle_dir"]]),
+        fault=txt.get("fault", "") if alive else lost_reason,
+        homing_axis=txt.get("homing_axis", ""), homing_phase=txt.get("homing_phase", ""),
+        loop=loop or LoopStats(rate_hz=float(vec[i["rate_hz"]]), policy=txt.get("policy", "")),
+        card=txt.get("card", ""), engine_alive=alive, motion=txt.get("motion", ""),
+        program_name=txt.get("program_name", ""), estop_input=bool(vec[i["estop_input"]]),
+        limits=tuple(txt.get("limits", ())),
+    )

@@ -1,0 +1,1 @@
+"""Calibration wizards without UI: backlash, drive time constant, gain matching, PID design, pitch map."""

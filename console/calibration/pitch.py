@@ -1,0 +1,114 @@
+"""Leadscrew pitch-map wizard (§4.4): with the linear encoder, traverse both ways, map and re-check the error."""
+
+from __future__ import annotations
+
+from typing import Any, Iterator
+
+import numpy as np
+
+from console.calibration.machine import axis_index, command, home, move_by, power_on, table_reading
+from console.calibration.pitch_table import PitchTable, build_table, errors, peak_error, points
+from console.calibration.wizard import Step, Wizard, WizardError
+
+
+class PitchWizard(Wizard):
+    """Rotary-versus-table error at N points in both directions -> forward/reverse trims -> residual."""
+
+    name = "pitch"
+
+    def __init__(self, client, profile, axis: str = "x", *, start: float | None = None, end: float | None = None,
+                 spacing: float | None = None, **kw):
+        self.axis = axis
+        self.i = axis_index(axis)
+        unit = 25.4 if profile.units == "mm" else 1.0
+        ax = profile.axes[axis]
+        self.margin = max(0.1 * unit, 3.0 * ax.backlash)        # approach run before the first point
+        self.start = ax.soft_min + self.margin if start is None else start
+        self.end = ax.soft_max - self.margin if end is None else end
+        self.spacing = 0.1 * unit if spacing is None else spacing
+        self.feed = profile.jog_feed
+        self.nodes = points(self.start, self.end, self.spacing)
+        self.check = points(self.start, self.end, self.spacing / 2.0)   # nodes and the midpoints between
+        self.table: PitchTable | None = None
+        self.ref_error = 0.0
+        self.err_before: tuple[np.ndarray, np.ndarray] | None = None
+        self.err_after: tuple[np.ndarray, np.ndarray] | None = None
+        self._target = 0.0
+        super().__init__(client, profile, **kw)
+
+    def build_steps(self) -> list[Step]:
+        a, u = self.axis.upper(), self.profile.unit_name
+        span = f"{self.start:g}..{self.end:g} {u}"
+        return [
+            Step("Traverse both ways without a map",
+                 f"{a} homes if needed, then moves over {span} in + and back in -, stopping at "
+                 f"{len(self.nodes)} points, at {self.feed:g} {u}/min", self._measure),
+            Step("Apply the map and re-measure",
+                 f"{a} moves over {span} again in both directions with the new map, stopping at "
+                 f"{len(self.check)} points (nodes and midpoints)", self._verify),
+        ]
+
+    def _go(self, pos: float) -> Iterator[float]:
+        step = pos - self._target
+        if abs(step) > 1e-12:
+            yield from move_by(self.client, self.axis, step, self.feed, settle_s=0.15)
+        self._target = pos
+
+    def _traverse(self, where: np.ndarray) -> Iterator[float]:
+        """Table-minus-command error at each point, approached in + and then in -."""
+        out = []
+        for direction, order in ((1, where), (-1, where[::-1])):
+            yield from self._go(order[0] - direction * self.margin)
+            readings = []
+            for p in order:
+                yield from self._go(p)
+                readings.append(table_reading(self.client.status(), self.axis))
+            err = errors(np.array(readings), order)
+            out.append(err if direction > 0 else err[::-1])
+        return out[0], out[1]
+
+    def _measure(self) -> Iterator[float]:
+        yield from power_on(self.client)
+        yield from home(self.client, (self.axis,))
+        table_reading(self.client.status(), self.axis)             # fails early without a sensor
+        self._target = self.client.status().commanded_pos[self.i]
+        command(self.client, "set_axis", axis=self.axis, pitch_map=[])
+        original = [[p.pos, p.fwd, p.rev] for p in self.profile.axes[self.axis].pitch_map]
+        self.on_cancel(lambda: self.client.command("set_axis", axis=self.axis, pitch_map=original))
+        fwd, rev = yield from self._traverse(self.nodes)
+        self.err_before = (fwd, rev)
+        self.ref_error = float(fwd[0])
+        self.table = build_table(self.nodes, fwd, rev)
+        self.note(f"peak error without a map {self.peak_before:.5f}")
+
+    def _verify(self) -> Iterator[float]:
+        if self.table is None:
+            raise WizardError("measure first")
+        command(self.client, "set_axis", axis=self.axis, pitch_map=self.table.rows())
+        fwd, rev = yield from self._traverse(self.check)
+        self.err_after = (fwd, rev)
+        self.note(f"peak error with the map {self.peak_after:.5f}")
+
+    @property
+    def peak_before(self) -> float | None:
+        return None if self.err_before is None else peak_error(np.r_[self.err_before], self.ref_error)
+
+    @property
+    def peak_after(self) -> float | None:
+        return None if self.err_after is None else peak_error(np.r_[self.err_after], self.ref_error)
+
+    # --- results ---
+    def updates(self) -> dict[str, Any]:
+        return {f"axes.{self.axis}.pitch_map": self.table.rows()} if self.table else {}
+
+    def result(self) -> dict[str, Any]:
+        before, after = self.peak_before, self.peak_after
+        return {
+            "axis": self.axis,
+            "points": len(self.nodes),
+            "spacing": self.spacing,
+            "peak_error_before": round(before, 7) if before is not None else None,
+            "peak_error_after": round(after, 7) if after is not None else None,
+            "reduction": round(before / after, 2) if before and after else None,
+            "pitch_map": self.table.rows() if self.table else [],
+        }

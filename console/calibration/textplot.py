@@ -1,0 +1,46 @@
+"""Character plots for the terminal: several series on one grid, linear or log x axis."""
+
+from __future__ import annotations
+
+import math
+from typing import Sequence
+
+MARKS = "*o+x#"
+
+
+def plot_lines(xs: Sequence[float], series: dict[str, Sequence[float]], *, width: int = 60,
+               height: int = 12, log_x: bool = False, x_label: str = "", y_label: str = "") -> list[str]:
+    """Render the series (name -> y values at xs) as text lines; the legend names each mark."""
+    x = [math.log10(v) if log_x else float(v) for v in xs]
+    ys = [float(v) for vals in series.values() for v in vals if math.isfinite(v)]
+    if not x or not ys:
+        return ["(no data)"]
+    x_lo, x_hi = min(x), max(x)
+    y_lo, y_hi = min(ys), max(ys)
+    if y_hi - y_lo < 1e-12:
+        y_lo, y_hi = y_lo - 1.0, y_hi + 1.0
+    if x_hi - x_lo < 1e-12:
+        x_hi = x_lo + 1.0
+    grid = [[" "] * width for _ in range(height)]
+    for mark, values in zip(MARKS, series.values()):
+        for xv, yv in zip(x, values):
+            if not math.isfinite(yv):
+                continue
+            col = round((xv - x_lo) / (x_hi - x_lo) * (width - 1))
+            row = height - 1 - round((yv - y_lo) / (y_hi - y_lo) * (height - 1))
+            grid[row][col] = mark
+    lines = []
+    for i, row in enumerate(grid):
+        label = _fmt(y_hi) if i == 0 else _fmt(y_lo) if i == height - 1 else ""
+        lines.append(f"{label:>10} |" + "".join(row))
+    lines.append(" " * 11 + "+" + "-" * width)
+    left = _fmt(10 ** x_lo if log_x else x_lo)
+    right = _fmt(10 ** x_hi if log_x else x_hi)
+    lines.append(" " * 12 + left + " " * max(1, width - len(left) - len(right)) + right)
+    legend = "  ".join(f"{m} {name}" for m, name in zip(MARKS, series))
+    head = f"{y_label}  vs  {x_label}{' (log)' if log_x else ''}".strip()
+    return [head, legend] + lines
+
+
+def _fmt(value: float) -> str:
+    return f"{value:.4g}"

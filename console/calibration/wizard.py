@@ -1,0 +1,152 @@
+"""Wizard step machinery: each step says what will move and waits for confirmation; cancel changes nothing saved.
+
+A step's body is a generator that drives the engine and yields the seconds of
+engine time it wants to pass before it resumes. The driver decides how time
+passes: the CLI calls `client.sleep(s)`, the Calibrate screen pumps the step
+from a timer so the UI stays live and Esc can cancel between yields.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable, Iterator
+
+from console.profile import ProfileError, save_profile_values
+
+StepBody = Callable[[], Iterator[float]]
+
+
+class WizardError(Exception):
+    """The engine refused a command or a measurement failed; the message says why."""
+
+
+@dataclass
+class Step:
+    title: str
+    moves: str            # what will move when the operator confirms ("" when nothing moves)
+    body: StepBody
+
+
+class Wizard:
+    """Base of every wizard: a list of steps, run one at a time on confirmation."""
+
+    name = "wizard"
+
+    def __init__(self, client, profile, *, profile_path: str | Path | None = None, save: bool = True):
+        self.client = client
+        self.profile = profile
+        self.profile_path = Path(profile_path or profile.path)
+        self.log: list[str] = []
+        self.error = ""
+        self.saved_path: Path | None = None
+        self._undo: list[Callable[[], None]] = []
+        self.steps: list[Step] = self.build_steps()
+        if save:
+            self.steps.append(Step("Save to the profile", "", self._save_body))
+        self.index = 0
+        self.state = "waiting"      # waiting | running | done | cancelled | failed
+        self._gen: Iterator[float] | None = None
+
+    # --- to be provided by each wizard ---
+    def build_steps(self) -> list[Step]:
+        raise NotImplementedError
+
+    def updates(self) -> dict[str, Any]:
+        """Dotted profile keys -> proposed values (what Save writes)."""
+        return {}
+
+    def result(self) -> dict[str, Any]:
+        return {}
+
+    # --- driving ---
+    @property
+    def step(self) -> Step | None:
+        return self.steps[self.index] if self.index < len(self.steps) else None
+
+    def confirm(self) -> None:
+        """The operator agreed to the current step: start it."""
+        if self.state != "waiting" or self.step is None:
+            return
+        self._gen = self.step.body()
+        self.state = "running"
+
+    def pump(self) -> float | None:
+        """Advance the running step to its next wait; None when it is not running any more."""
+        if self.state != "running" or self._gen is None:
+            return None
+        try:
+            return float(next(self._gen))
+        except StopIteration:
+            self._gen = None
+            self.index += 1
+            self.state = "waiting" if self.index < len(self.steps) else "done"
+            return None
+        except (WizardError, ProfileError) as exc:
+            self._fail(str(exc))
+            return None
+
+    def cancel(self) -> None:
+        """Stop at once: close the step, undo runtime changes; the profile file is not touched."""
+        if self.state in ("done", "cancelled"):
+            return
+        if self._gen is not None:
+            self._gen.close()
+            self._gen = None
+        self._stop_motion()
+        self._run_undo()
+        self.state = "cancelled"
+
+    def run_to_end(self, confirm: Callable[[Step], bool] = lambda step: True,
+                   sleep: Callable[[float], None] | None = None) -> str:
+        """CLI driver: confirm each step with `confirm`, let engine time pass with `sleep`."""
+        sleep = sleep or self.client.sleep
+        while self.state == "waiting":
+            if not confirm(self.step):
+                self.cancel()
+                break
+            self.confirm()
+            while self.state == "running":
+                wait = self.pump()
+                if wait:
+                    sleep(wait)
+        return self.state
+
+    # --- helpers for the wizards ---
+    def note(self, text: str) -> None:
+        self.log.append(text)
+
+    def on_cancel(self, undo: Callable[[], None]) -> None:
+        """Register a runtime change to undo if the wizard is cancelled or fails."""
+        self._undo.append(undo)
+
+    def _fail(self, reason: str) -> None:
+        self._gen = None
+        self.error = reason
+        self._stop_motion()
+        self._run_undo()
+        self.state = "failed"
+
+    def _run_undo(self) -> None:
+        for undo in reversed(self._undo):
+            try:
+                undo()
+            except Exception as exc:  # noqa: BLE001 - undo must try every change
+                self.note(f"undo failed: {exc}")
+        self._undo.clear()
+
+    def _stop_motion(self) -> None:
+        try:
+            self.client.command("jog_stop")
+        except Exception as exc:  # noqa: BLE001 - best effort while stopping
+            self.note(f"jog_stop failed: {exc}")
+
+    def _save_body(self) -> Iterator[float]:
+        values = self.updates()
+        if not values:
+            raise WizardError("nothing to save")
+        self.saved_path = save_profile_values(self.profile_path, values)
+        self._undo.clear()      # saved: the runtime values now match the file
+        self.note(f"saved {', '.join(values)} to {self.saved_path} (previous kept as .bak)")
+        return
+        yield 0.0  # a generator, like every step body

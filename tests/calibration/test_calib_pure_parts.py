@@ -1,0 +1,101 @@
+"""Backlash statistics, pitch table, gain matching, contour model and text plots, without an engine."""
+
+import math
+
+import numpy as np
+import pytest
+
+from console.calibration.backlash_stats import backlash_stats, lost_motion
+from console.calibration.contour_model import AxisLoop, circle_contour_error, line_contour_error, trapezoid_s
+from console.calibration.gain_match import constant_speed_gain, matching_factors, mismatch_pct
+from console.calibration.pitch_table import build_table, errors, peak_error, points
+from console.calibration.textplot import plot_lines
+
+
+def test_backlash_stats_proposal_rounds_to_blu():
+    s = backlash_stats([0.04098, 0.04102, 0.0410, 0.04101], 0.0001)
+    assert s.proposal == pytest.approx(0.0410)
+    assert s.spread == pytest.approx(0.00004)
+    assert s.samples == 4
+    with pytest.raises(ValueError):
+        backlash_stats([], 0.0001)
+
+
+def test_lost_motion_takes_the_table_travel_off():
+    # noticed late: the screw went 0.0450, the table had already moved 0.0040 of it
+    assert lost_motion(-0.0450, -0.0040) == pytest.approx(0.0410)
+
+
+def _sine_error(pos, amp=0.003, period=2.0):
+    return amp * np.sin(2 * math.pi * pos / period)
+
+
+def test_pitch_table_cancels_a_sinusoidal_error():
+    nodes = points(0.0, 4.0, 0.1)
+    assert len(nodes) == 41
+    err = _sine_error(nodes) + 0.5               # an arbitrary table-sensor offset
+    table = build_table(nodes, err, err + 0.0001)
+    assert table.fwd[0] == 0.0 and table.rev[0] == pytest.approx(-0.0001)
+    check = points(0.0, 4.0, 0.05)
+    # a motor at command + trim puts the table at (command + trim) + error(command + trim)
+    landed = np.array([p + table.trim(p, +1) for p in check])
+    table_pos = landed + _sine_error(landed) + 0.5
+    after = peak_error(errors(table_pos, check), 0.5)
+    before = peak_error(err, 0.5)
+    assert before == pytest.approx(0.003, rel=0.01)
+    assert after < before / 10
+    assert table.rows()[1][0] == pytest.approx(0.1)
+
+
+def test_pitch_table_refuses_bad_positions():
+    with pytest.raises(ValueError):
+        build_table(np.array([0.0, 0.0]), np.zeros(2), np.zeros(2))
+
+
+def test_constant_speed_gain_of_a_first_order_loop():
+    period = 1 / 150
+    t = np.arange(600) * period
+    speed = 0.2
+    ref = np.minimum(t, 3.0) * speed
+    k = 37.1
+    act = np.zeros_like(ref)
+    for i in range(1, len(t)):               # a pure K/s loop, discretised exactly
+        act[i] = ref[i - 1] + (act[i - 1] - ref[i - 1]) * math.exp(-k * period) + speed * (
+            period - (1 - math.exp(-k * period)) / k) * (t[i] <= 3.0)
+    g = constant_speed_gain(t, ref, ref - act, k)
+    assert g.gain_per_s == pytest.approx(k, rel=0.02)
+    with pytest.raises(ValueError):
+        constant_speed_gain(t, np.zeros_like(t), np.zeros_like(t), k)
+
+
+def test_matching_factors_and_mismatch():
+    f = matching_factors({"x": 37.5, "y": 36.7}, {"x": 1.0, "y": 1.0}, 37.1)
+    assert 37.5 * f["x"] == pytest.approx(37.1) and 36.7 * f["y"] == pytest.approx(37.1)
+    assert mismatch_pct({"x": 37.5, "y": 36.7}) == pytest.approx(100 * 0.8 / 37.1)
+
+
+def _loops(kx, ky, fx=1.0, fy=1.0):
+    return tuple(AxisLoop(k, 0.03, 1.0, 0.03, f, 0.0, 10000.0, 127) for k, f in ((kx, fx), (ky, fy)))
+
+
+def test_gain_mismatch_makes_contour_error_and_matching_removes_it():
+    period = 1 / 150
+    mismatched = _loops(37.5, 36.7)
+    matched = _loops(37.5, 36.7, 37.1 / 37.5, 37.1 / 36.7)
+    before = line_contour_error(mismatched, 24.0, 1.0, period)
+    after = line_contour_error(matched, 24.0, 1.0, period)
+    assert before > 1.5e-4 * 0.5 and after < before / 2
+    assert circle_contour_error(matched, 24.0, 1.0, period) < circle_contour_error(mismatched, 24.0, 1.0, period)
+
+
+def test_trapezoid_reaches_the_end():
+    s = trapezoid_s(1.0, 0.4, 1.0, 1 / 150)
+    assert s[-1] == pytest.approx(1.0) and np.all(np.diff(s) >= -1e-12)
+    assert np.max(np.diff(s)) * 150 == pytest.approx(0.4, rel=1e-6)
+
+
+def test_text_plot_marks_every_series():
+    lines = plot_lines([1, 10, 100], {"a": [0, 1, 2], "b": [2, 1, 0]}, width=20, height=5, log_x=True)
+    body = "\n".join(lines)
+    assert "*" in body and "o" in body and "* a" in lines[1]
+    assert plot_lines([], {"a": []}) == ["(no data)"]

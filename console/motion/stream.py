@@ -1,0 +1,177 @@
+"""Turns canonical blocks into planner ops, one block at a time (takeups, arc splits, rates)."""
+
+from __future__ import annotations
+
+import math
+
+from console.gcode.canon import Kind
+from console.motion import ops as O
+from console.motion.backlash import TakeupTracker
+from console.motion.path import ArcPath, LinePath, path_of
+from console.motion.trapezoid import accel_blu_per_sample2, rate_blu_per_sample
+
+LOOKAHEAD_MOVES = 2         # Fig. 3.8: look at this move and the one after it
+
+
+class MotionParams:
+    """The profile's numbers in the planner's units (BLU, samples)."""
+
+    def __init__(self, profile, dialect=None):
+        self.profile = profile
+        self.dialect = dialect or profile.dialect
+        self.period_s = profile.period_s
+        self.sample_hz = profile.sample_hz
+        self.blu = profile.blu
+        self.acl_blu = accel_blu_per_sample2(profile.accel, self.period_s, self.blu)
+        self.dcl_blu = accel_blu_per_sample2(profile.decel, self.period_s, self.blu)
+        self.axis_max_feed = tuple(profile.axes[a].max_feed for a in ("x", "y", "z"))
+        self.backlash = tuple(profile.axes[a].backlash for a in ("x", "y", "z"))
+        self.mode = profile.backlash_mode
+
+    def rate_blu(self, feed_per_min: float) -> float:
+        return rate_blu_per_sample(feed_per_min, self.period_s, self.blu)
+
+    def feed_for(self, kind: int, feed: float, path) -> float:
+        """units/min a block runs at: programmed, rapid, clamped to machine and axis limits."""
+        if kind == Kind.RAPID:
+            # rs274d: the decoder put the programmed F into the rapid's feed field
+            rate = feed if (self.dialect == "rs274d" and feed > 0) else self.profile.rapid_feed
+        else:
+            rate = min(feed, self.profile.max_feed)
+        for i, lim in enumerate(self.axis_max_feed):
+            if lim <= 0:
+                continue
+            c = abs(path.dcos[i]) if hasattr(path, "dcos") else (1.0 if i in path.axes[:2] else 0.0)
+            if c > 1e-12:
+                rate = min(rate, lim / c)
+        return rate
+
+
+class OpStream:
+    """Yields the ops of each block in order; keeps the position and the takeup state."""
+
+    def __init__(self, params: MotionParams, blocks, start):
+        self.p = params
+        self.blocks = blocks
+        self.n = len(blocks)
+        self.i = 0
+        self.pos = tuple(float(v) for v in start)
+        self.takeup = TakeupTracker(params.backlash) if params.mode == "takeup" else None
+        self._next_path = None          # (index, path) cache for the look-ahead
+
+    def _path(self, j: int, start):
+        if self._next_path is not None and self._next_path[0] == j:
+            return self._next_path[1]
+        b = self.blocks[j]
+        end = tuple(float(v) for v in b["end"])
+        path = path_of(int(b["kind"]), start, end, b["center"], int(b["plane"]),
+                       int(b["direction"]), int(b["turns"]))
+        self._next_path = (j, path)
+        return path
+
+    def _lookahead_dirs(self, j: int, start):
+        """First axis directions of the next motion block after j (None if none moves)."""
+        for k in range(j + 1, min(self.n, j + 1 + 8)):
+            kind = int(self.blocks[k]["kind"])
+            if kind in (Kind.RAPID, Kind.LINE, Kind.ARC):
+                path = self._path(k, start)
+                if path.length <= 0.0:
+                    continue
+                return path.axis_dirs()[0]
+            if kind in (Kind.END, Kind.STOP):
+                return None
+        return None
+
+    def next_ops(self):
+        """The ops of the next block, or None when the blocks are used up."""
+        if self.i >= self.n:
+            return None
+        j = self.i
+        self.i += 1
+        b = self.blocks[j]
+        kind = int(b["kind"])
+        line = int(b["line"])
+        if kind in (Kind.RAPID, Kind.LINE, Kind.ARC):
+            return self._motion_ops(j, b, kind, line)
+        if kind == Kind.DWELL:
+            op = O.Op(O.DWELL, line, j)
+            op.samples = max(0, math.ceil(float(b["p"]) * self.p.sample_hz - 1e-9))
+            op.event = ("dwell", line, float(b["p"]))
+            op.block_end = True
+            return [op]
+        if kind in (Kind.STOP, Kind.OPTIONAL_STOP):
+            op = O.Op(O.STOP, line, j)
+            op.optional = kind == Kind.OPTIONAL_STOP
+            op.event = ("optional_stop" if op.optional else "stop", line, 0.0)
+            return [op]
+        if kind == Kind.END:
+            op = O.Op(O.END, line, j)
+            op.event = ("end", line, 0.0)
+            self.i = self.n                  # M2/M30 ends the program
+            return [op]
+        name = {Kind.SPINDLE: "spindle", Kind.COOLANT: "coolant", Kind.TOOL_CHANGE: "tool"}.get(kind)
+        if name is None:
+            return []                        # OFFSETS: positions are already absolute
+        p = float(b["p"])
+        if kind == Kind.SPINDLE:
+            p = p * int(b["direction"])      # signed rpm: + M3, - M4, 0 off
+        op = O.Op(O.EVENT, line, j)
+        op.event = (name, line, p)
+        return [op]
+
+    def _motion_ops(self, j, b, kind, line):
+        start = self.pos
+        path = self._path(j, start)
+        self._next_path = None
+        self.pos = tuple(path.end)
+        if path.length <= 0.0:
+            return []
+        feed = self.p.feed_for(kind, float(b["feed"]), path)
+        rate = self.p.rate_blu(feed)
+        pieces = [path]
+        if self.takeup is not None and isinstance(path, ArcPath):
+            cuts = [u for u in path.quadrant_splits() if self._cut_matters(path, u)]
+            if cuts:
+                us = [0.0] + cuts + [1.0]
+                pieces = [O.SubPath(path, us[k], us[k + 1]) for k in range(len(us) - 1)]
+        out = []
+        after = None
+        if self.takeup is not None and any(bl > 0 for bl in self.p.backlash):
+            after = self._lookahead_dirs(j, self.pos)
+        rest = path.length
+        for k, piece in enumerate(pieces):
+            if self.takeup is not None:
+                d0, d1 = piece.axis_dirs()
+                t = self.takeup.before_move(d0, after if k == 0 else None)
+                if t is not None:
+                    out.append(self._takeup_op(line, j, t, rest))
+                self.takeup.after_move(d1)
+            op = O.Op(O.MOVE, line, j)
+            op.path = piece
+            op.length_blu = piece.length / self.p.blu
+            op.rate_blu = rate
+            op.is_rapid = kind == Kind.RAPID
+            rest -= piece.length
+            op.rest_after = max(rest, 0.0) if k < len(pieces) - 1 else 0.0
+            out.append(op)
+        out[-1].block_end = True
+        return out
+
+    def _cut_matters(self, path: ArcPath, u: float) -> bool:
+        """A quadrant point only needs a stop if the axis reversing there has backlash."""
+        a, b, _ = path.axes
+        th = path.theta0 + path.sweep * u
+        # at angle k*pi/2 the axis whose tangent component vanishes is a (at 0, pi) or b
+        k = round(th / (math.pi / 2))
+        axis = a if k % 2 == 0 else b
+        return self.p.backlash[axis] > 0
+
+    def _takeup_op(self, line, j, offsets, rest):
+        frm, to = offsets
+        op = O.Op(O.TAKEUP, line, j)
+        op.path = LinePath(frm, to)
+        op.comp_from, op.comp_to = frm, to
+        op.length_blu = op.path.length / self.p.blu
+        op.rate_blu = self.p.rate_blu(self.p.profile.backlash_takeup_feed)
+        op.rest_after = rest                 # the block's whole path is still to go
+        return op

@@ -1,0 +1,61 @@
+"""`mill-console ui`: start the operator console on the engine (process client; virtual fallback)."""
+
+from __future__ import annotations
+
+import os
+import sys
+
+from console.commands.common import EXIT_USAGE, CliError, add_dialect_option, add_profile_option, guarded, \
+    profile_or_exit
+
+
+def add_arguments(parser) -> None:
+    add_profile_option(parser)
+    add_dialect_option(parser)
+    parser.add_argument("--card", default="sim", metavar="sim|serial:URL",
+                        help="the card the engine drives (default: sim)")
+    parser.add_argument("--program", metavar="FILE", help="preload and verify this part program")
+    parser.add_argument("--virtual", action="store_true",
+                        help="run the engine in the UI process on a virtual clock paced by the wall clock "
+                             "(default: the engine in its own real-time process)")
+
+
+def open_client(profile, card: str, virtual: bool):
+    """(client, is_virtual, note). The process client first; the in-process virtual one if that fails."""
+    try:
+        from console.engine import connect
+    except Exception as exc:
+        raise CliError(f"the engine is not available: {type(exc).__name__}: {exc}", EXIT_USAGE) from None
+    if not virtual:
+        try:
+            client = connect(profile, card, virtual=False)
+            client.start()
+            return client, False, "engine process"
+        except Exception as exc:  # e.g. no shared memory here: say so and use the in-process engine
+            note = f"engine process unavailable ({type(exc).__name__}: {exc}); using the in-process engine"
+            print(f"mill-console ui: {note}", file=sys.stderr)
+    try:
+        client = connect(profile, card, virtual=True)
+        client.start()
+    except Exception as exc:
+        raise CliError(f"cannot start the engine on card {card!r}: {type(exc).__name__}: {exc}",
+                       EXIT_USAGE) from None
+    return client, True, "in-process engine (virtual clock paced by the wall clock)"
+
+
+@guarded
+def run(args) -> int:
+    profile = profile_or_exit(args.profile)
+    if args.program and not os.path.isfile(args.program):
+        raise CliError(f"no such program file: {args.program}", EXIT_USAGE)
+    client, virtual, _note = open_client(profile, args.card, args.virtual)
+    from console.ui.app import MillApp
+    from console.ui.link import ThreadLink
+    try:
+        MillApp(ThreadLink(client, virtual=virtual), profile, dialect=args.dialect, program=args.program).run()
+    finally:
+        try:
+            client.close()
+        except Exception as exc:  # closing a dead engine must not print a traceback
+            print(f"mill-console ui: closing the engine: {exc}", file=sys.stderr)
+    return 0

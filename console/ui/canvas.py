@@ -1,0 +1,99 @@
+"""Braille-dot canvas: numpy point sets rasterised into coloured terminal cells (2x4 dots a cell)."""
+
+from __future__ import annotations
+
+import numpy as np
+from rich.text import Text
+
+# Bit of each dot in a braille cell, indexed [row 0..3][col 0..1] (Unicode U+2800 block).
+_BITS = np.array([[0x01, 0x08], [0x02, 0x10], [0x04, 0x20], [0x40, 0x80]], dtype=np.uint8)
+
+
+class BrailleCanvas:
+    """Layers of dots; each cell takes the colour of the highest layer that set a dot in it."""
+
+    def __init__(self, width_cells: int, height_cells: int):
+        self.width = max(1, width_cells)
+        self.height = max(1, height_cells)
+        self._layers: list[tuple[np.ndarray, str]] = []
+        self._labels: list[tuple[int, int, str, str]] = []
+
+    @property
+    def dots_x(self) -> int:
+        return self.width * 2
+
+    @property
+    def dots_y(self) -> int:
+        return self.height * 4
+
+    def points(self, dx: np.ndarray, dy: np.ndarray, style: str) -> None:
+        """Add a layer of dots at dot coordinates (x right, y down); points off the canvas are dropped."""
+        mask = np.zeros((self.height, self.width), dtype=np.uint8)
+        dx = np.asarray(dx, dtype=np.int64)
+        dy = np.asarray(dy, dtype=np.int64)
+        keep = (dx >= 0) & (dx < self.dots_x) & (dy >= 0) & (dy < self.dots_y)
+        dx, dy = dx[keep], dy[keep]
+        if dx.size:
+            np.bitwise_or.at(mask, (dy // 4, dx // 2), _BITS[dy % 4, dx % 2])
+        self._layers.append((mask, style))
+
+    def polyline(self, dx: np.ndarray, dy: np.ndarray, style: str, max_dots: int = 200_000) -> None:
+        """Add a layer with straight segments joining consecutive points (NaN breaks the line)."""
+        self.points(*segment_dots(np.asarray(dx, float), np.asarray(dy, float), max_dots), style)
+
+    def label(self, row: int, col: int, text: str, style: str = "") -> None:
+        self._labels.append((row, col, text, style))
+
+    def render(self) -> Text:
+        bits = np.zeros((self.height, self.width), dtype=np.uint8)
+        owner = np.full((self.height, self.width), -1, dtype=np.int16)
+        for index, (mask, _style) in enumerate(self._layers):
+            bits |= mask
+            owner[mask != 0] = index
+        rows = [[chr(0x2800 + int(b)) if b else " " for b in row] for row in bits]
+        styles = [[self._layers[o][1] if o >= 0 else "" for o in row] for row in owner]
+        for row, col, text, style in self._labels:
+            if 0 <= row < self.height:
+                for i, ch in enumerate(text):
+                    if 0 <= col + i < self.width:
+                        rows[row][col + i] = ch
+                        styles[row][col + i] = style
+        out = Text(no_wrap=True, overflow="crop")
+        for r in range(self.height):
+            _append_runs(out, rows[r], styles[r])
+            if r < self.height - 1:
+                out.append("\n")
+        return out
+
+
+def _append_runs(out: Text, chars: list[str], styles: list[str]) -> None:
+    start = 0
+    for i in range(1, len(chars) + 1):
+        if i == len(chars) or styles[i] != styles[start]:
+            out.append("".join(chars[start:i]), styles[start] or None)
+            start = i
+
+
+def segment_dots(dx: np.ndarray, dy: np.ndarray, max_dots: int) -> tuple[np.ndarray, np.ndarray]:
+    """Dot coordinates along the segments of a polyline, about one dot apart (vectorised)."""
+    if dx.size == 0:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    if dx.size == 1:
+        return np.rint(dx).astype(np.int64), np.rint(dy).astype(np.int64)
+    x0, y0, x1, y1 = dx[:-1], dy[:-1], dx[1:], dy[1:]
+    ok = np.isfinite(x0) & np.isfinite(y0) & np.isfinite(x1) & np.isfinite(y1)
+    x0, y0, x1, y1 = x0[ok], y0[ok], x1[ok], y1[ok]
+    if x0.size == 0:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    steps = np.ceil(np.maximum(np.abs(x1 - x0), np.abs(y1 - y0))).astype(np.int64) + 1
+    steps = np.minimum(steps, 4096)  # a segment far off-canvas must not explode the count
+    total = int(steps.sum())
+    if total > max_dots:  # decimate: fewer dots per segment, keep the ends
+        steps = np.maximum(2, (steps * max_dots) // max(total, 1))
+        total = int(steps.sum())
+    seg = np.repeat(np.arange(steps.size), steps)
+    first = np.cumsum(steps) - steps
+    frac = (np.arange(total) - first[seg]) / np.maximum(steps[seg] - 1, 1)
+    px = x0[seg] + (x1[seg] - x0[seg]) * frac
+    py = y0[seg] + (y1[seg] - y0[seg]) * frac
+    return np.rint(px).astype(np.int64), np.rint(py).astype(np.int64)

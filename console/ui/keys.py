@@ -1,0 +1,62 @@
+"""Key bindings of the main screen, LinuxCNC AXIS style; ids allow a keymap to override them."""
+
+from __future__ import annotations
+
+from textual.binding import Binding
+
+from console.ui.jog_settings import OVERRIDE_KEYS
+
+_JOG = [("left", "x", -1), ("right", "x", 1), ("up", "y", 1), ("down", "y", -1),
+        ("pageup", "z", 1), ("pagedown", "z", -1)]
+
+
+def main_bindings() -> list[Binding]:
+    keys = [
+        # F1/F2 are priority bindings on the app (every screen); listed here first so the footer leads with them
+        Binding("f1", "app.estop_toggle", "E-stop", id="estop_footer"),
+        Binding("f2", "app.machine_toggle", "Machine", id="machine_footer"),
+        Binding("f3", "reset_fault", "Reset", id="reset"),
+        Binding("ctrl+home", "home_all", "Home all", id="home_all"),
+        Binding("o", "open_program", "Open", id="open"),
+        Binding("ctrl+r", "reload_program", "Reload", show=False, id="reload"),
+        Binding("r", "run", "Run", id="run"),
+        Binding("t", "step", "Step", id="step"),
+        Binding("p", "pause", "Pause", id="pause"),
+        Binding("s", "resume", "Resume", id="resume"),
+        Binding("escape", "stop", "Stop", id="stop"),
+        Binding("H", "home_all", "Home all", show=False, id="home_all_alt"),
+        Binding("home", "home_selected", "Home axis", show=False, id="home_axis"),
+        Binding("f5", "mdi", "MDI", id="mdi"),
+        Binding("end", "touch_off", "Touch off", show=False, id="touch_off"),
+        Binding("i", "cycle_increment", "Incr", id="increment"),
+        Binding("c", "continuous", "Continuous", show=False, id="continuous"),
+        Binding("left_square_bracket", "jog_slower", "Jog slower", show=False, id="jog_slower"),
+        Binding("right_square_bracket", "jog_faster", "Jog faster", show=False, id="jog_faster"),
+        Binding("v", "cycle_view", "View", id="view"),
+        Binding("number_sign", "toggle_coords", "Work/mach", show=False, id="coords"),
+        Binding("at", "toggle_commanded", "Act/cmd", show=False, id="commanded"),
+        Binding("equals_sign,plus", "override_up", "Feed +10%", show=False, id="override_up"),
+        Binding("minus", "override_down", "Feed -10%", show=False, id="override_down"),
+        Binding("f9", "calibrate", "Calibrate", show=False, id="calibrate"),
+    ]
+    for axis in "xyz":
+        keys.append(Binding(axis, f"select_axis('{axis}')", f"Select {axis.upper()}", show=False,
+                            id=f"select_{axis}"))
+    for key, axis, direction in _JOG:
+        keys.append(Binding(key, f"jog('{axis}', {direction})", f"Jog {axis.upper()}{'+' if direction > 0 else '-'}",
+                            show=False, id=f"jog_{key}"))
+        keys.append(Binding(f"shift+{key}", f"jog_rapid('{axis}', {direction})", f"Rapid jog {axis.upper()}",
+                            show=False, id=f"rapid_{key}"))
+    for key, value in OVERRIDE_KEYS.items():
+        keys.append(Binding(key, f"feed_override({value})", f"Feed {value * 100:.0f}%", show=False,
+                            id=f"override_{key}"))
+    return keys
+
+
+# action name -> rules.py rule name, for check_action and the refusal shown on a forbidden key
+ACTION_RULES = {
+    "open_program": "open_program", "reload_program": "reload_program", "run": "run", "step": "step",
+    "pause": "pause", "resume": "resume", "home_all": "home_all", "home_selected": "home_selected",
+    "reset_fault": "reset_fault", "mdi": "mdi", "touch_off": "touch_off", "jog": "jog",
+    "jog_rapid": "jog_rapid",
+}

@@ -1,0 +1,1 @@
+"""Screens of the operator console: the main screen and its modal dialogs."""

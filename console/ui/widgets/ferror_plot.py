@@ -1,0 +1,73 @@
+"""Live plot of following error per axis and contour error over the last seconds, with the FERROR limit."""
+
+from __future__ import annotations
+
+import numpy as np
+from rich.text import Text
+from textual.widget import Widget
+
+from console.ui.canvas import BrailleCanvas
+
+AXIS_STYLES = ("red", "green", "dodger_blue1")
+CONTOUR_STYLE = "yellow"
+LIMIT_STYLE = "magenta"
+
+
+def contour_error(trace: np.ndarray) -> np.ndarray:
+    """Following error perpendicular to the reference velocity (the contour error of a line)."""
+    if len(trace) < 3:
+        return np.zeros(len(trace))
+    vel = np.gradient(trace["ref"], axis=0)
+    speed = np.linalg.norm(vel, axis=1, keepdims=True)
+    unit = np.divide(vel, speed, out=np.zeros_like(vel), where=speed > 0)
+    err = trace["ferr"]
+    along = np.sum(err * unit, axis=1, keepdims=True)
+    return np.linalg.norm(err - along * unit, axis=1)
+
+
+class FerrorPlot(Widget):
+    """Redrawn from the engine's trace buffer whenever a new trace arrives (>= 10 Hz)."""
+
+    def __init__(self, ferror_limit: float, window_s: float = 5.0, **kwargs):
+        super().__init__(**kwargs)
+        self.limit = ferror_limit
+        self.window_s = window_s
+        self._trace = np.zeros(0)
+        self.redraws = 0
+
+    def show(self, trace: np.ndarray) -> None:
+        self._trace = trace
+        self.refresh()
+
+    def render(self) -> Text:
+        self.redraws += 1
+        width, height = self.size.width, max(self.size.height - 1, 1)
+        canvas = BrailleCanvas(width, height)
+        tr = self._trace
+        scale = self.limit * 1.1
+        peak = 0.0
+        if len(tr) >= 2:
+            t = tr["t"] - tr["t"][-1] + self.window_s
+            keep = t >= 0
+            tr, t = tr[keep], t[keep]
+            series = [tr["ferr"][:, i] for i in range(3)] + [contour_error(tr)]
+            peak = float(max(np.max(np.abs(s)) for s in series)) if len(tr) else 0.0
+            scale = max(scale, peak * 1.1)
+            dx = t / self.window_s * (canvas.dots_x - 1)
+            mid = (canvas.dots_y - 1) / 2
+            for s, style in zip(series, AXIS_STYLES + (CONTOUR_STYLE,)):
+                canvas.polyline(dx, mid - s / scale * mid, style)
+        mid = (canvas.dots_y - 1) / 2
+        for sign in (1, -1):  # the trip limit, dotted
+            y = mid - sign * self.limit / scale * mid
+            xs = np.arange(0, canvas.dots_x, 3)
+            canvas.points(xs, np.full(xs.size, round(y)), LIMIT_STYLE)
+        out = Text(no_wrap=True, overflow="crop")
+        out.append("ferr ", "bold")
+        for axis, style in zip("XYZ", AXIS_STYLES):
+            out.append(axis, style)
+        out.append(" contour", CONTOUR_STYLE)
+        out.append(f" lim \u00b1{self.limit:g}", LIMIT_STYLE)
+        out.append(f" pk {peak:.4f}\n", "dim")
+        out.append_text(canvas.render())
+        return out

@@ -1,0 +1,68 @@
+"""The status line: machine state, mode, homed flags, fault, program line, overrides, loop, card."""
+
+from __future__ import annotations
+
+from rich.text import Text
+from textual.widget import Widget
+
+from console.engine.api import AutoState, Status, TaskState
+
+_MODE = {TaskState.AUTO: "AUTO", TaskState.MDI: "MDI", TaskState.HOMING: "MANUAL:HOMING",
+         TaskState.JOG: "MANUAL:JOG"}
+
+
+def state_badge(status: Status) -> tuple[str, str]:
+    if not status.engine_alive:
+        return "ENGINE LOST", "bold white on red"
+    if status.state == TaskState.ESTOP:
+        return "E-STOP", "bold white on red"
+    if status.state == TaskState.FAULT:
+        return "FAULT", "bold white on red"
+    if status.state == TaskState.OFF:
+        return "MACHINE OFF", "bold black on yellow"
+    return "MACHINE ON", "bold black on green"
+
+
+class StatusLine(Widget):
+    """Two lines, always on screen; the second carries the fault reason when there is one."""
+
+    DEFAULT_CSS = "StatusLine { height: 2; }"
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self._status = Status()
+        self._program = ""
+
+    def show(self, status: Status, program_name: str) -> None:
+        self._status, self._program = status, program_name
+        self.refresh()
+
+    def render(self) -> Text:
+        s = self._status
+        badge, style = state_badge(s)
+        line = Text(no_wrap=True, overflow="ellipsis")
+        line.append(f" {badge} ", style)
+        mode = _MODE.get(s.state, "MANUAL")
+        if s.state == TaskState.AUTO and s.auto_state != AutoState.NONE:
+            mode += f":{s.auto_state.value}"
+        line.append(f" {mode}", "bold")
+        line.append("  homed ")
+        for axis, homed in zip("XYZ", s.homed):
+            line.append(axis + ("*" if homed else "-"), "green" if homed else "red")
+        if s.homing_axis:
+            line.append(f" ({s.homing_axis.upper()} {s.homing_phase})", "yellow")
+        line.append(f"  FO {s.feed_override * 100:.0f}% RO {s.rapid_override * 100:.0f}%")
+        if s.single_block:
+            line.append("  SB", "yellow")
+        line.append("\n")
+        if s.fault or not s.engine_alive:
+            line.append(f" {s.fault or 'engine not answering'}", "bold red")
+        else:
+            where = f"line {s.line}" if s.line else "line -"
+            if s.blocks_total:
+                where += f" blk {s.block_index}/{s.blocks_total}"
+            line.append(f" {where} {self._program}"[:40], "cyan")
+            lp = s.loop
+            line.append(f"  {lp.rate_hz:.0f} Hz late p99 {lp.lateness_p99_us:.0f}us ovr {lp.overruns}")
+            line.append(f"  card {s.card or '?'}")
+        return line

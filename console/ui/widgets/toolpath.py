@@ -1,0 +1,100 @@
+"""Toolpath preview: XY/XZ/YZ (V cycles), feeds and rapids, extents, soft limits, tool and backplot."""
+
+from __future__ import annotations
+
+import numpy as np
+from rich.text import Text
+from textual.widget import Widget
+
+from console.ui.canvas import BrailleCanvas
+from console.ui.toolpath_geometry import VIEWS, Toolpath, project
+
+_FEED, _RAPID, _BACK, _TOOL, _LIMIT, _EXTENT = "green", "grey50", "cyan", "bold red", "magenta", "blue"
+BACKPLOT_POINTS = 20_000
+
+
+class ToolpathView(Widget):
+    """Scaled to fit the path, the tool and its backplot; soft-limit lines shown where they fall in view."""
+
+    def __init__(self, soft_min, soft_max, **kwargs):
+        super().__init__(**kwargs)
+        self.soft_min = np.array(soft_min, float)
+        self.soft_max = np.array(soft_max, float)
+        self.view = "XY"
+        self.toolpath: Toolpath | None = None
+        self.tool = np.zeros(3)
+        self._back = np.zeros((0, 3))
+
+    def set_toolpath(self, toolpath: Toolpath | None) -> None:
+        self.toolpath = toolpath
+        self.clear_backplot()
+
+    def clear_backplot(self) -> None:
+        self._back = np.zeros((0, 3))
+        self.refresh()
+
+    def cycle_view(self) -> str:
+        names = list(VIEWS)
+        self.view = names[(names.index(self.view) + 1) % len(names)]
+        self.refresh()
+        return self.view
+
+    def move_tool(self, pos, trail: bool) -> None:
+        pos = np.array(pos, float)
+        if trail and (len(self._back) == 0 or np.any(self._back[-1] != pos)):
+            self._back = np.vstack([self._back[-(BACKPLOT_POINTS - 1):], pos])
+        if np.any(pos != self.tool):
+            self.tool = pos
+            self.refresh()
+
+    def render(self) -> Text:
+        width, height = self.size.width, max(self.size.height - 1, 1)
+        canvas = BrailleCanvas(width, height)
+        h, v = VIEWS[self.view]
+        tp = self.toolpath
+        pts = [self.tool[None, :]] + ([tp.feed, tp.rapid] if tp else [])
+        allp = np.vstack([p for p in pts if len(p)])
+        allp = allp[np.isfinite(allp).all(axis=1)]
+        lo, hi = allp.min(axis=0), allp.max(axis=0)
+        span = max(hi[h] - lo[h], hi[v] - lo[v], 1e-3) * 1.1
+        scale = min((canvas.dots_x - 1) / span, (canvas.dots_y - 1) / span * 1.0)
+        cx, cy = (lo[h] + hi[h]) / 2, (lo[v] + hi[v]) / 2
+
+        def to_dots(a, b):
+            return (np.asarray(a) - cx) * scale + (canvas.dots_x - 1) / 2, \
+                   (canvas.dots_y - 1) / 2 - (np.asarray(b) - cy) * scale
+
+        self._limits(canvas, to_dots, h, v)
+        if tp:
+            emin, emax = np.array(tp.extents_min), np.array(tp.extents_max)
+            box = np.array([[emin[h], emin[v]], [emax[h], emin[v]], [emax[h], emax[v]],
+                            [emin[h], emax[v]], [emin[h], emin[v]]])
+            canvas.polyline(*to_dots(box[:, 0], box[:, 1]), _EXTENT)
+            canvas.polyline(*to_dots(*project(tp.rapid, self.view)), _RAPID)
+            canvas.polyline(*to_dots(*project(tp.feed, self.view)), _FEED)
+        if len(self._back):
+            canvas.polyline(*to_dots(*project(self._back, self.view)), _BACK)
+        tx, ty = to_dots(self.tool[h], self.tool[v])
+        canvas.points(np.rint([tx - 1, tx, tx + 1, tx, tx]), np.rint([ty, ty, ty, ty - 1, ty + 1]), _TOOL)
+        out = Text(no_wrap=True, overflow="crop")
+        out.append(f"{self.view} (V) ", "bold")
+        out.append("feed", _FEED)
+        out.append(" rapid", _RAPID)
+        out.append(" back", _BACK)
+        out.append(" limits", _LIMIT)
+        if tp and tp.decimated:
+            out.append(" decimated", "dim")
+        out.append("\n")
+        out.append_text(canvas.render())
+        return out
+
+    def _limits(self, canvas, to_dots, h, v) -> None:
+        big = 1e6
+        for axis_value, horizontal in ((self.soft_min[h], True), (self.soft_max[h], True),
+                                       (self.soft_min[v], False), (self.soft_max[v], False)):
+            if horizontal:
+                xs, ys = to_dots([axis_value, axis_value], [-big, big])
+            else:
+                xs, ys = to_dots([-big, big], [axis_value, axis_value])
+            xs, ys = np.clip(xs, -5, canvas.dots_x + 5), np.clip(ys, -5, canvas.dots_y + 5)
+            canvas.polyline(xs, ys, _LIMIT)

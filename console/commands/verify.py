@@ -1,0 +1,86 @@
+"""`mill-console verify FILE [--profile P] [--dialect D] [--json]`: check a part program without moving anything."""
+
+from __future__ import annotations
+
+import sys
+
+from console.commands.common import (EXIT_OK, EXIT_REFUSED, EXIT_USAGE, CliError, add_dialect_option,
+                                     add_json_option, add_profile_option, emit_json, guarded, profile_or_exit)
+
+PROGRESS_MIN_LINES = 50000      # below this a verify is over before a bar would be worth drawing
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument("file", metavar="FILE", help="part program to check")
+    add_profile_option(parser)
+    add_dialect_option(parser)
+    add_json_option(parser)
+
+
+@guarded
+def run(args) -> int:
+    profile = profile_or_exit(args.profile)
+    from console.gcode.verify import verify_program
+    bar = _ProgressBar()
+    try:
+        report = verify_program(args.file, profile, args.dialect, progress=bar.update)
+    except IsADirectoryError:
+        raise CliError(f"{args.file} is a directory, not a program file", EXIT_USAGE) from None
+    except FileNotFoundError:
+        raise CliError(f"{args.file}: no such file", EXIT_USAGE) from None
+    except OSError as exc:
+        raise CliError(f"cannot read {args.file}: {exc.strerror or exc}", EXIT_USAGE) from None
+    finally:
+        bar.close()
+    if args.json:
+        emit_json(report.to_json())
+    else:
+        _print_report(report)
+    return EXIT_OK if report.ok else EXIT_REFUSED
+
+
+class _ProgressBar:
+    """A rich progress bar on stderr, only on a terminal and only for big files."""
+
+    def __init__(self):
+        self.progress = None
+        self.task = None
+
+    def update(self, done: int, total: int) -> None:
+        if self.progress is None:
+            if total < PROGRESS_MIN_LINES or done >= total or not sys.stderr.isatty():
+                return
+            from rich.console import Console
+            from rich.progress import Progress
+            self.progress = Progress(console=Console(file=sys.stderr), transient=True)
+            self.progress.start()
+            self.task = self.progress.add_task("verifying", total=total)
+        self.progress.update(self.task, completed=done)
+
+    def close(self) -> None:
+        if self.progress is not None:
+            self.progress.stop()
+
+
+def _print_report(report) -> None:
+    data = report.to_json()
+    out = sys.stdout
+    unit = "mm" if data["units"] == "mm" else "in"
+    for kind, items in (("error", data["errors"]), ("warning", data["warnings"])):
+        for item in items:
+            out.write(f"{data['file']}:{item['line']}:{item['col']}: {kind} {item['code']}: {item['message']}\n")
+    if not data["ok"]:
+        out.write(f"REFUSED: {len(data['errors'])} error(s)\n")
+    elif data["within_soft_limits"]:
+        out.write("OK: no errors, inside the soft limits\n")
+    else:
+        out.write("OK: no errors, but it leaves the soft limits with these offsets: it will not start "
+                  "until a work offset brings it inside\n")
+    out.write(f"  {data['lines']} lines, {data['blocks']} blocks, dialect {data['dialect']}, units {data['units']}\n")
+    lo, hi = data["extents"]["min"], data["extents"]["max"]
+    for i, name in enumerate("XYZ"):
+        out.write(f"  {name} {lo[i]:10.4f} .. {hi[i]:10.4f} {unit}\n")
+    out.write(f"  soft limits: {'inside' if data['within_soft_limits'] else 'LEFT (see warnings)'}\n")
+    out.write(f"  feed length {data['feed_length']:.4f} {unit}, rapid length {data['rapid_length']:.4f} {unit}\n")
+    t = data["estimated_time_s"]
+    out.write(f"  estimated time: {'unknown' if t is None else f'{t:.1f} s'}\n")

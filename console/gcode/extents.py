@@ -1,0 +1,66 @@
+"""Path geometry of canonical blocks, vectorised: per-move bounding boxes (arcs by their true extent), lengths."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from console.gcode.canon import Kind
+
+TWO_PI = 2.0 * np.pi
+# plane code (17/18/19) -> (first, second, normal) axis indices, as console.gcode.arcs.PLANE_AXES
+_AXES = {17: (0, 1, 2), 18: (2, 0, 1), 19: (1, 2, 0)}
+
+
+@dataclass
+class Geometry:
+    lo: np.ndarray          # (n, 3) per motion block: lowest point of the move (start included)
+    hi: np.ndarray          # (n, 3)
+    length: np.ndarray      # (n,) path length of each move, machine units
+    kind: np.ndarray        # (n,) Kind of each move
+    line: np.ndarray        # (n,) source line
+
+
+def geometry(blocks: np.ndarray, start=(0.0, 0.0, 0.0)) -> Geometry:
+    moves = blocks[np.isin(blocks["kind"], (Kind.RAPID, Kind.LINE, Kind.ARC))]
+    n = len(moves)
+    end = moves["end"].astype(np.float64)
+    begin = np.empty_like(end)
+    begin[:1] = np.asarray(start, dtype=np.float64)
+    begin[1:] = end[:-1]
+    lo = np.minimum(begin, end)
+    hi = np.maximum(begin, end)
+    length = np.linalg.norm(end - begin, axis=1) if n else np.zeros(0)
+    for plane, (i1, i2, k) in _AXES.items():
+        sel = np.nonzero((moves["kind"] == Kind.ARC) & (moves["plane"] == plane))[0]
+        if len(sel):
+            _arcs(moves[sel], begin[sel], end[sel], sel, (i1, i2, k), lo, hi, length)
+    return Geometry(lo, hi, length, moves["kind"].copy(), moves["line"].copy())
+
+
+def _arcs(arcs, begin, end, sel, axes, lo, hi, length) -> None:
+    i1, i2, k = axes
+    c1, c2 = arcs["center"][:, i1], arcs["center"][:, i2]
+    s1, s2 = begin[:, i1] - c1, begin[:, i2] - c2
+    e1, e2 = end[:, i1] - c1, end[:, i2] - c2
+    radius = np.hypot(s1, s2)
+    a0, a1 = np.arctan2(s2, s1), np.arctan2(e2, e1)
+    cw = arcs["direction"] < 0
+    sweep = np.mod(np.where(cw, a0 - a1, a1 - a0), TWO_PI)
+    sweep = np.where(sweep <= 1e-12, TWO_PI, sweep)
+    turns = np.maximum(arcs["turns"], 1)
+    total = sweep + TWO_PI * (turns - 1)
+    for q, (axis, sign) in enumerate(((i1, 1.0), (i2, 1.0), (i1, -1.0), (i2, -1.0))):
+        theta = q * np.pi / 2.0
+        delta = np.mod(np.where(cw, a0 - theta, theta - a0), TWO_PI)
+        crossed = (delta <= total) | (turns > 1)
+        centre = c1 if axis == i1 else c2
+        extreme = centre + sign * radius
+        rows = sel[crossed]
+        if sign > 0:
+            hi[rows, axis] = np.maximum(hi[rows, axis], extreme[crossed])
+        else:
+            lo[rows, axis] = np.minimum(lo[rows, axis], extreme[crossed])
+    rise = end[:, k] - begin[:, k]
+    length[sel] = np.hypot(radius * total, rise)

@@ -44,7 +44,7 @@ def make_planner(profile, blocks, start, dialect=None):
 
 
 def simulate(profile, blocks, *, start=None, ff=False, trace=False, dialect=None, planner=None,
-             settle_s=SETTLE_S, contour_source="table", card=None) -> SimResult:
+             settle_s=SETTLE_S, contour_source="table", card=None, estimate=True) -> SimResult:
     """Run `blocks` on the simulated mill; figures as the `simulate --json` object.
 
     contour_source "table" measures the true table position (what the cut
@@ -61,7 +61,9 @@ def simulate(profile, blocks, *, start=None, ff=False, trace=False, dialect=None
     wall0 = time.perf_counter()
     rec, planned = _loop(profile, planner, card, clu, ff, settle_s)
     wall = time.perf_counter() - wall0
-    return _result(profile, blocks, start, rec, planned, wall, trace, contour_source, card)
+    result = _result(profile, blocks, start, rec, planned, wall, trace, contour_source, card)
+    result.estimated_time_s = _estimate(profile, blocks, start, planned, dialect) if estimate else planned * profile.period_s
+    return result
 
 
 def _loop(profile, planner, card, clu, ff, settle_s):
@@ -119,7 +121,7 @@ def _result(profile, blocks, start, rows, planned, wall, want_trace, contour_sou
                       arr[:, 12:15].astype(np.int64), block_index, contour)
     return SimResult(
         ok=not problems, samples=n, sim_time_s=n * profile.period_s, wall_time_s=wall,
-        estimated_time_s=_estimate(profile, blocks, start, planned),
+        estimated_time_s=0.0,
         max_following_error=per_axis(ferr), max_contour_error=float(np.abs(contour).max()) if n else 0.0,
         rms_contour_error=float(np.sqrt(np.mean(contour ** 2))) if n else 0.0,
         final_position_error=per_axis(final_table - final_path), units=profile.units,
@@ -136,9 +138,9 @@ def _problems(profile, arr, ferr) -> list[str]:
     return out
 
 
-def _estimate(profile, blocks, start, planned) -> float:
+def _estimate(profile, blocks, start, planned, dialect) -> float:
     try:
         from console.motion import estimate_time_s
-        return float(estimate_time_s(profile, blocks, start))
+        return float(estimate_time_s(profile, blocks, start, dialect))
     except ImportError:
         return planned * profile.period_s

@@ -15,7 +15,10 @@ def lc30a():
 
 
 class LineRefs:
-    """Straight lines at constant feed with a trapezoid of the profile's accel (LINE blocks only)."""
+    """A stand-in planner: lines and full/partial arcs (XY/XZ/YZ) at constant feed, trapezoid of the
+    profile's accel, no backlash compensation. vel/acc are exact derivatives of the reference."""
+
+    PAIRS = {17: (0, 1), 18: (2, 0), 19: (1, 2)}
 
     def __init__(self, profile, blocks, start):
         self.period_s = profile.period_s
@@ -32,11 +35,38 @@ class LineRefs:
             self._samples.extend(self._plan(i, b))
         self._k = 0
 
-    def _plan(self, i, b):
+    def _geometry(self, b):
+        """length and a function s -> (point, unit tangent, curvature vector)."""
+        start = self.here.copy()
         end = np.asarray(b["end"], dtype=float)
-        d = end - self.here
-        length = float(np.linalg.norm(d))
-        u = d / length
+        if int(b["kind"]) != 2:
+            d = end - start
+            length = float(np.linalg.norm(d))
+            u = d / length
+            return length, lambda s: (start + u * s, u, np.zeros(3))
+        i, j = self.PAIRS[int(b["plane"])]
+        c = np.asarray(b["center"], dtype=float)
+        r = math.hypot(start[i] - c[i], start[j] - c[j])
+        th0 = math.atan2(start[j] - c[j], start[i] - c[i])
+        th1 = math.atan2(end[j] - c[j], end[i] - c[i])
+        ccw = int(b["direction"]) > 0
+        sweep = (th1 - th0) % (2 * math.pi) if ccw else (th0 - th1) % (2 * math.pi)
+        sweep = sweep or 2 * math.pi
+        sgn = 1.0 if ccw else -1.0
+
+        def at(s):
+            th = th0 + sgn * s / r
+            p = start.copy()
+            p[i], p[j] = c[i] + r * math.cos(th), c[j] + r * math.sin(th)
+            t = np.zeros(3)
+            t[i], t[j] = -sgn * math.sin(th), sgn * math.cos(th)
+            k = np.zeros(3)
+            k[i], k[j] = -math.cos(th) / r, -math.sin(th) / r
+            return p, t, k
+        return r * sweep, at
+
+    def _plan(self, i, b):
+        length, at = self._geometry(b)
         v = b["feed"] / 60.0
         t_acc = v / self.accel
         if v * t_acc > length:
@@ -54,8 +84,9 @@ class LineRefs:
             else:
                 r = total - t
                 s, sv, sa = length - 0.5 * self.accel * r * r, self.accel * r, -self.accel
-            out.append((i, self.here + u * s, u * sv, u * sa))
-        self.here = end
+            p, tan, curv = at(min(s, length))
+            out.append((i, p, tan * sv, tan * sa + curv * sv * sv))
+        self.here = np.asarray(b["end"], dtype=float).copy()
         return out
 
     def tick(self) -> bool:

@@ -1,0 +1,79 @@
+"""Text tables of an AccuracyReport, each beside the seed's values (Tables 4.1-4.8), in 1e-4 in."""
+
+from __future__ import annotations
+
+from console.offline import seed_tables as seed
+from console.offline.accuracy import AccuracyReport, radius_shrink_theory_e4
+
+NUMBERS = {"linear": ("4.3", "4.4", "4.5"), "circular": ("4.6", "4.7", "4.8")}
+
+
+def format_report(report: AccuracyReport, profile) -> str:
+    ff = "on (FF1 = 1/Kt, FF2 = tau_m/Kt)" if report.ff else "off"
+    out = [f"Accuracy tests of seed chapter 4 on the simulated {profile.name} "
+           f"({profile.sample_hz:g} Hz), feedforward {ff}. All figures in 1e-4 in.", ""]
+    out += _following(report) + [""] + _overshoot(report) + [""]
+    for kind, nums in NUMBERS.items():
+        ours = getattr(report, kind)
+        for num, plane in zip(nums, seed.PLANES):
+            if plane in ours:
+                out += _ranges(kind, num, plane, ours[plane]) + [""]
+    out += _shrink(report, profile)
+    return "\n".join(out) + "\n"
+
+
+def _following(report) -> list[str]:
+    out = ["Table 4.1  Following error at constant speed (theory = speed/Kt; measured per axis, mean)",
+           f"{'in/min':>7}{'theory':>9}{'X':>9}{'Y':>9}{'Z':>9}{'mean':>9}{'seed':>7}"]
+    for r in report.following_error:
+        ax = r["axes"]
+        out.append(f"{r['speed_ipm']:>7}{r['theory']:>9.2f}{ax['x']:>9.2f}{ax['y']:>9.2f}{ax['z']:>9.2f}"
+                   f"{r['measured']:>9.2f}{_s(r['seed']):>7}")
+    return out
+
+
+def _overshoot(report) -> list[str]:
+    out = ["Table 4.2  Final position overshoot (encoder; per axis, max)",
+           f"{'in/min':>7}{'X':>7}{'Y':>7}{'Z':>7}{'max':>7}{'seed':>7}"]
+    for r in report.overshoot:
+        ax = r["axes"]
+        out.append(f"{r['speed_ipm']:>7}{ax['x']:>7.1f}{ax['y']:>7.1f}{ax['z']:>7.1f}{r['measured']:>7.1f}"
+                   f"{_s(r['seed']):>7}")
+    return out
+
+
+def _ranges(kind: str, num: str, plane: str, table: dict) -> list[str]:
+    label = "angle (deg)" if kind == "linear" else "radius (in)"
+    seed_table = (seed.LINEAR if kind == "linear" else seed.CIRCULAR)[plane]
+    cols = list(next(iter(table.values())))
+    out = [f"Table {num}  {kind.capitalize()} contour error range in {plane}: ours [seed]; columns: {label}",
+           f"{'in/min':>7}" + "".join(f"{c:>19}" for c in cols)]
+    for speed, row in table.items():
+        srow = seed_table.get(int(speed), {})
+        cells = []
+        for c in cols:
+            lo, hi = row[c]
+            key = float(c) if kind == "circular" else int(c)
+            ref = srow.get(key)
+            ref_s = f"[{ref[0]}..{ref[1]}]" if ref else "[-]"
+            cells.append(f"{lo:+5.1f}..{hi:+4.1f} {ref_s:>7}")
+        out.append(f"{speed:>7}" + "".join(f"{c:>19}" for c in cells))
+    return out
+
+
+def _shrink(report, profile) -> list[str]:
+    if not report.circular_mean:
+        return []
+    out = ["Radius shrink: mean radial error over the middle of each circle, and r*(omega/Kt)^2/2"]
+    for plane, table in report.circular_mean.items():
+        cols = list(next(iter(table.values())))
+        out.append(f"{plane:>7}" + "".join(f"{'r=' + c:>16}" for c in cols))
+        for speed, row in table.items():
+            cells = [f"{row[c]:+6.2f} ({-radius_shrink_theory_e4(profile, plane, float(speed), float(c)):+5.2f})"
+                     for c in cols]
+            out.append(f"{speed:>7}" + "".join(f"{c:>16}" for c in cells))
+    return out
+
+
+def _s(v) -> str:
+    return "-" if v is None else str(v)

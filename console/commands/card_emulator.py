@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import json
 import signal
 import sys
@@ -49,6 +50,8 @@ def run(args) -> int:
                             name=f"emulator:{profile.name}")
     for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):
         signal.signal(sig, lambda *_: emulator.stop())
+    gc.collect()
+    gc.freeze()          # keep the startup objects out of collections: fewer pauses while serving
     print(link.path, flush=True)
     print(f"card-emulator: {profile.name} at {profile.sample_hz:g} Hz on {link.path}; "
           f"Ctrl-C or SIGTERM to stop", file=sys.stderr, flush=True)

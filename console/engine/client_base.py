@@ -97,7 +97,7 @@ class ClientBase:
         problem = check_program(arr, self.profile)
         if problem:
             return Ack(0, False, problem)
-        ack = self.command("program_begin", name=name, total=len(arr))
+        ack = self.command("program_begin", program_name=name, total=len(arr))
         if not ack.ok:
             return ack
         for start in range(0, len(arr), CHUNK_BLOCKS):

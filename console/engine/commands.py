@@ -68,7 +68,8 @@ def estop(eng):
 
 
 def estop_reset(eng):
-    need(eng, S.ESTOP)
+    if eng.state != S.ESTOP:
+        raise Refused("not in E-stop")
     if eng.estop_input:
         raise Refused("E-stop input is still open (release the button first)")
     eng.fault = ""

@@ -177,6 +177,8 @@ class Engine:
     def _check_faults(self, rd, error: str, overrun: bool) -> None:
         monitor = self.faults
         reason = monitor.check_card(rd, error)
+        if reason:
+            self.homed = [False, False, False]   # counts may have been missed: homing is no longer valid
         estop_now = bool(rd.status.estop_input)
         if estop_now != self.estop_input:
             self.estop_input = estop_now

@@ -12,12 +12,12 @@ S = TaskState
 MAX_BLOCKS = 20_000_000
 
 
-def program_begin(eng, name, total):
+def program_begin(eng, program_name, total):
     need(eng, S.ESTOP, S.OFF, S.IDLE, S.FAULT, S.JOG, S.HOMING)
     total = int(total)
     if not 0 < total <= MAX_BLOCKS:
         raise Refused(f"a program needs 1..{MAX_BLOCKS} blocks, got {total}")
-    eng.program = ProgramBuffer(str(name), total)
+    eng.program = ProgramBuffer(str(program_name), total)
     eng.touch_text()
 
 

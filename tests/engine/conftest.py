@@ -1,0 +1,75 @@
+"""Engine test fixtures: the lc30a profile, a virtual client on the SimCard, a card that records writes."""
+
+import dataclasses
+
+import pytest
+
+from console.cards.sim import SimCard
+from console.engine import connect
+from console.profile import load_profile
+
+
+class RecordingCard:
+    """Wraps a card; keeps every write as (sample number, dac list, enable)."""
+
+    def __init__(self, card):
+        self.inner = card
+        self.name = card.name
+        self.writes = []
+
+    def open(self):
+        self.inner.open()
+
+    def close(self):
+        self.inner.close()
+
+    def read(self):
+        return self.inner.read()
+
+    def write(self, dac_counts, enable):
+        self.writes.append((len(self.writes) + 1, list(dac_counts), bool(enable)))
+        self.inner.write(dac_counts, enable)
+
+    def arm_index(self, axis):
+        self.inner.arm_index(axis)
+
+    def __getattr__(self, name):       # inject, set_estop_input, true_table_pos, ...
+        return getattr(self.inner, name)
+
+
+@pytest.fixture(scope="session")
+def profile():
+    return load_profile("lc30a")
+
+
+def sim_start(profile, **starts):
+    """A profile whose simulated axes start elsewhere (x=..., y=..., z=...)."""
+    axes = dict(profile.sim.axes)
+    for name, pos in starts.items():
+        axes[name] = dataclasses.replace(axes[name], start=pos)
+    return dataclasses.replace(profile, sim=dataclasses.replace(profile.sim, axes=axes))
+
+
+@pytest.fixture
+def client(profile):
+    card = RecordingCard(SimCard(profile))
+    c = connect(profile, virtual=True, card=card)
+    yield c
+    c.close()
+
+
+@pytest.fixture
+def on(client):
+    """A client with the machine on (IDLE), not homed."""
+    assert client.estop_reset().ok
+    assert client.machine_on().ok
+    client.events()
+    return client
+
+
+def fast_home(client, profile):
+    """Home every axis; returns the events."""
+    assert client.home().ok
+    assert client.wait_until(lambda s: s.state.value != "HOMING", 200.0, 0.5)
+    assert all(client.status().homed)
+    return client.events()

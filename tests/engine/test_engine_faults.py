@@ -1,0 +1,131 @@
+"""Faults on the virtual clock: each zeroes the DAC and drops enable in the sample it is seen, and latches."""
+
+import numpy as np
+import pytest
+
+from console.engine import TaskState as S
+
+
+def _fault_sample(client):
+    faults = [e for e in client.events() if e.kind == "fault"]
+    assert faults, "no fault event"
+    return faults[0].data["sample"], faults[0].text
+
+
+def _assert_zeroed_in_sample(client, sample):
+    writes = {n: (dac, en) for n, dac, en in client.card.writes}
+    assert writes[sample] == ([0, 0, 0], False)         # the sample that saw the fault
+    before_dac, before_enable = writes[sample - 1]
+    assert before_enable                                 # the one before was still driving
+
+
+def test_stall_trips_following_error_and_zeroes_dac_same_sample(on, profile):
+    assert on.jog_increment("x", 0.5).ok
+    on.sleep(1.0)
+    assert on.status().state == S.JOG and any(on.status().dac)
+    on.card.inject("stall", 0)
+    on.sleep(2.0)
+    st = on.status()
+    assert st.state == S.FAULT and st.fault.startswith("following error x")
+    sample, text = _fault_sample(on)
+    _assert_zeroed_in_sample(on, sample)
+    # the error that tripped is over the speed-scaled limit, never under MIN_FERROR
+    trace = on.trace()
+    row = trace[np.isclose(trace["t"], sample * profile.period_s)][0]
+    assert tuple(row["dac"]) == (0, 0, 0)
+    # latched: stays faulted, refuses motion until reset
+    on.card.clear_faults()
+    on.sleep(1.0)
+    assert on.status().state == S.FAULT
+    assert on.jog("x", 1).reason.startswith("fault latched: following error x")
+    assert on.reset().ok and on.machine_on().ok
+
+
+def test_min_ferror_is_the_limit_at_standstill_and_scales_with_speed(on, profile):
+    mon = on.engine.faults
+    assert mon.ferror_limit(0, 0.0) == profile.min_ferror
+    full = profile.max_feed / 60.0
+    assert mon.ferror_limit(0, full) == pytest.approx(profile.ferror)
+    assert mon.ferror_limit(0, full / 2) == pytest.approx(max(profile.min_ferror, profile.ferror / 2))
+
+
+def test_estop_input_zeroes_dac_same_sample(on):
+    assert on.jog_increment("y", 0.3).ok
+    on.sleep(1.0)
+    on.card.set_estop_input(True)
+    on.sleep(0.1)
+    st = on.status()
+    assert st.state == S.ESTOP and st.fault == "E-stop input opened" and st.estop_input
+    sample, _ = _fault_sample(on)
+    _assert_zeroed_in_sample(on, sample)
+    assert on.estop_reset().reason.startswith("E-stop input is still open")
+    on.card.set_estop_input(False)
+    on.sleep(0.02)
+    assert on.estop_reset().ok and on.machine_on().ok
+
+
+def test_estop_command_zeroes_dac_next_write(on):
+    assert on.jog_increment("y", 0.3).ok
+    on.sleep(1.0)
+    n = len(on.card.writes)
+    assert on.estop().ok
+    on.sleep(0.02)
+    assert on.card.writes[n][1:] == ([0, 0, 0], False)   # the very next sample written
+    assert on.status().state == S.ESTOP
+
+
+def test_card_lost_faults_and_unhomes(on):
+    on.engine.homed = [True, True, True]
+    assert on.jog_increment("x", 0.2).ok
+    on.sleep(0.5)
+    on.card.inject("link_lost")
+    on.sleep(0.05)
+    st = on.status()
+    assert st.state == S.FAULT and st.fault == "card lost: link lost"
+    assert st.homed == (False, False, False)
+    sample, _ = _fault_sample(on)
+    _assert_zeroed_in_sample(on, sample)
+
+
+def test_card_exception_is_a_lost_card_not_a_crash(on):
+    def broken():
+        raise OSError("USB unplugged")
+    on.card.inner.read = broken
+    on.sleep(0.05)
+    assert on.status().fault == "card lost: OSError: USB unplugged"
+
+
+def test_limit_switch_trips(on):
+    assert on.jog("z", 1).ok                 # unhomed: no soft limit; z+ limit is at 0.45
+    for _ in range(400):
+        on.sleep(0.1)
+        on.jog("z", 1)
+        if on.status().state == S.FAULT:
+            break
+    st = on.status()
+    assert st.state == S.FAULT and st.fault == "limit switch z+ tripped" and "z+" in st.limits
+    sample, _ = _fault_sample(on)
+    _assert_zeroed_in_sample(on, sample)
+
+
+def test_repeated_overruns_fault(on, profile):
+    on.cycles(profile.max_overruns - 1, overrun=True)
+    on.cycles(1)                             # a good sample resets the count
+    on.cycles(profile.max_overruns - 1, overrun=True)
+    assert on.status().state == S.IDLE
+    on.cycles(1, overrun=True)
+    st = on.status()
+    assert st.state == S.FAULT and st.fault.startswith(f"loop overruns: {profile.max_overruns}")
+    assert st.dac == (0, 0, 0)
+
+
+def test_killed_client_stops_motion(on, profile):
+    assert on.jog_increment("x", 2.0).ok
+    on.sleep(1.0)
+    assert on.engine.vel[0] > 0
+    on.drop_client()
+    on.sleep(1.5)
+    st = on.status()
+    assert st.state == S.OFF and not st.enabled
+    assert on.engine.ref[0] < 1.0            # stopped well short of the 2.0 target
+    assert any(e.kind == "warning" and "client lost" in e.text for e in on.events())

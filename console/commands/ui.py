@@ -28,15 +28,13 @@ def open_client(profile, card: str, virtual: bool):
         raise CliError(f"the engine is not available: {type(exc).__name__}: {exc}", EXIT_USAGE) from None
     if not virtual:
         try:
-            client = connect(profile, card, virtual=False)
-            client.start()
+            client = connect(profile, card, virtual=False)  # connect() returns it started
             return client, False, "engine process"
         except Exception as exc:  # e.g. no shared memory here: say so and use the in-process engine
             note = f"engine process unavailable ({type(exc).__name__}: {exc}); using the in-process engine"
             print(f"mill-console ui: {note}", file=sys.stderr)
     try:
         client = connect(profile, card, virtual=True)
-        client.start()
     except Exception as exc:
         raise CliError(f"cannot start the engine on card {card!r}: {type(exc).__name__}: {exc}",
                        EXIT_USAGE) from None

@@ -64,7 +64,7 @@ class _BaseLink:
     def _execute(self, name: str, args: dict[str, Any]) -> None:
         try:
             with self.lock:
-                ack = self.client.command(name, **args)
+                ack = _call(self.client, name, args)
         except Exception as exc:  # a broken engine must not take the UI down with it
             ack = Ack(0, False, f"{name}: {type(exc).__name__}: {exc}")
         self._inbox.replies.append(Reply(name, args, ack))
@@ -95,8 +95,8 @@ class SyncLink(_BaseLink):
     def close(self) -> None:
         pass
 
-    def send(self, name: str, **args: Any) -> None:
-        self._execute(name, args)
+    def send(self, command: str, /, **args: Any) -> None:
+        self._execute(command, args)
 
     def poll(self, with_trace: bool = True) -> None:
         self._read(with_trace)
@@ -126,8 +126,8 @@ class ThreadLink(_BaseLink):
         if self._thread.is_alive():
             self._thread.join(timeout=2.0)
 
-    def send(self, name: str, **args: Any) -> None:
-        self._queue.append((name, args))
+    def send(self, command: str, /, **args: Any) -> None:
+        self._queue.append((command, args))
         self._wake.set()
 
     def poll(self, with_trace: bool = True) -> None:
@@ -157,6 +157,15 @@ class ThreadLink(_BaseLink):
                 self.client.sleep(seconds)
         except Exception as exc:
             self._inbox.events.append(Event("fault", 0.0, f"engine cycle failed: {exc}"))
+
+
+# Commands whose arguments the client converts (chunking, bytes) go through its named method.
+_NAMED = ("load_program", "mdi")
+
+
+def _call(client, name: str, args: dict[str, Any]) -> Ack:
+    method = getattr(client, name, None) if name in _NAMED else None
+    return method(**args) if callable(method) else client.command(name, **args)
 
 
 class LockedClient:

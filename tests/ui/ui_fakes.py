@@ -53,6 +53,12 @@ class FakeEngineClient:
         reason = getattr(self, f"_c_{name}", self._unknown)(**args) or ""
         return Ack(self.seq, not reason, reason)
 
+    def load_program(self, blocks, name: str = "program") -> Ack:
+        return self.command("program", blocks=blocks, program_name=name)
+
+    def mdi(self, blocks) -> Ack:
+        return self.command("mdi_blocks", blocks=blocks)
+
     def status(self) -> Status:
         line = int(self.blocks[min(self.index, len(self.blocks) - 1)]["line"]) \
             if self.state == TaskState.AUTO and len(self.blocks) else 0
@@ -139,8 +145,13 @@ class FakeEngineClient:
     def _c_set_jog_feed(self, feed):
         self.jog_feed = feed
 
-    def _c_load_program(self, blocks, name):
+    def _c_program(self, blocks, program_name):
         self.blocks, self.index = blocks, 0
+
+    def _c_mdi_blocks(self, blocks):
+        if why := self._idle():
+            return why
+        self.blocks, self.index, self.state, self.auto = blocks, 0, TaskState.AUTO, AutoState.RUNNING
 
     def _c_run(self, from_line=0):
         if why := self._idle():

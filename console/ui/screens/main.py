@@ -163,7 +163,9 @@ class MainScreen(MainActions, Screen):
                 last[0] = now
                 self.app.call_from_thread(self.query_one(VerifyReport).progress, done, total)
 
-        result = load_and_verify(path, self.profile, self.dialect, self.verifier, progress)
+        status = self.link.snapshot.status
+        context = {"work_offset": status.work_offset, "start": status.machine_pos}
+        result = load_and_verify(path, self.profile, self.dialect, self.verifier, progress, context)
         self.post_message(self.Loaded(result))
 
     def on_main_screen_loaded(self, message: "MainScreen.Loaded") -> None:
@@ -204,6 +206,8 @@ class MainScreen(MainActions, Screen):
     # --- a forbidden key says why (check_action already disabled its binding) ---
 
     def on_key(self, event: events.Key) -> None:
+        if self._taken_by_focus(event.key):
+            return  # the focused widget's own binding (e.g. the error table's arrows) comes first
         for binding in self._bindings.key_to_bindings.get(event.key, ()):
             action = binding.action.split("(")[0]
             reason = self.refusal_for(action)
@@ -211,3 +215,11 @@ class MainScreen(MainActions, Screen):
                 self.say(f"{binding.description}: {reason}", "warning")
                 event.stop()
                 return
+
+    def _taken_by_focus(self, key: str) -> bool:
+        node = self.focused
+        while node is not None and node is not self:
+            if key in node._bindings.key_to_bindings or node.check_consume_key(key, None):
+                return True
+            node = node.parent
+        return False

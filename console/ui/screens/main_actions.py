@@ -66,8 +66,9 @@ class MainActions:
         unhomed = f" (unhomed {self.profile.jog_unhomed_feed:g})" if not all(self.status.homed) else ""
         dro.jog_text = (f"[{self.jog.axis.upper()}] jog {self.jog.increment_label(self.profile.unit_name)}"
                         f" @{self.jog.speed_per_min:g}/min{unhomed}")
-        units = "G20" if self.profile.units == "inch" else "G21"
-        dro.modal_text = f"{units} {self.profile.dialect}"
+        from console.ui.modal_text import modal_codes
+        session = self.mdi_session
+        dro.modal_text = modal_codes(getattr(getattr(session, "interp", None), "state", None), self.profile)
         dro.refresh()
 
     # --- homing ---
@@ -140,6 +141,7 @@ class MainActions:
         def chosen(value: float | None) -> None:
             if value is not None:
                 self.link.send("touch_off", axis=self.jog.axis, value=value)
+                self.mdi_session = None  # MDI restarts from the new offset
                 self.say(f"touch off {self.jog.axis.upper()} = {value:g}")
         self.app.push_screen(TouchOffScreen(self.jog.axis, self.profile.unit_name), chosen)
 

@@ -53,7 +53,8 @@ class MdiScreen(ModalScreen[None]):
             session = self.main.mdi_session
             if session is None:
                 from console.gcode import MdiSession
-                session = self.main.mdi_session = MdiSession(self.main.profile, self.main.dialect)
+                session = self.main.mdi_session = MdiSession(
+                    self.main.profile, self.main.dialect, work_offsets=[self.main.status.work_offset])
             program = session.execute(text, self.main.status.commanded_pos)
         except Exception as exc:  # a decoder problem is shown, never raised
             self.app.call_from_thread(self._problem, f"MDI unavailable: {type(exc).__name__}: {exc}")
@@ -77,6 +78,7 @@ class MdiScreen(ModalScreen[None]):
         self._problem("")
         self.main.link.send("mdi", blocks=program.blocks)
         self.main.say(f"MDI: {text}")
+        self.main._update_jog_text()  # the modal codes shown under the DRO
 
     def on_option_list_option_selected(self, event: OptionList.OptionSelected) -> None:
         self.query_one(Input).value = str(event.option.prompt)

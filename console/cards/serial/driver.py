@@ -110,6 +110,7 @@ class SerialCard:
         ok = reply is not None and reply.payload[0] == fr.OK
         if ok:
             self.errors.reset()
+            self._latest.fault = fr.FAULT_NONE   # the card acknowledged: frames still queued predate it
         return ok
 
     def card_stats(self) -> dict | None:

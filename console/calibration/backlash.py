@@ -4,20 +4,26 @@ from __future__ import annotations
 
 from typing import Any, Iterator
 
-from console.calibration.backlash_stats import BacklashStats, backlash_stats, lost_motion
-from console.calibration.machine import (axis_index, command, move_by, power_on, settle, table_reading)
+import numpy as np
+
+from console.calibration.backlash_stats import (BacklashStats, backlash_from_runs, backlash_stats,
+                                                first_motion, lost_motion)
+from console.calibration.machine import (at_rest, axis_index, command, home, move_by, power_on,
+                                         table_reading, wait_until)
 from console.calibration.wizard import Step, Wizard, WizardError
 
 SENSE_UNITS_INCH = 0.0001     # the table "moved" once the sensor reads this far off (a dial division)
+SETTLE_S = 0.3                # after the reference stops, the screw is still closing its following error
 
 
 class BacklashWizard(Wizard):
     """Measure one axis's backlash N times, propose the mean, check the residual with compensation on.
 
     auto=True watches the table-side sensor (linear encoder or the simulated
-    dial gauge); auto=False leaves it to the operator, who calls mark() when
-    the dial gauge needle moves. Either way the table's own travel at the
-    moment of detection is taken off, so a late mark costs no accuracy.
+    dial gauge) through a slow run in + and one in -; auto=False leaves the -
+    run to the operator, who calls mark() when the dial gauge needle moves.
+    The check runs a program through the planner, whose takeup moves are the
+    engine's backlash compensation (jogs are not compensated).
     """
 
     name = "backlash"
@@ -30,87 +36,152 @@ class BacklashWizard(Wizard):
         self.unit = 25.4 if profile.units == "mm" else 1.0
         ax = profile.axes[axis]
         self.blu = ax.units_per_count
-        # Reverse far enough to be sure of crossing the gap, slowly enough to see it.
-        self.reverse = max(3.0 * ax.backlash, 0.02 * self.unit)
-        self.approach = self.reverse
-        self.slow_feed = 1.0 * self.unit                  # units/min
-        self.move_feed = min(profile.jog_unhomed_feed, profile.jog_feed)
+        # Travel far enough to cross the gap and then carry the table a while.
+        self.travel = max(3.0 * ax.backlash, 0.02 * self.unit)
+        self.slow_feed = (1.0 if auto else 0.2) * self.unit       # units/min
         self.threshold = SENSE_UNITS_INCH * self.unit
         self.samples: list[float] = []
+        self.counted: list[float] = []        # the seed's raw count: screw travel until the table moved
         self.residuals: list[float] = []
         self.stats: BacklashStats | None = None
-        self.gauge = 0.0              # the live dial-gauge reading relative to the reversal (for the UI)
+        self.gauge = 0.0                      # live dial reading relative to the reversal (for the UI)
         self._marked = False
         super().__init__(client, profile, **kw)
 
     def build_steps(self) -> list[Step]:
-        a = self.axis.upper()
-        u = self.profile.unit_name
+        a, u = self.axis.upper(), self.profile.unit_name
+        watch = "the sensor watches the table" if self.auto else "press M when the dial gauge needle moves"
         return [
             Step("Measure backlash",
-                 f"{a} moves +{self.approach:.4f} {u} to take up the gap, then back -{self.reverse:.4f} {u} "
-                 f"slowly at {self.slow_feed:g} {u}/min, {self.repeats} times"
-                 + ("" if self.auto else "; press M when the dial gauge needle moves"),
-                 self._measure),
+                 f"{a} moves +{self.travel:.4f} {u} and back -{self.travel:.4f} {u} slowly "
+                 f"({self.slow_feed:g} {u}/min), {self.repeats} times; {watch}", self._measure),
             Step("Check with compensation on",
-                 f"{a} is compensated with the proposed backlash and approaches one point from both sides, "
-                 f"{self.repeats} times (moves of {self.approach:.4f} {u})",
-                 self._residual),
+                 f"all axes home if not homed; then {a} runs a program of {2 * self.repeats + 1} slow moves of "
+                 f"{self.travel:.4f} {u} back and forth with the proposed backlash compensated", self._residual),
         ]
 
     def mark(self) -> None:
         """The operator saw the dial gauge needle move."""
         self._marked = True
 
-    # --- steps ---
+    # --- measuring ---
     def _measure(self) -> Iterator[float]:
         yield from power_on(self.client)
         self._set_comp(False, self.profile.axes[self.axis].backlash)
         for n in range(self.repeats):
-            yield from move_by(self.client, self.axis, self.approach, self.move_feed)
-            value = yield from self._one_reversal()
+            plus = yield from self._slow_run(+self.travel)
+            minus = yield from self._slow_run(-self.travel)
+            if self.auto:
+                value = self._value(plus, minus)
+            else:
+                value = self._marked_value(minus)
             self.samples.append(value)
             self.note(f"reversal {n + 1}: {value:.5f}")
-            yield from move_by(self.client, self.axis, self.reverse, self.move_feed)
         self.stats = backlash_stats(self.samples, self.blu)
 
-    def _one_reversal(self) -> Iterator[float]:
-        status = self.client.status()
-        m0, t0 = status.machine_pos[self.i], table_reading(status, self.axis)
+    def _slow_run(self, distance: float) -> Iterator[float]:
+        """Jog slowly by `distance`, recording screw (encoder) and table every sample."""
+        motor, table, marks = [], [], []
         self._marked = False
         command(self.client, "set_jog_feed", feed=self.slow_feed)
-        command(self.client, "jog_increment", axis=self.axis, step=-self.reverse)
-        period = self.profile.period_s
-        limit_s = self.reverse / (self.slow_feed / 60.0) + 5.0
-        waited = 0.0
-        while waited < limit_s:
-            yield period if self.auto else max(period, 0.02)
-            waited += period
+        command(self.client, "jog_increment", axis=self.axis, step=distance)
+        limit = abs(distance) / (self.slow_feed / 60.0) + 5.0
+        waited, period = 0.0, self.profile.period_s
+        rest_left = SETTLE_S
+        while True:
             status = self.client.status()
             if status.fault:
-                raise WizardError(f"fault while reversing: {status.fault}")
-            m, t = status.machine_pos[self.i], table_reading(status, self.axis)
-            self.gauge = t - t0
-            if (abs(t - t0) >= self.threshold) if self.auto else self._marked:
-                command(self.client, "jog_stop", axis=self.axis)
-                yield from settle(self.client, 0.2)
-                return lost_motion(m0 - m, t0 - t)
-        raise WizardError(f"the table did not move within {self.reverse:.4f} of reversal")
+                raise WizardError(f"fault while measuring: {status.fault}")
+            motor.append(status.machine_pos[self.i])
+            table.append(table_reading(status, self.axis))
+            marks.append(self._marked)
+            self.gauge = table[-1] - table[0]
+            if at_rest(status) and waited > 0.0:
+                rest_left -= period           # the screw still closes its following error: keep recording
+                if rest_left <= 0.0:
+                    break
+            if waited > limit:
+                raise WizardError(f"{self.axis} did not finish its move")
+            yield period
+            waited += period
+        return np.array(motor), np.array(table), np.array(marks)
 
+    def _value(self, plus, minus) -> float:
+        m, t, _ = minus
+        start = first_motion(t, self.threshold, -1)
+        if start is not None:
+            self.counted.append(lost_motion(m[start] - m[0], t[start] - t[0]))
+        try:
+            return backlash_from_runs(plus[:2], minus[:2], self.threshold)
+        except ValueError as exc:
+            raise WizardError(str(exc)) from None
+
+    def _marked_value(self, minus) -> float:
+        m, t, marks = minus
+        hit = np.flatnonzero(marks)
+        if len(hit) == 0:
+            raise WizardError("no mark: press M when the dial gauge needle moves")
+        k = int(hit[0])
+        return lost_motion(m[k] - m[0], t[k] - t[0])
+
+    # --- checking with compensation on ---
     def _residual(self) -> Iterator[float]:
         if self.stats is None:
             raise WizardError("measure first")
+        yield from power_on(self.client)
+        yield from home(self.client, self.profile.homing_order)
         self._set_comp(True, self.stats.proposal)
-        d, f = self.approach, self.move_feed
-        for _ in range(self.repeats):
-            yield from move_by(self.client, self.axis, -d, f)
-            yield from move_by(self.client, self.axis, d, f)       # arrive moving +
-            up = table_reading(self.client.status(), self.axis)
-            yield from move_by(self.client, self.axis, d, f)
-            yield from move_by(self.client, self.axis, -d, f)      # arrive moving -
-            down = table_reading(self.client.status(), self.axis)
-            self.residuals.append(abs(up - down))
-        self.note(f"residual lost motion {max(self.residuals):.5f}")
+        runs = yield from self._program_runs()
+        # the first move starts from an unknown side of the gap: leave it out
+        plus = [r for d, r in runs[1:] if d > 0]
+        minus = [r for d, r in runs[1:] if d < 0]
+        for p, m in zip(plus, minus):
+            try:
+                self.residuals.append(abs(backlash_from_runs(p, m, self.threshold)))
+            except ValueError as exc:
+                raise WizardError(str(exc)) from None
+        self.note(f"residual lost motion {max(self.residuals):.6f}")
+
+    def _program_runs(self) -> Iterator[float]:
+        """Run back-and-forth G1 moves through the planner; per move (direction, (dro, table))."""
+        from console.gcode import decode_text
+        status = self.client.status()
+        ax = self.profile.axes[self.axis]
+        p0 = status.commanded_pos[self.i]
+        first = 1 if p0 + self.travel <= ax.soft_max else -1
+        letter = self.axis.upper()
+        lines, dirs, pos = ["G90"], {}, p0
+        for k in range(2 * self.repeats + 1):
+            d = first if k % 2 == 0 else -first
+            pos += d * self.travel
+            lines.append(f"G1 {letter}{pos:.6f} F{self.slow_feed:g}")
+            dirs[len(lines)] = d
+        lines.append("M2")
+        program = decode_text("\n".join(lines) + "\n", self.profile, "ngc", start=status.commanded_pos)
+        if program.errors:
+            raise WizardError(f"check program refused: {program.errors[0].message}")
+        ack = self.client.load_program(program.blocks, "backlash-check")
+        if not ack.ok:
+            raise WizardError(f"the engine refused the check program: {ack.reason}")
+        command(self.client, "run")
+        data: dict[int, tuple[list, list]] = {line: ([], []) for line in dirs}
+        period = self.profile.period_s
+        yield period
+        waited, limit = 0.0, (2 * self.repeats + 1) * (self.travel / (self.slow_feed / 60.0) + 5.0)
+        while True:
+            status = self.client.status()
+            if status.fault:
+                raise WizardError(f"fault while checking: {status.fault}")
+            if status.state not in ("AUTO",):
+                break
+            if status.line in data:
+                data[status.line][0].append(status.machine_pos[self.i])
+                data[status.line][1].append(table_reading(status, self.axis))
+            if waited > limit:
+                raise WizardError("the check program did not finish")
+            yield period
+            waited += period
+        return [(dirs[line], (np.array(m), np.array(t))) for line, (m, t) in sorted(data.items())]
 
     def _set_comp(self, enabled: bool, backlash: float) -> None:
         """Runtime backlash settings for a step; cancel puts the profile's back."""
@@ -134,3 +205,8 @@ class BacklashWizard(Wizard):
             "samples": s.samples if s else 0,
             "residual": round(max(self.residuals), 6) if self.residuals else None,
         }
+
+    def details(self) -> dict[str, Any]:
+        """More than the JSON contract: every sample, the raw counts, the mean."""
+        return {"mean": self.stats.mean if self.stats else None, "values": self.samples,
+                "counted": self.counted, "residuals": self.residuals}

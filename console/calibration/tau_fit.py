@@ -84,8 +84,12 @@ def flag_current_limit(fits: list[StepFit]) -> list[StepFit]:
     small = by_size[: max(1, (len(by_size) + 1) // 2)]
     tau_ref = float(np.median([f.tau_s for f in small]))
     res_ref = max(float(np.median([f.residual_rms_counts for f in small])), RESIDUAL_FLOOR)
+    biggest_small = abs(small[-1].dac_counts)
     out = []
     for f in fits:
+        if abs(f.dac_counts) <= biggest_small:      # too small to reach the current limit
+            out.append(StepFit(**{**f.__dict__, "current_limited": False}))
+            continue
         off = abs(f.tau_s - tau_ref) / tau_ref > TAU_TOLERANCE
         poor = f.residual_rms_counts > 4.0 * res_ref
         out.append(StepFit(**{**f.__dict__, "current_limited": bool(off or poor)}))

@@ -1,0 +1,31 @@
+"""Text output of `mill-console calibrate` (tables and plots) when --json is not given."""
+
+from __future__ import annotations
+
+import json
+
+
+def print_result(wizard, result: dict) -> None:
+    name = wizard.name
+    for line in wizard.log:
+        print(line)
+    if name == "pid":
+        for axis, entry in result.items():
+            print(f"\n{axis.upper()}: Kt {entry['kt_per_s']:.2f} 1/s, crossover {entry['crossover_rad_s']:.1f} rad/s "
+                  f"(exact {entry['crossover_exact_rad_s']:.1f}), bandwidth {entry['bandwidth_hz']:.2f} Hz, "
+                  f"recommended rate {entry['recommended_sample_hz']:g} Hz (running {entry['current_sample_hz']:g})")
+            print(f"   Kp {entry['kp']:g}  Ki {entry['ki']:g}  Kd {entry['kd_s']:.4f} s  "
+                  f"FF1 {entry['ff1_dac_per_count_per_s']:.5f}  phase margin {entry['phase_margin_deg']:.1f} deg")
+            print("\n".join(wizard.bode_text(axis)))
+            print("\n".join(wizard.step_text(axis)))
+        return
+    if name == "tau":
+        for axis, entry in result.items():
+            print(f"\n{axis.upper()}: tau {entry['tau_s'] * 1000:.2f} ms, Km {entry['km_rad_per_s_per_v']:.2f} rad/s/V, "
+                  f"Kt {entry['kt_per_s']:.2f} 1/s")
+            print(f"   {'DAC':>5} {'volts':>6} {'tau ms':>7} {'speed/min':>10} {'resid':>6}  first order?")
+            for s in entry["steps"]:
+                print(f"   {s['dac_counts']:>5} {s['volts']:>6.2f} {s['tau_s'] * 1000:>7.2f} {s['speed_per_min']:>10.3f} "
+                      f"{s['residual_counts']:>6.2f}  {'no: current limit' if s['current_limited'] else 'yes'}")
+        return
+    print(json.dumps(result, indent=2))

@@ -59,6 +59,10 @@ def _add_g(block: Block, word: Word) -> None:
     group = G_GROUPS.get(code10)
     if group is None:
         raise BlockError("E008", word.col, f"{g_name(code10)} is not a G-code this controller knows")
+    if group == MOTION and group in block.g and 800 in (code10, block.g[group][0]):
+        if code10 != 800:                # G80 beside another motion code: the other wins (as LinuxCNC)
+            block.g[group] = (code10, word.col)
+        return
     if group in block.g:
         other = g_name(block.g[group][0])
         raise BlockError("E007", word.col, f"{g_name(code10)} and {other} are in the same modal group: "

@@ -90,6 +90,8 @@ def _check_letter(letter: str, col: int, pos: int, words: list[Word]) -> None:
         raise BlockError("E013", col, "O-words (subroutines, loops, conditions) are not supported")
     if letter == "#":
         raise BlockError("E014", col, "# parameters are not supported")
+    if letter in "@^":
+        raise BlockError("E012", col, f"polar coordinates ({letter}) are not supported")
     if letter in OTHER_AXES:
         raise BlockError("E012", col, f"{letter} axis words are not supported: this machine has X, Y and Z only")
     if letter.isalpha() and letter.isascii():

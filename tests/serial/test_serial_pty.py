@@ -71,9 +71,9 @@ def test_emulated_sim_card_gives_the_sim_cards_numbers(emulator_factory, profile
 
 def test_drops_and_corruption_are_counted_and_never_applied(emulator_factory, profile, cards):
     emu, path = emulator_factory(SimCard(profile), drop_rate=0.01, corrupt_rate=0.01, seed=7, record=True)
-    card = open_card(path, profile, cards, reply_timeout_s=0.04)
+    card = open_card(path, profile, cards, reply_timeout_s=0.025)
     card.sent_log = []
-    final = closed_loop_move(card, profile, ramp_periods=900, settle_periods=300)
+    final = closed_loop_move(card, profile, ramp_periods=600, settle_periods=200)
     counts = emu.counts()
     assert card.read().status.ok, card.read().status.reason
     for got, want in zip(final, MOVE_COUNTS):

@@ -1,0 +1,148 @@
+"""Shared memory between the engine process and its client: seqlock status, heartbeats, events, timing, trace."""
+
+from __future__ import annotations
+
+import json
+from multiprocessing import shared_memory
+
+import numpy as np
+
+from console.engine.status_layout import VECTOR_LEN
+from console.engine.trace import TraceRing, trace_nbytes, trace_rows
+
+# control words (int64)
+HEAD, TAIL, CLIENT_BEAT, ENGINE_PID, READY, EVENTS_WRITTEN, TIMING_WRITTEN, TEXT_LEN, STOP, OVERRUNS = range(10)
+CTRL_WORDS = 16
+TEXT_BYTES = 4096
+EVENT_SLOTS = 1024
+EVENT_SLOT_BYTES = 1024
+TIMING_DTYPE = np.dtype([("lateness_us", np.float32), ("cpu_us", np.float32)])
+
+
+class EngineShm:
+    """One shared-memory segment, laid out as: control | status vector | texts | events | timing | trace."""
+
+    def __init__(self, shm: shared_memory.SharedMemory, sample_hz: float, owner: bool):
+        self.shm = shm
+        self.owner = owner
+        buf = shm.buf
+        self.rows = trace_rows(sample_hz)
+        off = 0
+        self.ctrl = np.ndarray((CTRL_WORDS,), np.int64, buf, off)
+        off += CTRL_WORDS * 8
+        self.vec = np.ndarray((VECTOR_LEN,), np.float64, buf, off)
+        off += VECTOR_LEN * 8
+        self.text = np.ndarray((TEXT_BYTES,), np.uint8, buf, off)
+        off += TEXT_BYTES
+        self.events = np.ndarray((EVENT_SLOTS, EVENT_SLOT_BYTES), np.uint8, buf, off)
+        self.event_len = np.ndarray((EVENT_SLOTS,), np.int32, buf, off + EVENT_SLOTS * EVENT_SLOT_BYTES)
+        off += EVENT_SLOTS * (EVENT_SLOT_BYTES + 4)
+        self.timing = np.ndarray((self.rows,), TIMING_DTYPE, buf, off)
+        self._lat_us, self._cpu_us = self.timing["lateness_us"], self.timing["cpu_us"]
+        off += self.rows * TIMING_DTYPE.itemsize
+        self.trace = TraceRing(self.rows, buf[off:off + trace_nbytes(self.rows)])
+
+    @staticmethod
+    def size(sample_hz: float) -> int:
+        rows = trace_rows(sample_hz)
+        return (CTRL_WORDS * 8 + VECTOR_LEN * 8 + TEXT_BYTES + EVENT_SLOTS * (EVENT_SLOT_BYTES + 4)
+                + rows * TIMING_DTYPE.itemsize + trace_nbytes(rows))
+
+    @classmethod
+    def create(cls, sample_hz: float) -> "EngineShm":
+        shm = shared_memory.SharedMemory(create=True, size=cls.size(sample_hz))
+        shm.buf[:] = b"\0" * len(shm.buf)
+        return cls(shm, sample_hz, owner=True)
+
+    @classmethod
+    def attach(cls, name: str, sample_hz: float) -> "EngineShm":
+        return cls(shared_memory.SharedMemory(name=name), sample_hz, owner=False)
+
+    @property
+    def name(self) -> str:
+        return self.shm.name
+
+    def close(self) -> None:
+        # numpy views hold the buffer: drop them before closing the mapping
+        self.ctrl = self.vec = self.text = self.events = self.event_len = self.timing = self.trace = None
+        self._lat_us = self._cpu_us = None
+        try:
+            self.shm.close()
+        except BufferError:
+            return
+        if self.owner:
+            try:
+                self.shm.unlink()
+            except FileNotFoundError:
+                pass
+
+    # --- seqlock (LinuxCNC's head/tail pair): the writer bumps head, writes, sets tail = head ---
+    def publish(self, vec: np.ndarray, text: bytes | None) -> None:
+        ctrl = self.ctrl
+        n = int(ctrl[HEAD]) + 1
+        ctrl[HEAD] = n
+        self.vec[:] = vec
+        if text is not None:
+            k = min(len(text), TEXT_BYTES)
+            self.text[:k] = np.frombuffer(text[:k], np.uint8)
+            ctrl[TEXT_LEN] = k
+        ctrl[TAIL] = n
+
+    def snapshot(self, tries: int = 1000) -> tuple[int, np.ndarray, bytes] | None:
+        """A consistent copy (seq, vector, text bytes), or None if the writer kept it busy."""
+        ctrl = self.ctrl
+        for _ in range(tries):
+            tail = int(ctrl[TAIL])
+            vec = self.vec.copy()
+            k = int(ctrl[TEXT_LEN])
+            text = self.text[:k].tobytes()
+            if int(ctrl[HEAD]) == tail:        # no write began since the last one finished
+                return tail, vec, text
+        return None
+
+    # --- events ring: the engine appends, the client reads from its own index ---
+    def put_event(self, kind: str, t_s: float, text: str, data: dict) -> None:
+        raw = json.dumps([kind, t_s, text, data], default=_plain).encode()
+        if len(raw) > EVENT_SLOT_BYTES:
+            raw = json.dumps([kind, t_s, text[:400], {}]).encode()[:EVENT_SLOT_BYTES]
+        n = int(self.ctrl[EVENTS_WRITTEN])
+        k = n % EVENT_SLOTS
+        self.events[k, :len(raw)] = np.frombuffer(raw, np.uint8)
+        self.event_len[k] = len(raw)
+        self.ctrl[EVENTS_WRITTEN] = n + 1
+
+    def take_events(self, read: int) -> tuple[int, list, int]:
+        """Events from index `read` on: (new read index, [(kind, t, text, data)], how many were lost)."""
+        written = int(self.ctrl[EVENTS_WRITTEN])
+        lost = max(0, written - read - EVENT_SLOTS)
+        out = []
+        for n in range(read + lost, written):
+            k = n % EVENT_SLOTS
+            raw = self.events[k, :int(self.event_len[k])].tobytes()
+            try:
+                out.append(tuple(json.loads(raw)))
+            except ValueError:
+                lost += 1                      # overwritten while reading
+        return written, out, lost
+
+    # --- loop timing ring: one row per sample ---
+    def put_timing(self, lateness_us: float, cpu_us: float) -> None:
+        n = int(self.ctrl[TIMING_WRITTEN])
+        k = n % self.rows
+        self._lat_us[k] = lateness_us
+        self._cpu_us[k] = cpu_us
+        self.ctrl[TIMING_WRITTEN] = n + 1
+
+    def recent_timing(self) -> np.ndarray:
+        n = int(self.ctrl[TIMING_WRITTEN])
+        if n <= self.rows:
+            return self.timing[:n].copy()
+        return self.timing.copy()
+
+
+def _plain(value):
+    if hasattr(value, "item"):
+        return value.item()
+    if hasattr(value, "tolist"):
+        return value.tolist()
+    return str(value)

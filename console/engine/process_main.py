@@ -1,0 +1,139 @@
+"""The engine process: real-time setup, then the fixed cycle on the real clock until told to stop."""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+
+import numpy as np
+
+from console.engine.client_base import CLIENT_TIMEOUT_S, HeartbeatWatch
+from console.engine.ipc import CLIENT_BEAT, ENGINE_PID, OVERRUNS, READY, STOP, EngineShm
+from console.engine.rt import freeze_collector, setup_realtime, wait_until
+from console.engine.status_layout import VECTOR_LEN, pack, texts
+
+COMMANDS_PER_SAMPLE = 4      # at most this many queued commands are handled in one sample
+LINGER_AFTER_CLIENT_S = 1.0  # the client is gone and the machine is off: exit after this
+
+
+def engine_main(profile, card_spec: str, shm_name: str, conn, options: dict) -> None:
+    """Entry point of the spawned process (must stay importable without the UI or python-control)."""
+    shm = EngineShm.attach(shm_name, profile.sample_hz)
+    try:
+        policy, warning = ("normal (real time not requested)", "") if not options.get("realtime", True) \
+            else setup_realtime(options.get("cpu"), options.get("priority", 50))
+        from console.cards.factory import open_card
+        from console.engine.cycle import Engine
+        card = open_card(card_spec, profile)
+        card.open()
+        eng = Engine(profile, card)
+        eng.policy = policy
+        if warning:
+            eng.emit("warning", f"engine: {warning}")
+        shm.ctrl[ENGINE_PID] = os.getpid()
+        _loop(eng, shm, conn)
+    finally:
+        try:
+            conn.close()
+        finally:
+            shm.close()
+
+
+def _handle_commands(eng, conn, acks: list) -> bool:
+    """Up to COMMANDS_PER_SAMPLE commands (seq, name, args); their acks wait in `acks`. False: shut down."""
+    from console.engine.dispatch import handle
+    for _ in range(COMMANDS_PER_SAMPLE):
+        if not conn.poll():
+            return True
+        try:
+            seq, name, args = conn.recv()
+        except (EOFError, OSError):
+            eng.lose_client()
+            return True
+        if name == "shutdown":
+            acks.append((seq, True, ""))
+            return False
+        ok, reason = handle(eng, name, args)
+        if not ok:
+            eng.emit("ack", f"{name} refused: {reason}", seq=seq, command=name, reason=reason)
+        acks.append((seq, ok, reason))
+    return True
+
+
+def _send_acks(eng, conn, acks: list) -> None:
+    """After publishing, so a client that has its ack also sees the command's effect in the status."""
+    try:
+        for ack in acks:
+            conn.send(ack)
+    except (BrokenPipeError, OSError):
+        eng.lose_client()
+    acks.clear()
+
+
+def _publish(eng, shm, vec, text_gen) -> int:
+    pack(eng, vec)
+    text = None
+    if eng.text_gen != text_gen:
+        text = json.dumps(texts(eng)).encode()
+    shm.publish(vec, text)
+    shm.trace.append(eng.time_s, eng.ref, eng.actual, eng.ferr, eng.dac, eng.program_numbers()[0])
+    events = eng.events
+    while events:
+        kind, t_s, msg, data = events.popleft()
+        shm.put_event(kind, t_s, msg, data)
+    return eng.text_gen
+
+
+def _loop(eng, shm, conn) -> None:
+    period_s = eng.period_s
+    vec = np.zeros(VECTOR_LEN)
+    ctrl = shm.ctrl
+    clock = time.perf_counter
+    cpu_clock = time.thread_time
+    client = HeartbeatWatch(CLIENT_TIMEOUT_S)
+    parent = os.getppid()
+    text_gen = -1
+    overrun = False
+    lost_since_s = None
+    acks: list = []
+    text_gen = _publish(eng, shm, vec, text_gen)
+    freeze_collector()
+    ctrl[READY] = 1
+    t0 = clock()
+    deadline = t0 + period_s
+    while not ctrl[STOP]:
+        start = wait_until(deadline, clock)
+        cpu0 = cpu_clock()
+        eng.cycle(start - t0, overrun)                   # steps 1-6
+        running = _handle_commands(eng, conn, acks)      # step 7: a few commands, then publish
+        text_gen = _publish(eng, shm, vec, text_gen)
+        if acks:
+            _send_acks(eng, conn, acks)
+        if not running:
+            break
+        now_s = start - t0
+        if client.see(int(ctrl[CLIENT_BEAT]), now_s) or (eng.sample % 64 == 0 and os.getppid() != parent):
+            eng.lose_client()
+        if eng.client_lost and not eng.enabled:
+            lost_since_s = now_s if lost_since_s is None else lost_since_s
+            if now_s - lost_since_s > LINGER_AFTER_CLIENT_S:
+                break
+        end = clock()
+        shm.put_timing((start - deadline) * 1e6, (cpu_clock() - cpu0) * 1e6)
+        deadline += period_s
+        overrun = end > deadline                         # this sample ran into the next one's slot
+        if overrun:
+            ctrl[OVERRUNS] += 1
+            missed = int((end - deadline) / period_s)
+            deadline += missed * period_s               # skip the slots already lost, keep the grid
+    _shutdown(eng)
+
+
+def _shutdown(eng) -> None:
+    eng.drop_amps()
+    try:
+        eng.card.write([0, 0, 0], False)
+        eng.card.close()
+    except Exception:
+        pass

@@ -1,0 +1,76 @@
+"""Real-time setup and the sample clock: SCHED_FIFO + CPU affinity when permitted, sleep then spin."""
+
+from __future__ import annotations
+
+import ctypes
+import gc
+import os
+import time
+
+import numpy as np
+
+from console.engine.api import LoopStats
+
+SPIN_S = 0.0003          # sleep until this long before the deadline, then spin (timer wake-up jitter)
+FIFO_PRIORITY = 50
+
+
+def setup_realtime(cpu: int | None = None, priority: int = FIFO_PRIORITY) -> tuple[str, str]:
+    """Try SCHED_FIFO and pin to one CPU. Returns (policy, warning); warning is "" when all was granted."""
+    problems = []
+    try:
+        cpus = sorted(os.sched_getaffinity(0))
+        chosen = cpus[-1] if cpu is None else cpu        # the last CPU: usually the least busy
+        os.sched_setaffinity(0, {chosen})
+        pinned = f", cpu {chosen}"
+    except (AttributeError, OSError, ValueError) as exc:
+        pinned = ""
+        problems.append(f"no CPU affinity ({exc})")
+    _set_timer_slack_ns(1)
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+        policy = f"SCHED_FIFO {priority}{pinned}"
+    except (AttributeError, OSError) as exc:
+        problems.append(f"SCHED_FIFO not permitted ({exc}); running at normal priority")
+        policy = f"normal{pinned}"
+    warning = "; ".join(problems)
+    return (policy if not warning else f"{policy} (warning: {warning})"), warning
+
+
+def _set_timer_slack_ns(ns: int) -> None:
+    """Linux PR_SET_TIMERSLACK: wake from sleep on time rather than up to 50 us late."""
+    try:
+        ctypes.CDLL(None, use_errno=True).prctl(29, ctypes.c_ulong(ns), 0, 0, 0)
+    except (OSError, AttributeError):
+        pass
+
+
+def freeze_collector() -> None:
+    """Collect once, move survivors out of the collector's sight, and switch it off for the loop."""
+    gc.collect()
+    gc.freeze()
+    gc.disable()
+
+
+def wait_until(deadline_s: float, clock=time.perf_counter) -> float:
+    """Sleep until shortly before the deadline, then spin; returns the clock at wake-up."""
+    remaining = deadline_s - clock()
+    if remaining > SPIN_S:
+        time.sleep(remaining - SPIN_S)
+    now = clock()
+    while now < deadline_s:
+        now = clock()
+    return now
+
+
+def loop_stats(timing: np.ndarray, rate_hz: float, policy: str, overruns: int) -> LoopStats:
+    """Percentiles of the recent timing rows (client side: the engine only records)."""
+    if len(timing) == 0:
+        return LoopStats(rate_hz=rate_hz, policy=policy, overruns=overruns)
+    late = timing["lateness_us"].astype(np.float64)
+    cpu = timing["cpu_us"].astype(np.float64)
+    p50, p99, p999 = np.percentile(late, [50, 99, 99.9])
+    c50, c99 = np.percentile(cpu, [50, 99])
+    return LoopStats(rate_hz=rate_hz, policy=policy, lateness_p50_us=float(p50), lateness_p99_us=float(p99),
+                     lateness_max_us=float(late.max()), lateness_p999_us=float(p999), overruns=overruns,
+                     cpu_p50_us=float(c50), cpu_p99_us=float(c99))

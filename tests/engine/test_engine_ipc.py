@@ -1,0 +1,79 @@
+"""IPC pieces without a process: the seqlock never yields a torn snapshot, events ring, trace ring, watchdogs."""
+
+import threading
+
+import numpy as np
+
+from console.engine.client_base import HeartbeatWatch
+from console.engine.ipc import EVENT_SLOTS, EngineShm
+from console.engine.status_layout import VECTOR_LEN
+from console.engine.trace import TraceRing
+
+
+def test_seqlock_snapshots_are_never_torn():
+    shm = EngineShm.create(150.0)
+    stop = threading.Event()
+
+    def writer():
+        vec = np.zeros(VECTOR_LEN)
+        n = 0
+        while not stop.is_set():
+            n += 1
+            vec[:] = n
+            shm.publish(vec, str(n).encode())
+
+    t = threading.Thread(target=writer)
+    t.start()
+    try:
+        seen = set()
+        for _ in range(20000):
+            snap = shm.snapshot()
+            if snap is None:
+                continue
+            seq, vec, text = snap
+            assert np.all(vec == vec[0])                      # one generation, all through
+            assert text == str(int(vec[0])).encode() or vec[0] == 0
+            seen.add(seq)
+        assert len(seen) > 10                                 # the writer really was writing meanwhile
+    finally:
+        stop.set()
+        t.join()
+        shm.close()
+
+
+def test_events_ring_in_order_and_counts_losses():
+    shm = EngineShm.create(150.0)
+    try:
+        for i in range(5):
+            shm.put_event("message", i * 0.1, f"m{i}", {"i": np.int64(i)})
+        read, events, lost = shm.take_events(0)
+        assert read == 5 and lost == 0
+        assert [e[2] for e in events] == ["m0", "m1", "m2", "m3", "m4"] and events[3][3] == {"i": 3}
+        for i in range(EVENT_SLOTS + 10):
+            shm.put_event("block", 0.0, f"b{i}", {})
+        read, events, lost = shm.take_events(read)
+        assert lost == 10 and len(events) == EVENT_SLOTS and events[-1][2] == f"b{EVENT_SLOTS + 9}"
+        shm.put_event("fault", 0.0, "x" * 5000, {"big": "y" * 5000})   # oversized: truncated, still valid
+        _, events, _ = shm.take_events(read)
+        assert events[0][0] == "fault" and len(events[0][2]) == 400
+    finally:
+        shm.close()
+
+
+def test_trace_ring_keeps_the_last_rows_oldest_first():
+    ring = TraceRing(100)
+    for n in range(250):
+        ring.append(n * 0.01, (n, 0, 0), (n, 1, 1), (0, 0, 0), (n % 100, 0, 0), n)
+    rows = ring.last(None, 100.0)
+    assert len(rows) == 99 and rows["line"][0] == 151 and rows["line"][-1] == 249
+    assert list(ring.last(0.05, 100.0)["line"]) == [245, 246, 247, 248, 249]
+    assert np.all(np.diff(rows["t"]) > 0)
+
+
+def test_heartbeat_watch_reports_after_timeout_only():
+    w = HeartbeatWatch(0.25, now_s=0.0)
+    assert not w.see(1, 0.0)
+    assert not w.see(1, 0.2)
+    assert not w.see(2, 0.3)              # it moved: the clock restarts
+    assert not w.see(2, 0.5)
+    assert w.see(2, 0.56)

@@ -1,0 +1,94 @@
+"""The real engine process on the wall clock: outcomes only (no timing is asserted)."""
+
+import dataclasses
+import subprocess
+import sys
+
+import pytest
+
+from conftest import sim_start
+from console.engine import TaskState as S, connect
+from console.gcode.canon import Block, Kind, blocks_to_array
+
+pytestmark = pytest.mark.realtime
+
+
+def _quick_profile(profile):
+    """Axes start near their switches and latch fast, so homing on the real clock takes seconds."""
+    quick = sim_start(profile, x=-0.2, y=-0.2, z=0.2)
+    axes = {n: dataclasses.replace(a, homing=dataclasses.replace(a.homing, latch_vel=6.0))
+            for n, a in quick.axes.items()}
+    return dataclasses.replace(quick, axes=axes)
+
+
+def _wait(client, predicate, timeout_s):
+    return client.wait_until(predicate, timeout_s, 0.05)
+
+
+def test_real_process_homes_and_runs_a_short_program(profile):
+    quick = _quick_profile(profile)
+    client = connect(quick, "sim", virtual=False)
+    try:
+        st = client.status()
+        assert st.engine_alive and st.state == S.ESTOP and st.loop.policy
+        assert client.estop_reset().ok and client.machine_on().ok
+        assert client.home().ok
+        assert _wait(client, lambda s: s.state != S.HOMING, 60.0)
+        assert client.status().homed == (True, True, True)
+        program = blocks_to_array([
+            Block(Kind.RAPID, 1, end=(0.1, 0.1, -0.05), feed=24.0),
+            Block(Kind.LINE, 2, end=(0.2, 0.15, -0.05), feed=18.0),
+            Block(Kind.END, 3),
+        ])
+        assert client.load_program(program, "smoke").ok
+        assert client.run().ok
+        assert _wait(client, lambda s: s.state == S.IDLE, 60.0)
+        client.sleep(0.3)
+        st = client.status()
+        assert st.fault == "" and st.state == S.IDLE
+        # after the program the DRO is the motor side: z may still hold its backlash takeup
+        takeup = quick.axes["z"].backlash
+        assert st.machine_pos[:2] == pytest.approx((0.2, 0.15), abs=3e-4)
+        assert st.machine_pos[2] == pytest.approx(-0.05, abs=takeup + 3e-4)
+        kinds = [e.kind for e in client.events()]
+        assert "program_end" in kinds and "homed" in kinds and "fault" not in kinds
+        assert len(client.trace(1.0)) > 0
+        refused = client.jog("q", 1)
+        assert not refused.ok and refused.reason.startswith("unknown axis")
+    finally:
+        client.close()
+
+
+def test_killed_engine_is_reported(profile):
+    client = connect(profile, "sim", virtual=False)
+    try:
+        assert client.status().engine_alive
+        client.kill_engine()
+        assert _wait(client, lambda s: not s.engine_alive, 5.0)
+        st = client.status()
+        assert st.fault.startswith("engine lost") and not st.enabled
+        assert client.machine_on().reason.startswith("engine lost")
+        assert any(e.kind == "fault" and e.text.startswith("engine lost") for e in client.events())
+    finally:
+        client.close()
+
+
+def test_engine_stops_motion_when_client_heartbeat_stops(profile):
+    client = connect(profile, "sim", virtual=False)
+    try:
+        assert client.estop_reset().ok and client.machine_on().ok
+        assert client.jog_increment("x", 1.0).ok
+        assert _wait(client, lambda s: s.state == S.JOG, 5.0)
+        client.stop_heartbeat()
+        assert _wait(client, lambda s: s.state == S.OFF or not s.engine_alive, 10.0)
+        st = client.status()
+        assert st.machine_pos[0] < 0.5 and not st.enabled
+    finally:
+        client.close()
+
+
+def test_engine_process_never_loads_control_or_textual():
+    code = ("import sys, console.engine.process_main, console.engine.cycle, console.cards.sim; "
+            "print(','.join(m for m in ('control', 'textual', 'scipy', 'matplotlib') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == ""

@@ -8,8 +8,8 @@ import numpy as np
 
 from console.calibration.backlash_stats import (BacklashStats, backlash_from_runs, backlash_stats,
                                                 first_motion, lost_motion)
-from console.calibration.machine import (at_rest, axis_index, command, home, move_by, power_on,
-                                         table_reading, wait_until)
+from console.calibration.machine import (at_rest, axis_index, command, home, power_on, run_program,
+                                         table_reading)
 from console.calibration.wizard import Step, Wizard, WizardError
 
 SENSE_UNITS_INCH = 0.0001     # the table "moved" once the sensor reads this far off (a dial division)
@@ -144,44 +144,22 @@ class BacklashWizard(Wizard):
 
     def _program_runs(self) -> Iterator[float]:
         """Run back-and-forth G1 moves through the planner; per move (direction, (dro, table))."""
-        from console.gcode import decode_text
         status = self.client.status()
         ax = self.profile.axes[self.axis]
         p0 = status.commanded_pos[self.i]
         first = 1 if p0 + self.travel <= ax.soft_max else -1
-        letter = self.axis.upper()
         lines, dirs, pos = ["G90"], {}, p0
         for k in range(2 * self.repeats + 1):
             d = first if k % 2 == 0 else -first
             pos += d * self.travel
-            lines.append(f"G1 {letter}{pos:.6f} F{self.slow_feed:g}")
+            lines.append(f"G1 {self.axis.upper()}{pos:.6f} F{self.slow_feed:g}")
             dirs[len(lines)] = d
         lines.append("M2")
-        program = decode_text("\n".join(lines) + "\n", self.profile, "ngc", start=status.commanded_pos)
-        if program.errors:
-            raise WizardError(f"check program refused: {program.errors[0].message}")
-        ack = self.client.load_program(program.blocks, "backlash-check")
-        if not ack.ok:
-            raise WizardError(f"the engine refused the check program: {ack.reason}")
-        command(self.client, "run")
-        data: dict[int, tuple[list, list]] = {line: ([], []) for line in dirs}
-        period = self.profile.period_s
-        yield period
-        waited, limit = 0.0, (2 * self.repeats + 1) * (self.travel / (self.slow_feed / 60.0) + 5.0)
-        while True:
-            status = self.client.status()
-            if status.fault:
-                raise WizardError(f"fault while checking: {status.fault}")
-            if status.state not in ("AUTO",):
-                break
-            if status.line in data:
-                data[status.line][0].append(status.machine_pos[self.i])
-                data[status.line][1].append(table_reading(status, self.axis))
-            if waited > limit:
-                raise WizardError("the check program did not finish")
-            yield period
-            waited += period
-        return [(dirs[line], (np.array(m), np.array(t))) for line, (m, t) in sorted(data.items())]
+        timeout = (2 * self.repeats + 1) * (self.travel / (self.slow_feed / 60.0) + 5.0)
+        seen = yield from run_program(self.client, self.profile, lines, set(dirs), "backlash check", timeout)
+        return [(dirs[line], (np.array([s.machine_pos[self.i] for s in rows]),
+                              np.array([table_reading(s, self.axis) for s in rows])))
+                for line, rows in sorted(seen.items())]
 
     def _set_comp(self, enabled: bool, backlash: float) -> None:
         """Runtime backlash settings for a step; cancel puts the profile's back."""

@@ -1,77 +1,61 @@
-"""Predicted contour error of a 45-degree line and a circle in XY from the identified axis models (§2.4)."""
+"""Predicted contour error of a 45-degree line and a circle in XY (§2.4), on the offline simulator.
+
+The simulator (planner + CLU + simulated card) runs with the identified model
+in place of the true plant: each axis's drive gain from its measured velocity
+gain, the profile's tau, no backlash and no pitch error, so what is left is
+what gain matching can change.
+"""
 
 from __future__ import annotations
 
+import dataclasses
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
-
-@dataclass(frozen=True)
-class AxisLoop:
-    """One identified axis loop: the drive as measured, the compensator as the CLU runs it."""
-
-    kt_per_s: float          # true hardware gain Kdac*Km*Ke (counts/s per DAC count)
-    tau_s: float
-    kp: float
-    kd_s: float
-    gain_factor: float
-    ff1: float               # DAC counts per count/s
-    counts_per_unit: float
-    dac_limit: float
+from console.profile import AXES
 
 
-def trapezoid_s(length: float, feed_per_s: float, accel_per_s2: float, period_s: float) -> np.ndarray:
-    """Distance along the path at each sample of a trapezoidal (or triangular) speed profile."""
-    v = min(feed_per_s, math.sqrt(length * accel_per_s2))
-    t_acc = v / accel_per_s2
-    d_acc = 0.5 * accel_per_s2 * t_acc ** 2
-    t_flat = (length - 2.0 * d_acc) / v
-    total = 2.0 * t_acc + t_flat
-    t = np.arange(0.0, total + 0.5, period_s)          # half a second of settling at the end
-    s = np.where(t < t_acc, 0.5 * accel_per_s2 * t ** 2,
-                 np.where(t < t_acc + t_flat, d_acc + v * (t - t_acc),
-                          length - 0.5 * accel_per_s2 * np.clip(total - t, 0.0, None) ** 2))
-    return np.minimum(s, length)
+def identified_profile(profile, kt_true_per_s: dict[str, float], factors: dict[str, float]):
+    """The profile with [sim] replaced by the identified drives and the given gain factors."""
+    axes = dict(profile.axes)
+    sim_axes = dict(profile.sim.axes) if profile.sim is not None else {}
+    for a in AXES:
+        ax = axes[a]
+        m = profile.axis_model(a)
+        kt = kt_true_per_s.get(a, m.kt_per_s)
+        rpm = kt / (m.kdac_v_per_count * m.ke_counts_per_rad) * 60.0 / (2.0 * math.pi) * profile.dac_full_scale_v
+        axes[a] = dataclasses.replace(ax, backlash=0.0, gain_factor=factors.get(a, ax.gain_factor), pitch_map=())
+        if a in sim_axes:
+            sim_axes[a] = dataclasses.replace(sim_axes[a], rpm_at_full_scale=rpm, tau_s=ax.drive.tau_s, backlash=0.0,
+                                              pitch_error_amplitude=0.0)
+    sim = dataclasses.replace(profile.sim, axes=sim_axes, noise_counts=0.0) if profile.sim is not None else None
+    return dataclasses.replace(profile, axes=axes, sim=sim, backlash_mode="none")
 
 
-def simulate_xy(loops: tuple[AxisLoop, AxisLoop], ref: np.ndarray, period_s: float) -> np.ndarray:
-    """Actual XY positions (units) for a reference (N, 2) in units; exact ZOH of Kt/(s(1+tau s))."""
-    n = len(ref)
-    out = np.zeros_like(ref)
-    for k, lp in enumerate(loops):
-        a = math.exp(-period_s / lp.tau_s)
-        r = ref[:, k] * lp.counts_per_unit
-        vel = np.gradient(r, period_s)
-        x, v, e_prev = r[0], 0.0, 0.0
-        for i in range(n):
-            e = r[i] - x
-            q = lp.gain_factor * (lp.kp * e + lp.kd_s / period_s * (e - e_prev) + lp.ff1 * vel[i])
-            e_prev = e
-            u = lp.kt_per_s * round(max(-lp.dac_limit, min(lp.dac_limit, q)))
-            out[i, k] = x / lp.counts_per_unit
-            x += u * period_s + (v - u) * lp.tau_s * (1.0 - a)
-            v = u + (v - u) * a
+def predict_contours(profile, kt_true_per_s: dict[str, float], factors: dict[str, float],
+                     feed_per_min: float, size: float) -> dict[str, float]:
+    """{"line45_max", "circle_max"}: the largest contour error of each path, machine units."""
+    from console.gcode import decode_text
+    from console.offline.runner import default_start, simulate
+    model = identified_profile(profile, kt_true_per_s, factors)
+    x, y, z = start = default_start(model)
+    size = float(size)
+    r = size / 2.0
+    paths = {
+        "line45_max": f"G90 G1 X{x + size:.5f} Y{y + size:.5f} F{feed_per_min:g}\nM2\n",
+        "circle_max": f"G90 G2 X{x:.5f} Y{y:.5f} I{r:.5f} J0 F{feed_per_min:g}\nM2\n",
+    }
+    out = {}
+    for name, text in paths.items():
+        program = decode_text(text, model, "ngc", start=start)
+        if program.errors:
+            raise ValueError(f"contour test path refused: {program.errors[0].message}")
+        trace = simulate(model, program.blocks, start=start, trace=True).trace
+        xy = trace.actual[:, :2] - (x, y)
+        if name == "line45_max":   # distance from the line through the start at 45 degrees
+            err = (xy[:, 1] - xy[:, 0]) / math.sqrt(2.0)
+        else:                      # radial error about the centre (x + r, y)
+            err = np.hypot(xy[:, 0] - r, xy[:, 1]) - r
+        out[name] = float(np.max(np.abs(err)))
     return out
-
-
-def line_contour_error(loops, feed_per_min: float, accel_per_s2: float, period_s: float,
-                       length: float = 2.0) -> float:
-    """Largest perpendicular distance from a 45-degree line, in units."""
-    s = trapezoid_s(length, feed_per_min / 60.0, accel_per_s2, period_s)
-    direction = np.array([math.sqrt(0.5), math.sqrt(0.5)])
-    act = simulate_xy(loops, np.outer(s, direction), period_s)
-    normal = np.array([-direction[1], direction[0]])
-    return float(np.max(np.abs(act @ normal)))
-
-
-def circle_contour_error(loops, feed_per_min: float, accel_per_s2: float, period_s: float,
-                         radius: float = 1.0) -> float:
-    """Range of the radial error (max - min) over one full circle, in units."""
-    s = trapezoid_s(2.0 * math.pi * radius, feed_per_min / 60.0, accel_per_s2, period_s)
-    angle = s / radius
-    ref = np.column_stack([radius * np.cos(angle), radius * np.sin(angle)])
-    act = simulate_xy(loops, ref, period_s)
-    radial = np.hypot(act[:, 0], act[:, 1]) - radius
-    return float(radial.max() - radial.min())

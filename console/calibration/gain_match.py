@@ -21,27 +21,37 @@ class GainSample:
 
 
 def constant_speed_gain(t_s: np.ndarray, ref: np.ndarray, ferr: np.ndarray, loop_gain_guess_per_s: float) -> GainSample:
-    """Speed / mean following error over the part of a move where the reference speed is constant.
+    """Speed / mean following error over the last stretch of a trace where the reference speed is constant.
 
     The window starts a few loop time constants after the reference reaches
-    speed, so the transient of the acceleration has died out.
+    speed, so the transient of the acceleration has died out. Only the last
+    contiguous constant-speed stretch counts (a trace may hold earlier moves).
     """
     t = np.asarray(t_s, float)
     r = np.asarray(ref, float)
     e = np.asarray(ferr, float)
     vel = np.diff(r) / np.diff(t)
-    top = np.max(np.abs(vel))
-    steady = np.abs(np.abs(vel) - top) <= 1e-6 * max(top, 1e-12)
-    idx = np.flatnonzero(steady)
-    if top <= 0 or len(idx) < 10:
+    moving = np.flatnonzero(np.abs(vel) > 0)
+    if len(moving) == 0:
         raise ValueError("the move never ran at constant speed")
-    first, last = idx[0], idx[-1]
+    top = vel[moving[-1]]
+    for k in moving[::-1]:             # the speed of the last move's cruise: the largest of that move
+        if np.sign(vel[k]) != np.sign(top):
+            break
+        if abs(vel[k]) > abs(top):
+            top = vel[k]
+    steady = np.abs(vel - top) <= 1e-6 * abs(top)
+    idx = np.flatnonzero(steady)
+    last = idx[-1]
+    first = last
+    while first > 0 and steady[first - 1]:
+        first -= 1
     skip = SETTLE_LOOP_TIMES / loop_gain_guess_per_s
-    window = (t[1:] >= t[first] + skip) & (t[1:] <= t[last + 1]) & steady
-    if window.sum() < 10:
+    w = np.arange(first, last + 1) + 1              # rows whose reference step is at cruise speed
+    w = w[t[w] >= t[first + 1] + skip]
+    if len(w) < 10:
         raise ValueError("the constant-speed part of the move is too short")
-    w = np.flatnonzero(window) + 1
-    return GainSample(float(top), float(np.abs(e[w].mean())), int(len(w)))
+    return GainSample(float(abs(top)), float(abs(e[w].mean())), int(len(w)))
 
 
 def matching_factors(gains_per_s: dict[str, float], factors: dict[str, float], target_per_s: float) -> dict[str, float]:

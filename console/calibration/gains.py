@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any, Iterator
 
-from console.calibration.contour_model import AxisLoop, circle_contour_error, line_contour_error
+from console.calibration.contour_model import predict_contours
 from console.calibration.gain_match import GainSample, constant_speed_gain, matching_factors, mismatch_pct
 from console.calibration.machine import axis_index, command, home, move_by, power_on
 from console.calibration.wizard import Step, Wizard, WizardError
@@ -85,22 +85,10 @@ class GainsWizard(Wizard):
         if not {"x", "y"} <= set(self.axes):
             return
         p = self.profile
-
-        def loops(factors):
-            out = []
-            for a in ("x", "y"):
-                ax = p.axes[a]
-                kt_true = self.before[a] / (ax.pid.kp * self.factors_before[a])
-                out.append(AxisLoop(kt_true, ax.drive.tau_s, ax.pid.kp, ax.pid.kd, factors[a], ax.pid.ff1,
-                                    ax.counts_per_unit, p.dac_max_counts))
-            return tuple(out)
-
+        kt_true = {a: self.before[a] / (p.axes[a].pid.kp * self.factors_before[a]) for a in self.axes}
         for label, factors in (("before", self.factors_before), ("after", self.factors)):
-            lp = loops(factors)
-            self.contour[label] = {
-                "line45_max": round(line_contour_error(lp, self.feed, p.accel, p.period_s, 2.0 * self.unit), 7),
-                "circle_range": round(circle_contour_error(lp, self.feed, p.accel, p.period_s, 1.0 * self.unit), 7),
-            }
+            errors = predict_contours(p, kt_true, factors, self.feed, 2.0 * self.unit)
+            self.contour[label] = {k: round(v, 7) for k, v in errors.items()}
 
     # --- results ---
     def updates(self) -> dict[str, Any]:

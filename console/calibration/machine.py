@@ -89,3 +89,38 @@ def table_reading(status, axis: str) -> float:
     if value is None:
         raise WizardError(f"the card has no table-side sensor (dial gauge or linear encoder) on {axis}")
     return float(value)
+
+
+def run_program(client, profile, lines: list[str], watch: set[int], what: str,
+                timeout_s: float) -> Iterator[float]:
+    """Run G-code lines (ngc) through the planner; returns {line: [status, ...]} sampled every period.
+
+    Programs, unlike jogs, get the planner's backlash compensation, and they
+    need every axis homed.
+    """
+    from console.gcode import decode_text
+    status = client.status()
+    program = decode_text("\n".join(lines) + "\n", profile, "ngc", start=status.commanded_pos)
+    if program.errors:
+        raise WizardError(f"{what}: program refused: {program.errors[0].message}")
+    ack = client.load_program(program.blocks, what)
+    if not ack.ok:
+        raise WizardError(f"the engine refused the {what} program: {ack.reason}")
+    command(client, "run")
+    seen: dict[int, list] = {line: [] for line in watch}
+    period = profile.period_s
+    waited = 0.0
+    yield period
+    while True:
+        status = client.status()
+        if status.fault:
+            raise WizardError(f"fault during {what}: {status.fault}")
+        if status.state != "AUTO":
+            return seen
+        if status.line in seen:
+            seen[status.line].append(status)
+        if waited > timeout_s:
+            command(client, "abort")
+            raise WizardError(f"the {what} program did not finish in {timeout_s:.0f} s")
+        yield period
+        waited += period

@@ -6,9 +6,11 @@ from typing import Any, Iterator
 
 import numpy as np
 
-from console.calibration.machine import axis_index, command, home, move_by, power_on, table_reading
-from console.calibration.pitch_table import PitchTable, build_table, errors, peak_error, points
+from console.calibration.machine import axis_index, command, home, power_on, run_program, table_reading
+from console.calibration.pitch_table import PitchTable, build_table, peak_error, points
 from console.calibration.wizard import Step, Wizard, WizardError
+
+DWELL_S = 0.3            # at each point: the loop settles, then the last sample is read
 
 
 class PitchWizard(Wizard):
@@ -33,7 +35,6 @@ class PitchWizard(Wizard):
         self.ref_error = 0.0
         self.err_before: tuple[np.ndarray, np.ndarray] | None = None
         self.err_after: tuple[np.ndarray, np.ndarray] | None = None
-        self._target = 0.0
         super().__init__(client, profile, **kw)
 
     def build_steps(self) -> list[Step]:
@@ -48,34 +49,42 @@ class PitchWizard(Wizard):
                  f"{len(self.check)} points (nodes and midpoints)", self._verify),
         ]
 
-    def _go(self, pos: float) -> Iterator[float]:
-        step = pos - self._target
-        if abs(step) > 1e-12:
-            yield from move_by(self.client, self.axis, step, self.feed, settle_s=0.15)
-        self._target = pos
+    def _traverse(self, where: np.ndarray, table: PitchTable | None) -> Iterator[float]:
+        """Table-minus-command error at each point, approached in + and then in -, as one program.
 
-    def _traverse(self, where: np.ndarray) -> Iterator[float]:
-        """Table-minus-command error at each point, approached in + and then in -."""
-        out = []
+        A program (not jogs) so the planner's backlash compensation acts, as it
+        will when parts are cut. The engine does not apply `pitch_map` yet, so
+        with a table the program's targets carry the trims themselves: exactly
+        the correction the engine should add to the reference.
+        """
+        letter = self.axis.upper()
+        lines, stops = ["G90"], {}
         for direction, order in ((1, where), (-1, where[::-1])):
-            yield from self._go(order[0] - direction * self.margin)
-            readings = []
+            lines.append(f"G1 {letter}{order[0] - direction * self.margin:.6f} F{self.feed:g}")
             for p in order:
-                yield from self._go(p)
-                readings.append(table_reading(self.client.status(), self.axis))
-            err = errors(np.array(readings), order)
-            out.append(err if direction > 0 else err[::-1])
-        return out[0], out[1]
+                trim = table.trim(p, direction) if table is not None else 0.0
+                lines.append(f"G1 {letter}{p + trim:.6f}")
+                lines.append(f"G4 P{DWELL_S:g}")
+                stops[len(lines)] = (direction, p)
+        lines.append("M2")
+        timeout = 2.0 * len(where) * (DWELL_S + self.spacing / (self.feed / 60.0) + 1.0) + 60.0
+        seen = yield from run_program(self.client, self.profile, lines, set(stops), "pitch traverse", timeout)
+        err = {1: {}, -1: {}}
+        for line, (direction, p) in stops.items():
+            rows = seen[line]
+            if not rows:
+                raise WizardError(f"no reading at {p:g}")
+            err[direction][p] = table_reading(rows[-1], self.axis) - p   # the last sample of the dwell
+        return (np.array([err[1][p] for p in where]), np.array([err[-1][p] for p in where]))
 
     def _measure(self) -> Iterator[float]:
         yield from power_on(self.client)
-        yield from home(self.client, (self.axis,))
+        yield from home(self.client, self.profile.homing_order)
         table_reading(self.client.status(), self.axis)             # fails early without a sensor
-        self._target = self.client.status().commanded_pos[self.i]
         command(self.client, "set_axis", axis=self.axis, pitch_map=[])
         original = [[p.pos, p.fwd, p.rev] for p in self.profile.axes[self.axis].pitch_map]
         self.on_cancel(lambda: self.client.command("set_axis", axis=self.axis, pitch_map=original))
-        fwd, rev = yield from self._traverse(self.nodes)
+        fwd, rev = yield from self._traverse(self.nodes, None)
         self.err_before = (fwd, rev)
         self.ref_error = float(fwd[0])
         self.table = build_table(self.nodes, fwd, rev)
@@ -85,7 +94,7 @@ class PitchWizard(Wizard):
         if self.table is None:
             raise WizardError("measure first")
         command(self.client, "set_axis", axis=self.axis, pitch_map=self.table.rows())
-        fwd, rev = yield from self._traverse(self.check)
+        fwd, rev = yield from self._traverse(self.check, self.table)
         self.err_after = (fwd, rev)
         self.note(f"peak error with the map {self.peak_after:.5f}")
 

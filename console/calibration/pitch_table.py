@@ -22,7 +22,7 @@ class PitchTable:
 
     def rows(self, decimals: int = 6) -> list[list[float]]:
         """[[position, forward, reverse], ...] for the profile's `pitch_map` key."""
-        return [[round(float(p), decimals), round(float(f), decimals), round(float(r), decimals)]
+        return [[round(float(p), decimals), round(float(f), decimals) + 0.0, round(float(r), decimals) + 0.0]
                 for p, f, r in zip(self.pos, self.fwd, self.rev)]
 
     def trim(self, pos: float, direction: int) -> float:

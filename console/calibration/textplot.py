@@ -22,7 +22,8 @@ def plot_lines(xs: Sequence[float], series: dict[str, Sequence[float]], *, width
     if x_hi - x_lo < 1e-12:
         x_hi = x_lo + 1.0
     grid = [[" "] * width for _ in range(height)]
-    for mark, values in zip(MARKS, series.values()):
+    # the first series is drawn last so it stays on top where curves overlap
+    for mark, values in reversed(list(zip(MARKS, series.values()))):
         for xv, yv in zip(x, values):
             if not math.isfinite(yv):
                 continue

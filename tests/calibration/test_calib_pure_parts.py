@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 
 from console.calibration.backlash_stats import backlash_stats, lost_motion
-from console.calibration.contour_model import AxisLoop, circle_contour_error, line_contour_error, trapezoid_s
+from console.calibration.contour_model import identified_profile, predict_contours
 from console.calibration.gain_match import constant_speed_gain, matching_factors, mismatch_pct
 from console.calibration.pitch_table import build_table, errors, peak_error, points
 from console.calibration.textplot import plot_lines
+from console.profile import load_profile
 
 
 def test_backlash_stats_proposal_rounds_to_blu():
@@ -74,24 +75,21 @@ def test_matching_factors_and_mismatch():
     assert mismatch_pct({"x": 37.5, "y": 36.7}) == pytest.approx(100 * 0.8 / 37.1)
 
 
-def _loops(kx, ky, fx=1.0, fy=1.0):
-    return tuple(AxisLoop(k, 0.03, 1.0, 0.03, f, 0.0, 10000.0, 127) for k, f in ((kx, fx), (ky, fy)))
-
-
 def test_gain_mismatch_makes_contour_error_and_matching_removes_it():
-    period = 1 / 150
-    mismatched = _loops(37.5, 36.7)
-    matched = _loops(37.5, 36.7, 37.1 / 37.5, 37.1 / 36.7)
-    before = line_contour_error(mismatched, 24.0, 1.0, period)
-    after = line_contour_error(matched, 24.0, 1.0, period)
-    assert before > 1.5e-4 * 0.5 and after < before / 2
-    assert circle_contour_error(matched, 24.0, 1.0, period) < circle_contour_error(mismatched, 24.0, 1.0, period)
+    p = load_profile("lc30a")
+    kt = {"x": 37.47, "y": 36.73, "z": 37.1}
+    before = predict_contours(p, kt, {"x": 1.0, "y": 1.0, "z": 1.0}, 24.0, 2.0)
+    after = predict_contours(p, kt, {a: 37.1 / k for a, k in kt.items()}, 24.0, 2.0)
+    assert before["line45_max"] > 1.2e-4 > after["line45_max"]
+    assert after["circle_max"] < before["circle_max"]
 
 
-def test_trapezoid_reaches_the_end():
-    s = trapezoid_s(1.0, 0.4, 1.0, 1 / 150)
-    assert s[-1] == pytest.approx(1.0) and np.all(np.diff(s) >= -1e-12)
-    assert np.max(np.diff(s)) * 150 == pytest.approx(0.4, rel=1e-6)
+def test_identified_profile_carries_the_measured_gain():
+    p = load_profile("lc30a")
+    m = identified_profile(p, {"x": 40.0}, {"x": 0.9})
+    assert m.axes["x"].gain_factor == 0.9 and m.axes["x"].backlash == 0.0
+    model_kt = m.sim.axes["x"].rpm_at_full_scale / p.axes["x"].drive.rpm_at_full_scale * p.axis_model("x").kt_per_s
+    assert model_kt == pytest.approx(40.0)
 
 
 def test_text_plot_marks_every_series():

@@ -81,7 +81,7 @@ def machine_on(eng):
         raise Refused("machine is already on")
     need(eng, S.OFF)
     eng.ref[:] = eng.actual
-    eng.path_ref[:] = eng.actual
+    eng.path_ref[:] = eng.actual - eng.comp
     eng.clu.reset(eng.raw)
     eng.enabled = True
     eng.client_lost = False

@@ -57,6 +57,7 @@ class Engine:
         # per-sample numbers (units, units/s, units/s^2)
         self.ref = np.zeros(3)
         self.path_ref = np.zeros(3)
+        self.comp = np.zeros(3)              # backlash offset (motor - path) the last program left in place
         self.vel = np.zeros(3)
         self.acc = np.zeros(3)
         self.actual = np.zeros(3)
@@ -81,10 +82,11 @@ class Engine:
 
     # ------------------------------------------------------------------ helpers for the sources
     def make_planner(self, blocks):
+        # from the motor position: the planner knows no backlash state to start with (see decisions)
         if self.planner_factory is not None:
-            return self.planner_factory(self.profile, blocks, tuple(self.path_ref))
+            return self.planner_factory(self.profile, blocks, tuple(self.ref))
         from console.engine.program import make_planner
-        return make_planner(self.profile, blocks, self.path_ref)
+        return make_planner(self.profile, blocks, self.ref)
 
     def apply_overrides(self, src=None) -> None:
         src = src if src is not None else self.source
@@ -146,7 +148,7 @@ class Engine:
             self._advance()
         else:
             self.ref[:] = self.actual        # amps off: the reference follows the axis
-            self.path_ref[:] = self.actual
+            self.path_ref[:] = self.actual - self.comp
             self.vel[:] = 0.0
             self.acc[:] = 0.0
         # 5. CLU: PID per axis -> DAC counts
@@ -215,6 +217,8 @@ class Engine:
                 self.set_state(TaskState.OFF)
             return
         still = src.tick(self)
+        if not still and src.name in ("program", "mdi"):
+            self.comp[:] = self.ref - self.path_ref   # the takeup stays in the mechanics after the program
         if not still:
             self.source = None
             self.vel[:] = 0.0
@@ -223,7 +227,7 @@ class Engine:
             if self.state in (TaskState.JOG, TaskState.HOMING, TaskState.AUTO, TaskState.MDI):
                 self.set_state(TaskState.IDLE)
         if self.source is None or self.source.name not in ("program", "mdi"):
-            self.path_ref[:] = self.ref
+            self.path_ref[:] = self.ref - self.comp
         if self.client_lost and self.source is None and self.enabled:
             self.drop_amps()
             self.set_state(TaskState.OFF)

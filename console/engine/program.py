@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from console.engine.api import AutoState, TaskState
-from console.gcode.canon import BLOCK_DTYPE, Kind
+from console.gcode.canon import BLOCK_DTYPE
 
 PLANNER_TO_AUTO = {"RUNNING": AutoState.RUNNING, "HOLDING": AutoState.RUNNING, "HELD": AutoState.HELD,
                    "STEP_WAIT": AutoState.STEP_WAIT, "STOPPED": AutoState.STOPPED, "DONE": AutoState.NONE}
@@ -42,7 +42,8 @@ class ProgramSource:
         self.mdi = mdi
         self.blocks = blocks
         self.first_block = first_block
-        self.planner = planner if planner is not None else make_planner(eng.profile, blocks, eng.path_ref)
+        self.planner = planner if planner is not None else make_planner(eng.profile, blocks, eng.ref)
+        eng.comp[:] = 0.0         # the planner starts from the motor position with no takeup of its own
         self.aborted = False
         self.last_block = -1
         self.auto_state = AutoState.RUNNING
@@ -80,19 +81,15 @@ class ProgramSource:
         return more
 
     def _event(self, eng, kind: str, line: int, value: float) -> None:
-        if kind == "spindle":
-            eng.spindle_rpm = float(value)
-            eng.spindle_dir = self._spindle_direction(line) if value else 0
+        if kind == "spindle":            # signed rpm: + M3, - M4, 0 off
+            eng.spindle_rpm = abs(float(value))
+            eng.spindle_dir = (value > 0) - (value < 0)
         elif kind in ("stop", "optional_stop"):
             eng.emit("message", f"program stop (line {line}): resume to continue", line=int(line))
         elif kind == "tool":
             eng.emit("message", f"tool change to T{int(value)} (line {line})", line=int(line), tool=int(value))
         elif kind == "coolant":
             eng.emit("message", f"coolant {int(value)} (line {line})", line=int(line))
-
-    def _spindle_direction(self, line: int) -> int:
-        hits = self.blocks[(self.blocks["line"] == line) & (self.blocks["kind"] == Kind.SPINDLE)]
-        return int(hits["direction"][0]) if len(hits) else 1
 
     def finished(self, eng) -> None:
         eng.auto_state = AutoState.NONE

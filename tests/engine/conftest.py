@@ -73,3 +73,22 @@ def fast_home(client, profile):
     assert client.wait_until(lambda s: s.state.value != "HOMING", 200.0, 0.5)
     assert all(client.status().homed)
     return client.events()
+
+
+def quick_profile(profile):
+    """Axes start near their switches and latch fast, so homing takes a few seconds of engine time."""
+    quick = sim_start(profile, x=-0.2, y=-0.2, z=0.2)
+    axes = {n: dataclasses.replace(a, homing=dataclasses.replace(a.homing, latch_vel=6.0))
+            for n, a in quick.axes.items()}
+    return dataclasses.replace(quick, axes=axes)
+
+
+@pytest.fixture
+def homed(profile):
+    """A virtual client, machine on and every axis homed (quick profile)."""
+    quick = quick_profile(profile)
+    c = connect(quick, virtual=True, card=RecordingCard(SimCard(quick)))
+    assert c.estop_reset().ok and c.machine_on().ok
+    fast_home(c, quick)
+    yield c
+    c.close()

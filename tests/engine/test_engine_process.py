@@ -1,24 +1,15 @@
 """The real engine process on the wall clock: outcomes only (no timing is asserted)."""
 
-import dataclasses
 import subprocess
 import sys
 
 import pytest
 
-from conftest import sim_start
+from conftest import quick_profile as _quick_profile
 from console.engine import TaskState as S, connect
 from console.gcode.canon import Block, Kind, blocks_to_array
 
 pytestmark = pytest.mark.realtime
-
-
-def _quick_profile(profile):
-    """Axes start near their switches and latch fast, so homing on the real clock takes seconds."""
-    quick = sim_start(profile, x=-0.2, y=-0.2, z=0.2)
-    axes = {n: dataclasses.replace(a, homing=dataclasses.replace(a.homing, latch_vel=6.0))
-            for n, a in quick.axes.items()}
-    return dataclasses.replace(quick, axes=axes)
 
 
 def _wait(client, predicate, timeout_s):

@@ -1,0 +1,175 @@
+"""`mill-console run FILE [--profile P] [--card C] [--virtual] [--json]`: verify, home and run through the engine."""
+
+from __future__ import annotations
+
+import sys
+
+import numpy as np
+
+from console.commands.common import (EXIT_OK, EXIT_REFUSED, EXIT_USAGE, CliError, add_dialect_option,
+                                     add_json_option, add_profile_option, emit_json, guarded, profile_or_exit)
+
+AXES = ("x", "y", "z")
+POLL_S = 0.1                 # status poll (engine time on the virtual clock, wall time otherwise)
+HOMING_TIMEOUT_S = 600.0
+SETTLE_S = 0.5               # after the program ends, before the final position is read
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument("file", metavar="FILE", help="part program")
+    add_profile_option(parser)
+    add_dialect_option(parser)
+    parser.add_argument("--card", default="sim", metavar="sim|serial:PATH", help="card to run on (default: sim)")
+    parser.add_argument("--virtual", action="store_true",
+                        help="run the engine in-process on a virtual clock (as fast as possible)")
+    add_json_option(parser)
+
+
+@guarded
+def run(args) -> int:
+    profile = profile_or_exit(args.profile)
+    start = tuple(profile.axes[a].homing.offset for a in AXES)     # where homing leaves the machine
+    report = _verify(args, profile, start)
+    client = _connect(profile, args)
+    try:
+        result = _execute(client, profile, report, args)
+    finally:
+        client.close()
+    if args.json:
+        emit_json(result)
+    else:
+        _print(result, profile)
+    return EXIT_OK if result["ok"] else EXIT_REFUSED
+
+
+def _verify(args, profile, start):
+    from console.gcode.verify import verify_program
+    try:
+        report = verify_program(args.file, profile, args.dialect, start=start)
+    except IsADirectoryError:
+        raise CliError(f"{args.file} is a directory, not a program file", EXIT_USAGE) from None
+    except FileNotFoundError:
+        raise CliError(f"{args.file}: no such file", EXIT_USAGE) from None
+    except OSError as exc:
+        raise CliError(f"cannot read {args.file}: {exc.strerror or exc}", EXIT_USAGE) from None
+    for e in report.program.errors + [w for w in report.warnings if w.code == "W005"]:
+        print(f"{args.file}:{e.line}:{e.col}: {e.code} {e.message}", file=sys.stderr)
+    if not report.ok:
+        raise CliError(f"{len(report.program.errors)} error(s) in the program: not run", EXIT_REFUSED)
+    if not report.within_soft_limits:
+        raise CliError("the program leaves the soft limits: not run", EXIT_REFUSED)
+    if len(report.program.blocks) == 0:
+        raise CliError("the program has no blocks: nothing to run", EXIT_REFUSED)
+    return report
+
+
+def _connect(profile, args):
+    from console.cards.factory import CardSpecError
+    from console.engine import connect
+    try:
+        return connect(profile, args.card, virtual=args.virtual)
+    except CardSpecError as exc:
+        raise CliError(str(exc), EXIT_USAGE) from None
+    except (OSError, RuntimeError) as exc:
+        raise CliError(f"cannot start the engine: {exc}", EXIT_USAGE) from None
+
+
+class _Progress:
+    """A rich progress bar on stderr (block and line); nothing when stderr is not a terminal."""
+
+    def __init__(self, total: int):
+        self.bar = None
+        if sys.stderr.isatty():
+            from rich.console import Console
+            from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+            self.bar = Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed}/{task.total}"),
+                                TimeElapsedColumn(), console=Console(file=sys.stderr), transient=True)
+            self.bar.start()
+            self.task = self.bar.add_task("starting", total=total)
+
+    def show(self, what: str, done: int) -> None:
+        if self.bar is not None:
+            self.bar.update(self.task, description=what, completed=done)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.stop()
+
+
+def _execute(client, profile, report, args) -> dict:
+    blocks = report.program.blocks
+    faults: list[str] = []
+    bar = _Progress(len(blocks))
+    try:
+        for step in (client.estop_reset, client.machine_on):
+            ack = step()
+            if not ack.ok:
+                return _result(False, blocks, 0.0, np.zeros(3), client.status(), [ack.reason])
+        ack = client.home()
+        if not ack.ok or not _wait(client, bar, faults, lambda s: s.state.value != "HOMING", HOMING_TIMEOUT_S,
+                                   lambda s: f"homing {s.homing_axis} ({s.homing_phase})"):
+            return _result(False, blocks, 0.0, np.zeros(3), client.status(), faults or [ack.reason or "homing"])
+        if not all(client.status().homed):
+            return _result(False, blocks, 0.0, np.zeros(3), client.status(), faults or ["homing failed"])
+        for ack in (client.load_program(blocks, args.file), client.run()):
+            if not ack.ok:
+                return _result(False, blocks, 0.0, np.zeros(3), client.status(), [ack.reason])
+        t0 = client.status().time_s
+        client.trace()                                   # start the ferror window after homing
+        ferr_max = np.zeros(3)
+        ended = _wait(client, bar, faults, lambda s: s.state.value != "AUTO", float("inf"),
+                      lambda s: f"block {s.block_index}/{s.blocks_total} line {s.line}", ferr_max)
+        t1 = client.status().time_s
+        client.sleep(SETTLE_S)
+        final = client.status()
+        _collect(client, faults)
+        ok = ended and not faults and final.state.value == "IDLE" and final.engine_alive
+        return _result(ok, blocks, t1 - t0, ferr_max, final, faults)
+    finally:
+        bar.close()
+
+
+def _wait(client, bar, faults, done, timeout_s, describe, ferr_max=None) -> bool:
+    """Poll until done(status); track faults and the largest following error. False on fault or timeout."""
+    waited = 0.0
+    while waited <= timeout_s:
+        client.sleep(POLL_S)
+        waited += POLL_S
+        st = client.status()
+        if ferr_max is not None:
+            rows = client.trace(POLL_S * 2)
+            if len(rows):
+                np.maximum(ferr_max, np.abs(rows["ferr"]).max(axis=0), out=ferr_max)
+        _collect(client, faults)
+        bar.show(describe(st), st.block_index)
+        if st.state.value in ("FAULT", "ESTOP") or not st.engine_alive:
+            faults.append(st.fault or st.state.value) if not faults else None
+            return False
+        if done(st):
+            return True
+    faults.append("timed out")
+    return False
+
+
+def _collect(client, faults: list) -> None:
+    for e in client.events():
+        if e.kind == "fault" and e.text not in faults:
+            faults.append(e.text)
+
+
+def _result(ok, blocks, sim_time_s, ferr_max, st, faults) -> dict:
+    return {"ok": bool(ok), "blocks": int(len(blocks)), "sim_time_s": float(sim_time_s),
+            "max_following_error": {a: float(v) for a, v in zip(AXES, ferr_max)},
+            "final_position": {a: float(v) for a, v in zip(AXES, st.machine_pos)},
+            "faults": list(faults)}
+
+
+def _print(result: dict, profile) -> None:
+    u = profile.unit_name
+    fe, fp = result["max_following_error"], result["final_position"]
+    out = sys.stdout
+    out.write(f"{'ok' if result['ok'] else 'NOT OK'}: {result['blocks']} blocks in {result['sim_time_s']:.2f} s\n")
+    out.write(f"max following error  x {fe['x']:.5f}  y {fe['y']:.5f}  z {fe['z']:.5f} {u}\n")
+    out.write(f"final position       x {fp['x']:.5f}  y {fp['y']:.5f}  z {fp['z']:.5f} {u}\n")
+    for f in result["faults"]:
+        out.write(f"fault: {f}\n")

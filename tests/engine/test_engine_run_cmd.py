@@ -1,0 +1,72 @@
+"""`mill-console run`: verify first, home, run; JSON result; `--virtual` ends where `simulate` ends."""
+
+import json
+from pathlib import Path
+
+import pytest
+
+from console.cli import main
+
+LOGO = Path(__file__).resolve().parents[1] / "data" / "fig3_10_logo.nc"
+
+PROGRAM = """G20 G90 G17
+G0 X1.0 Y1.0 Z-0.1
+G1 X2.0 F18
+G2 X3.0 Y1.0 I0.5 J0
+G1 Y2.0
+M2
+"""
+
+
+@pytest.fixture
+def program(tmp_path):
+    path = tmp_path / "square.ngc"
+    path.write_text(PROGRAM)
+    return path
+
+
+def _run(capsys, *argv):
+    code = main(["run", *map(str, argv)])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_run_virtual_json_and_same_end_as_simulate(capsys, program, profile):
+    code, out, err = _run(capsys, program, "--dialect", "ngc", "--virtual", "--json")
+    assert code == 0, err
+    result = json.loads(out)
+    assert set(result) == {"ok", "blocks", "sim_time_s", "max_following_error", "final_position", "faults"}
+    assert result["ok"] and result["faults"] == [] and result["blocks"] > 0
+    assert result["sim_time_s"] > 0
+    ferr = result["max_following_error"]
+    assert 0 < ferr["x"] < profile.ferror and 0 < ferr["y"] < profile.ferror
+    # simulate, from its own start, ends on the same programmed point, as the table shows it
+    from console.gcode import decode_file
+    from console.offline.runner import default_start, simulate
+    start = default_start(profile)
+    blocks = decode_file(program, profile, "ngc", start=start).blocks
+    sim = simulate(profile, blocks, start=start)
+    sim_end = [float(blocks[blocks["kind"] <= 2]["end"][-1][i]) + sim.final_position_error[a]
+               for i, a in enumerate("xyz")]
+    blu = profile.blu
+    for i, a in enumerate("xyz"):
+        assert result["final_position"][a] == pytest.approx(sim_end[i], abs=3 * blu)
+
+
+def test_run_refuses_a_program_with_errors(capsys, tmp_path):
+    bad = tmp_path / "bad.ngc"
+    bad.write_text("G20 G90\nG1 X1 Y1 Q7 F10 G0\nM2\n")
+    code, out, err = _run(capsys, bad, "--dialect", "ngc", "--virtual", "--json")
+    assert code == 1 and out == "" and "not run" in err
+
+
+def test_run_refuses_leaving_soft_limits(capsys):
+    code, out, err = _run(capsys, LOGO, "--virtual")
+    assert code == 1 and "soft limits" in err and "W005" in err
+
+
+def test_run_missing_file_and_bad_card_are_usage_errors(capsys, program):
+    code, _, err = _run(capsys, "/nonexistent/prog.ngc", "--virtual")
+    assert code == 2 and "no such file" in err
+    code, _, err = _run(capsys, program, "--dialect", "ngc", "--card", "usb3", "--virtual")
+    assert code == 2 and "unknown card" in err and "Traceback" not in err

@@ -97,6 +97,7 @@ class SyncLink(_BaseLink):
 
     def send(self, command: str, /, **args: Any) -> None:
         self._execute(command, args)
+        self._read(with_trace=False)  # the next key sees the state this command left
 
     def poll(self, with_trace: bool = True) -> None:
         self._read(with_trace)

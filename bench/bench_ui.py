@@ -1,0 +1,74 @@
+"""UI benchmark: DRO refresh rate and UI-process CPU while the engine runs at 1 kHz (bench-mill-mm)."""
+
+from __future__ import annotations
+
+import asyncio
+import time
+
+from console.profile import load_profile
+
+GOAL_REFRESH_HZ = 20.0
+GOAL_CPU_PCT = 30.0
+
+
+def _client(profile):
+    """The engine process if it can start here, else the in-process virtual engine (its CPU then counts)."""
+    from console.engine import connect
+    try:
+        return connect(profile, "sim", virtual=False), False
+    except Exception as exc:
+        print(f"  engine process unavailable ({type(exc).__name__}: {exc}); in-process virtual engine")
+        return connect(profile, "sim", virtual=True), True
+
+
+async def _measure(profile, size, seconds: float) -> dict:
+    from console.ui.app import MillApp
+    from console.ui.link import ThreadLink
+
+    client, virtual = _client(profile)
+    app = MillApp(ThreadLink(client, virtual=virtual), profile)
+    try:
+        async with app.run_test(size=size) as pilot:
+            for key in ("f1", "f2"):
+                await pilot.press(key)
+                await asyncio.sleep(0.3)
+            dro, plot = app.main.query_one("#dro"), app.main.query_one("#plot")
+            await asyncio.sleep(0.5)
+            renders0, redraws0, polls0 = dro.renders, plot.redraws, app.main._polls
+            cpu0, wall0 = time.process_time(), time.perf_counter()
+            direction, next_flip = 1, wall0 + 1.0
+            while time.perf_counter() - wall0 < seconds:
+                if time.perf_counter() > next_flip:   # back and forth so the DRO keeps changing
+                    direction, next_flip = -direction, next_flip + 1.0
+                await pilot.press("right" if direction > 0 else "left")  # a key repeat renews the jog
+                await asyncio.sleep(0.1)
+            wall = time.perf_counter() - wall0
+            cpu = time.process_time() - cpu0
+            status = app.link.snapshot.status
+            polls = app.main._polls
+            return {"size": f"{size[0]}x{size[1]}", "virtual": virtual, "wall_s": wall,
+                    "dro_hz": (dro.renders - renders0) / wall, "plot_hz": (plot.redraws - redraws0) / wall,
+                    "cpu_pct": 100.0 * cpu / wall, "poll_hz": (polls - polls0) / wall,
+                    "log": [s.text for s in app.main.query_one("#log").lines][-3:], "engine_hz": status.loop.rate_hz,
+                    "policy": status.loop.policy, "state": status.state.value}
+    finally:
+        client.close()
+
+
+def run(quick: bool = False) -> None:
+    profile = load_profile("bench-mill-mm")
+    seconds = 3.0 if quick else 10.0
+    print(f"profile {profile.name}: engine {profile.sample_hz:.0f} Hz; jogging X back and forth {seconds:.0f} s "
+          f"per size (headless Textual, the full render pipeline runs)")
+    rows = [asyncio.run(_measure(profile, size, seconds)) for size in ((80, 24), (160, 48))]
+    print(f"{'size':>8} {'DRO refresh/s':>14} {'plot redraw/s':>14} {'UI CPU % core':>14} "
+          f"{'engine Hz':>10}  engine")
+    for r in rows:
+        where = "in UI process (virtual, CPU included)" if r["virtual"] else f"own process ({r['policy']})"
+        print(f"{r['size']:>8} {r['dro_hz']:>14.1f} {r['plot_hz']:>14.1f} {r['cpu_pct']:>14.1f} "
+              f"{r['engine_hz']:>10.0f}  {where}; state {r['state']}")
+    worst_hz = min(r["dro_hz"] for r in rows)
+    worst_cpu = max(r["cpu_pct"] for r in rows)
+    print(f"goal: >= {GOAL_REFRESH_HZ:.0f} refreshes/s -> {'met' if worst_hz >= GOAL_REFRESH_HZ else 'MISSED'}"
+          f" ({worst_hz:.1f}); < {GOAL_CPU_PCT:.0f}% of one core -> "
+          f"{'met' if worst_cpu < GOAL_CPU_PCT else 'MISSED'} ({worst_cpu:.1f}%)")

@@ -45,7 +45,8 @@ class Wizard:
         if save:
             self.steps.append(Step("Save to the profile", "", self._save_body))
         self.index = 0
-        self.state = "waiting"      # waiting | running | done | cancelled | failed
+        self.state = "waiting"      # waiting | running | cancelling (stopping) | done | cancelled | failed
+        self._after_stop = "cancelled"
         self._gen: Iterator[float] | None = None
 
     # --- to be provided by each wizard ---
@@ -73,29 +74,51 @@ class Wizard:
 
     def pump(self) -> float | None:
         """Advance the running step to its next wait; None when it is not running any more."""
-        if self.state != "running" or self._gen is None:
+        if self.state not in ("running", "cancelling") or self._gen is None:
             return None
         try:
             return float(next(self._gen))
         except StopIteration:
             self._gen = None
+            if self.state == "cancelling":
+                self.state = self._after_stop
+                return None
             self.index += 1
             self.state = "waiting" if self.index < len(self.steps) else "done"
             return None
         except (WizardError, ProfileError) as exc:
+            if self.state == "cancelling":
+                self.note(f"while cancelling: {exc}")
+                self._run_undo()
+                self._gen, self.state = None, self._after_stop
+                return None
             self._fail(str(exc))
             return None
 
     def cancel(self) -> None:
-        """Stop at once: close the step, undo runtime changes; the profile file is not touched."""
-        if self.state in ("done", "cancelled"):
+        """Stop at once; once the axes are at rest undo the runtime changes. The profile file is not touched.
+
+        The engine takes parameter changes only at rest, so a cancel during a
+        move goes through "cancelling" (pump it) before it is "cancelled".
+        """
+        if self.state in ("done", "cancelled", "cancelling", "failed"):
             return
         if self._gen is not None:
             self._gen.close()
-            self._gen = None
         self._stop_motion()
+        if self.state == "running":
+            self._gen = self._cancel_body()
+            self._after_stop = "cancelled"
+            self.state = "cancelling"
+        else:
+            self._gen = None
+            self._run_undo()
+            self.state = "cancelled"
+
+    def _cancel_body(self) -> Iterator[float]:
+        from console.calibration.machine import at_rest, wait_until
+        yield from wait_until(self.client, at_rest, 30.0, "stopping")
         self._run_undo()
-        self.state = "cancelled"
 
     def run_to_end(self, confirm: Callable[[Step], bool] = lambda step: True,
                    sleep: Callable[[float], None] | None = None) -> str:
@@ -106,7 +129,7 @@ class Wizard:
                 self.cancel()
                 break
             self.confirm()
-            while self.state == "running":
+            while self.state in ("running", "cancelling"):
                 wait = self.pump()
                 if wait:
                     sleep(wait)
@@ -121,25 +144,32 @@ class Wizard:
         self._undo.append(undo)
 
     def _fail(self, reason: str) -> None:
-        self._gen = None
+        """Stop, then (once at rest) undo the runtime changes, as a cancel does, and end "failed"."""
         self.error = reason
         self._stop_motion()
-        self._run_undo()
-        self.state = "failed"
+        self._gen = self._cancel_body()
+        self._after_stop = "failed"
+        self.state = "cancelling"
 
     def _run_undo(self) -> None:
         for undo in reversed(self._undo):
             try:
-                undo()
+                acks = undo()
             except Exception as exc:  # noqa: BLE001 - undo must try every change
                 self.note(f"undo failed: {exc}")
+                continue
+            for ack in acks if isinstance(acks, tuple) else (acks,):
+                if getattr(ack, "ok", True) is False:
+                    self.note(f"undo refused: {ack.reason}")
         self._undo.clear()
 
     def _stop_motion(self) -> None:
-        try:
-            self.client.command("jog_stop")
-        except Exception as exc:  # noqa: BLE001 - best effort while stopping
-            self.note(f"jog_stop failed: {exc}")
+        """Whatever moves decelerates to a stop: jogs, open-loop steps, the check programs."""
+        for name in ("jog_stop", "abort"):
+            try:
+                self.client.command(name)
+            except Exception as exc:  # noqa: BLE001 - best effort while stopping
+                self.note(f"{name} failed: {exc}")
 
     def _save_body(self) -> Iterator[float]:
         values = self.updates()

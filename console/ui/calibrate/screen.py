@@ -1,0 +1,205 @@
+"""CalibrateScreen: pick a wizard, then each step shows what will move and runs only on Enter; Esc cancels."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from textual.app import ComposeResult
+from textual.binding import Binding
+from textual.containers import Horizontal, Vertical, VerticalScroll
+from textual.screen import Screen
+from textual.widgets import DataTable, Footer, Label, OptionList, Static
+from textual.widgets.option_list import Option
+
+from console.calibration.catalog import WIZARDS, make_wizard
+from console.calibration.driver import Driver
+from console.ui.calibrate.results import plots, rows
+
+TICK_S = 1.0 / 30.0
+AXIS_CHOICES = ("all", "x", "y", "z")
+SINGLE_AXIS = ("backlash", "pitch")
+
+
+class CalibrateScreen(Screen):
+    """The wizards of console/calibration with a step-by-step guide; the profile changes only on Save."""
+
+    CSS_PATH = "calibrate.tcss"
+    BINDINGS = [
+        Binding("enter", "confirm", "Start / next step", priority=True, id="cal-confirm"),
+        Binding("escape", "cancel", "Cancel / back", priority=True, id="cal-cancel"),
+        Binding("m", "mark", "Needle moved", id="cal-mark"),
+        Binding("a", "toggle_auto", "Sensor / dial gauge", id="cal-auto"),
+        Binding("x", "axis('x')", "X", show=False),
+        Binding("y", "axis('y')", "Y", show=False),
+        Binding("z", "axis('z')", "Z", show=False),
+        Binding("0", "axis('all')", "All axes", show=False),
+    ]
+
+    def __init__(self, client, profile, *, name: str | None = None, wizard_options: dict | None = None):
+        super().__init__(name=name)
+        self.wizard_options = dict(wizard_options or {})     # e.g. {"repeats": 2} (tests, quick runs)
+        self.client = client
+        self.profile = profile
+        self.profile_path = Path(profile.path)
+        self.axis = "all"
+        self.auto = True
+        self.wizard = None
+        self.driver: Driver | None = None
+        self.outcome = ""           # "saved", "cancelled", "failed: ...", "done"
+
+    # --- layout ---
+    def compose(self) -> ComposeResult:
+        with Vertical(id="calibrate"):
+            yield Label(f"Calibrate: {self.profile.name}  ({self.profile_path})", id="cal-title")
+            with Horizontal(id="cal-body"):
+                with Vertical(id="cal-left"):
+                    yield OptionList(*[Option(f"{k}: {v}", id=k) for k, v in WIZARDS.items()], id="cal-list")
+                    yield Label("", id="cal-options")
+                with VerticalScroll(id="cal-right"):
+                    yield Label("Choose a wizard and press Enter.", id="cal-step")
+                    yield Label("", id="cal-moves")
+                    yield Label("", id="cal-live")
+                    yield DataTable(id="cal-results", show_cursor=False)
+                    yield Static("", id="cal-plot")
+                    yield Static("", id="cal-log")
+        yield Footer()
+
+    def on_mount(self) -> None:
+        self.query_one("#cal-results", DataTable).add_columns("result", "value")
+        self._show_options()
+        self.set_interval(TICK_S, self._tick)
+
+    # --- actions ---
+    def action_confirm(self) -> None:
+        w = self.wizard
+        if w is None:
+            option = self.query_one("#cal-list", OptionList)
+            if option.highlighted is None:
+                option.highlighted = 0
+            self._start(option.get_option_at_index(option.highlighted).id)
+        elif w.state == "waiting":
+            w.confirm()
+            self._show_step()
+        elif w.state in ("done", "cancelled", "failed"):
+            self._close_wizard()
+
+    def action_cancel(self) -> None:
+        w = self.wizard
+        if w is None:
+            self.app.pop_screen()
+            return
+        if w.state in ("waiting", "running"):
+            w.cancel()
+            self.outcome = "cancelled"
+            self._show_step()
+        elif w.state != "cancelling":
+            self._close_wizard()
+
+    def action_mark(self) -> None:
+        if self.wizard is not None and hasattr(self.wizard, "mark"):
+            self.wizard.mark()
+
+    def action_toggle_auto(self) -> None:
+        if self.wizard is None:
+            self.auto = not self.auto
+            self._show_options()
+
+    def action_axis(self, axis: str) -> None:
+        if self.wizard is None and axis in AXIS_CHOICES:
+            self.axis = axis
+            self._show_options()
+
+    def on_option_list_option_selected(self, event: OptionList.OptionSelected) -> None:
+        if self.wizard is None:
+            self._start(event.option.id)
+
+    # --- wizard lifecycle ---
+    def _start(self, name: str) -> None:
+        axis = None if self.axis == "all" else self.axis
+        if name in SINGLE_AXIS and axis is None:
+            axis = "x"
+        try:
+            self.wizard = make_wizard(name, self.client, self.profile, axis=axis, save=True, auto=self.auto,
+                                      profile_path=self.profile_path, **self.wizard_options)
+        except (ValueError, KeyError) as exc:
+            self.query_one("#cal-step", Label).update(f"cannot start {name}: {exc}")
+            return
+        manual = name == "backlash" and not self.auto
+        self.driver = Driver(self.wizard, paced=lambda: manual and self.wizard.index == 0)
+        self.outcome = ""
+        self.query_one("#cal-list", OptionList).disabled = True
+        self._show_step()
+
+    def _close_wizard(self) -> None:
+        self.wizard = None
+        self.driver = None
+        self.query_one("#cal-list", OptionList).disabled = False
+        self.query_one("#cal-list", OptionList).focus()
+        self.query_one("#cal-step", Label).update(f"{self.outcome or 'closed'}. Choose a wizard and press Enter.")
+        for wid in ("#cal-moves", "#cal-live"):
+            self.query_one(wid, Label).update("")
+
+    def _tick(self) -> None:
+        w = self.wizard
+        if w is None or self.driver is None:
+            return
+        before = (w.state, w.index)
+        if w.state in ("running", "cancelling"):
+            self.driver.tick()
+            gauge = getattr(w, "gauge", None)
+            live = f"running... engine time {self.client.status().time_s:.1f} s"
+            if gauge is not None and w.name == "backlash" and w.index == 0:
+                live += f"   dial gauge {gauge:+.4f} {self.profile.unit_name}"
+            self.query_one("#cal-live", Label).update(live)
+        if (w.state, w.index) != before:
+            if w.state == "done":
+                self.outcome = "saved" if w.saved_path else "done"
+            elif w.state == "failed":
+                self.outcome = f"failed: {w.error}"
+            elif w.state == "cancelled":
+                self.outcome = "cancelled"
+            self._show_step()
+            self._show_results()
+
+    # --- display ---
+    def _show_options(self) -> None:
+        sensor = "table-side sensor (auto)" if self.auto else "dial gauge: you press M"
+        self.query_one("#cal-options", Label).update(
+            f"axis: {self.axis.upper()} (keys X Y Z, 0 = all)\nbacklash: {sensor} (key A)")
+
+    def _show_step(self) -> None:
+        w = self.wizard
+        step_label = self.query_one("#cal-step", Label)
+        moves = self.query_one("#cal-moves", Label)
+        if w.state == "cancelling":
+            step_label.update("Cancelling: stopping the axes, then putting the engine's settings back...")
+            moves.update("")
+            return
+        if w.state in ("cancelled", "failed", "done"):
+            text = {"cancelled": "Cancelled: the profile is unchanged.",
+                    "failed": f"Failed: {w.error}. The profile is unchanged.",
+                    "done": f"Done. Saved to {w.saved_path} (previous kept as .bak)." if w.saved_path else "Done."}
+            step_label.update(text[w.state] + "  Enter or Esc: back to the list")
+            moves.update("")
+            return
+        step = w.step
+        step_label.update(f"{w.name}: step {w.index + 1} of {len(w.steps)}: {step.title}")
+        if step.title.startswith("Save"):
+            values = ", ".join(f"{k} = {v if not isinstance(v, list) else f'{len(v)} rows'}"
+                               for k, v in w.updates().items())
+            what = f"Nothing moves. Writes {values} to {w.profile_path} (previous kept as .bak)."
+        else:
+            what = f"Will move: {step.moves}" if step.moves else "Nothing moves."
+        hint = "Enter: go   Esc: cancel" if w.state == "waiting" else "running...   Esc: stop and cancel"
+        if w.name == "backlash" and not w.auto and w.index == 0 and w.state == "running":
+            hint += "   M: the needle moved"
+        moves.update(f"{what}\n{hint}")
+
+    def _show_results(self) -> None:
+        w = self.wizard
+        table = self.query_one("#cal-results", DataTable)
+        table.clear()
+        for key, value in rows(w.result()):
+            table.add_row(key, value)
+        self.query_one("#cal-plot", Static).update("\n".join(plots(w)))
+        self.query_one("#cal-log", Static).update("\n".join(w.log[-12:]))

@@ -1,0 +1,93 @@
+"""Pilot: the backlash wizard walked to a saved profile, and cancelled halfway leaving the file byte-identical."""
+
+import shutil
+
+import pytest
+from textual.app import App
+
+from console.engine import connect
+from console.profile import PROFILE_DIR, load_profile, save_profile_values
+from console.ui.calibrate import CalibrateScreen
+
+
+class Host(App):
+    def __init__(self, client, profile):
+        super().__init__()
+        self.client, self.profile = client, profile
+
+    def on_mount(self) -> None:
+        self.push_screen(CalibrateScreen(self.client, self.profile, wizard_options={"repeats": 2}))
+
+
+@pytest.fixture
+def setup(tmp_path):
+    path = tmp_path / "mill.toml"
+    shutil.copy(PROFILE_DIR / "lc30a.toml", path)
+    save_profile_values(path, {"axes.z.backlash": 0.003})     # a wrong value the wizard must fix
+    (tmp_path / "mill.toml.bak").unlink()
+    profile = load_profile(path)
+    client = connect(profile, "sim", virtual=True)
+    yield path, profile, client
+    client.close()
+
+
+async def _until(pilot, predicate, polls=2000):
+    for _ in range(polls):
+        if predicate():
+            return
+        await pilot.pause(0.01)
+    raise AssertionError("timed out waiting for the wizard")
+
+
+async def test_backlash_wizard_walks_to_a_saved_profile(setup):
+    path, profile, client = setup
+    original = path.read_bytes()
+    app = Host(client, profile)
+    async with app.run_test() as pilot:
+        screen = app.screen
+        await pilot.press("z", "enter")                 # wizard 1 (backlash) on Z
+        w = screen.wizard
+        assert w.name == "backlash" and w.axis == "z" and w.state == "waiting"
+        assert "Z moves" in str(screen.query_one("#cal-moves").render())
+        await pilot.press("enter")                      # confirm: measure
+        await _until(pilot, lambda: w.state == "waiting" and w.index == 1)
+        assert path.read_bytes() == original            # nothing saved yet
+        await pilot.press("enter")                      # confirm: check with compensation
+        await _until(pilot, lambda: w.state == "waiting" and w.index == 2)
+        assert "Nothing moves" in str(screen.query_one("#cal-moves").render())
+        await pilot.press("enter")                      # confirm: save
+        await _until(pilot, lambda: w.state == "done")
+        assert screen.outcome == "saved"
+    saved = load_profile(path)
+    assert saved.axes["z"].backlash == pytest.approx(0.0010, abs=1e-9)
+    assert path.with_name("mill.toml.bak").read_bytes() == original
+    assert w.result()["residual"] <= 1e-4
+
+
+async def test_cancel_halfway_leaves_the_profile_byte_identical(setup):
+    path, profile, client = setup
+    original = path.read_bytes()
+    app = Host(client, profile)
+    async with app.run_test() as pilot:
+        screen = app.screen
+        await pilot.press("z", "enter", "enter")        # start the wizard, confirm the measuring step
+        w = screen.wizard
+        await _until(pilot, lambda: w.state == "waiting" and w.index == 1)
+        assert len(w.samples) == 2
+        t0 = client.status().time_s
+        await pilot.press("enter")                      # the check step: homes, then runs a program
+        await _until(pilot, lambda: client.status().time_s > t0 + 2.0)
+        assert w.state == "running" and client.status().state == "HOMING"
+        await pilot.press("escape")
+        assert w.state in ("cancelling", "cancelled")   # the axes decelerate before settings go back
+        await _until(pilot, lambda: w.state == "cancelled")
+        await pilot.pause()
+        assert screen.outcome == "cancelled"
+        assert "unchanged" in str(screen.query_one("#cal-step").render())
+        await pilot.press("escape")                     # back to the list
+        assert screen.wizard is None
+    assert path.read_bytes() == original
+    assert not path.with_name("mill.toml.bak").exists()
+    # the runtime changes (compensation off, then on with the proposal) were undone in the engine
+    assert client.engine.profile.backlash_mode == profile.backlash_mode
+    assert client.engine.profile.axes["z"].backlash == pytest.approx(0.003)

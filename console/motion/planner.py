@@ -57,7 +57,8 @@ class Planner:
             n = [ramp_samples(b, speed, accel, p.sample_hz) for b in p.backlash]
             self._ramp = OffsetRamp(p.backlash, n, 1e-6 * p.blu)
         self._op = None
-        self._s = self._v = self._len = 0.0
+        self._s = self._v = self._vs = self._len = 0.0
+        self._takeup_sample = False
         self._k = self._n1 = self._n12 = self._ntot = 0
         self._rate = self._dlast = 0.0
         self._nominal = True
@@ -98,9 +99,14 @@ class Planner:
         return (self._rx, self._ry, self._rz)
 
     @property
+    def in_takeup(self) -> bool:
+        """True while a backlash takeup move runs (the motor moves, the path stands still)."""
+        return self._takeup_sample
+
+    @property
     def speed_blu(self) -> float:
-        """Current speed along the op, BLU/sample (for tests)."""
-        return self._v
+        """Speed of the last sample along its op, BLU/sample (0 when standing still)."""
+        return self._vs
 
     # ---- operator controls ----
     def set_feed_override(self, f: float) -> None:
@@ -203,6 +209,7 @@ class Planner:
         if kind == O.MOVE or kind == O.TAKEUP:
             self._move_sample(op)
         elif kind == O.DWELL:
+            self.line, self.block_index = op.line, op.block_index
             self._dwell_left -= 1
             self._still()
             if self._dwell_left <= 0:
@@ -241,7 +248,9 @@ class Planner:
             s = self._s + v
             if s >= L - 1e-9:
                 s, done = L, True
-        self._s, self._v = s, v
+        self._s, self._v, self._vs = s, v, v
+        self.line, self.block_index = op.line, op.block_index
+        self._takeup_sample = op.kind == O.TAKEUP
         u = s / L
         if op.kind == O.MOVE:
             x, y, z = op.path.point(u)
@@ -276,6 +285,8 @@ class Planner:
             self._ramp.update(0.0, 0.0, 0.0)
             self._cx, self._cy, self._cz = self._ramp.offset
         self.feed_per_min = 0.0
+        self._vs = 0.0
+        self._takeup_sample = False
         self._output()
 
     def _output(self) -> None:
@@ -327,7 +338,6 @@ class Planner:
                     self.line, self.block_index = op.line, op.block_index
                 self._after_queue()
                 return
-            self.line, self.block_index = op.line, op.block_index
             kind = op.kind
             if kind == O.EVENT:
                 self._events.append(op.event)
@@ -335,6 +345,7 @@ class Planner:
                 if op.optional and not self._optional_stop:
                     continue
                 self._events.append(op.event)
+                self.line, self.block_index = op.line, op.block_index
                 self.state = PlannerState.STOPPED
                 return
             elif kind == O.DWELL:

@@ -8,7 +8,7 @@ from console.gcode.canon import Kind
 from console.motion import ops as O
 from console.motion.backlash import TakeupTracker
 from console.motion.path import ArcPath, LinePath, path_of
-from console.motion.trapezoid import accel_blu_per_sample2, rate_blu_per_sample
+from console.motion.trapezoid import MIN_DELTA_BLU, accel_blu_per_sample2, rate_blu_per_sample
 
 LOOKAHEAD_MOVES = 2         # Fig. 3.8: look at this move and the one after it
 
@@ -75,7 +75,7 @@ class OpStream:
             kind = int(self.blocks[k]["kind"])
             if kind in (Kind.RAPID, Kind.LINE, Kind.ARC):
                 path = self._path(k, start)
-                if path.length <= 0.0:
+                if path.length / self.p.blu < MIN_DELTA_BLU:
                     continue
                 return path.axis_dirs()[0]
             if kind in (Kind.END, Kind.STOP):
@@ -123,9 +123,9 @@ class OpStream:
         start = self.pos
         path = self._path(j, start)
         self._next_path = None
+        if path.length / self.p.blu < MIN_DELTA_BLU:
+            return []                        # no move: the next block starts from here
         self.pos = tuple(path.end)
-        if path.length <= 0.0:
-            return []
         feed = self.p.feed_for(kind, float(b["feed"]), path)
         rate = self.p.rate_blu(feed)
         pieces = [path]
@@ -136,16 +136,17 @@ class OpStream:
                 pieces = [O.SubPath(path, us[k], us[k + 1]) for k in range(len(us) - 1)]
         out = []
         after = None
-        if self.takeup is not None and any(bl > 0 for bl in self.p.backlash):
+        takeup = self.takeup
+        if takeup is not None and any(bl > 0 for bl in self.p.backlash):
             after = self._lookahead_dirs(j, self.pos)
         rest = path.length
         for k, piece in enumerate(pieces):
-            if self.takeup is not None:
+            if takeup is not None:
                 d0, d1 = piece.axis_dirs()
-                t = self.takeup.before_move(d0, after if k == 0 else None)
+                t = takeup.before_move(d0, after if k == 0 else None)
                 if t is not None:
                     out.append(self._takeup_op(line, j, t, rest))
-                self.takeup.after_move(d1)
+                takeup.after_move(d1)
             op = O.Op(O.MOVE, line, j)
             op.path = piece
             op.length_blu = piece.length / self.p.blu

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections import deque
 
 import numpy as np
@@ -35,6 +36,8 @@ class Engine:
         self.period_s = profile.period_s
         self.upc = np.array([profile.axes[a].units_per_count for a in AXES])   # units per count
         self.cpu = 1.0 / self.upc                                             # counts per unit
+        self._upc = self.upc.tolist()        # plain floats for the per-sample path (cheaper than numpy)
+        self._cpu = self.cpu.tolist()
         self.unwrap = [CounterUnwrapper(profile.counter_bits) for _ in AXES]
         self.faults = FaultMonitor(profile)
         self.seated = False
@@ -138,8 +141,9 @@ class Engine:
         if not self.seated:
             self._seat(raw)
         self.actual_prev[:] = self.actual
-        for i in range(3):
-            self.actual[i] = self.unwrap[i].update(raw[i]) * self.upc[i]
+        upc, unwrap = self._upc, self.unwrap
+        self.actual[:] = (unwrap[0].update(raw[0]) * upc[0], unwrap[1].update(raw[1]) * upc[1],
+                          unwrap[2].update(raw[2]) * upc[2])
         self.table_pos = rd.table_pos
         # 3. faults: each zeroes the DAC and drops enable in this same sample
         self._check_faults(rd, error, overrun)
@@ -152,7 +156,10 @@ class Engine:
             self.vel[:] = 0.0
             self.acc[:] = 0.0
         # 5. CLU: PID per axis -> DAC counts
-        dac = self.clu.update_list(raw, self.ref * self.cpu, self.vel * self.cpu, self.acc * self.cpu)
+        c0, c1, c2 = self._cpu
+        r, v, a = self.ref.tolist(), self.vel.tolist(), self.acc.tolist()
+        dac = self.clu.update_list(raw, (r[0] * c0, r[1] * c1, r[2] * c2), (v[0] * c0, v[1] * c1, v[2] * c2),
+                                   (a[0] * c0, a[1] * c1, a[2] * c2))
         if self.enabled:
             self.dac = [int(dac[0]), int(dac[1]), int(dac[2])]
             src = self.source
@@ -189,18 +196,22 @@ class Engine:
             self.enter_estop("E-stop input opened")
         self._note_limits(rd)
         if self.enabled and not reason:
-            reason = monitor.check_limits(rd, self.vel)
+            reason = monitor.check_limits(rd, self.vel.tolist())
             if not reason:
                 skip = self.source.axis if self.source is not None and self.source.name == "open_loop" else -1
                 # LinuxCNC: the previous sample's command against this sample's feedback
-                reason = monitor.check_ferror(self.ref - self.actual, self.vel, skip)
+                r, act, vel = self.ref.tolist(), self.actual.tolist(), self.vel.tolist()
+                reason = monitor.check_ferror((r[0] - act[0], r[1] - act[1], r[2] - act[2]), vel, skip)
         else:
-            monitor.check_limits(rd, self.vel)   # keep the edge memory current
+            monitor.check_limits(rd, (0.0, 0.0, 0.0))   # keep the edge memory current
         reason = monitor.check_overrun(overrun) or reason
         if reason:
             self.enter_fault(reason)
 
     def _note_limits(self, rd) -> None:
+        lo, hi = rd.limit_min, rd.limit_max
+        if not (self.limits_active or lo[0] or lo[1] or lo[2] or hi[0] or hi[1] or hi[2]):
+            return                            # the usual case, cheaply
         active = tuple(f"{AXES[i]}{s}" for i in range(3)
                        for s, on in (("-", rd.limit_min[i]), ("+", rd.limit_max[i])) if on)
         if active != self.limits_active:
@@ -233,8 +244,8 @@ class Engine:
             self.set_state(TaskState.OFF)
 
     def _measure_feed(self) -> None:
-        step = self.actual - self.actual_prev
-        speed_per_min = float(np.sqrt(step @ step)) / self.period_s * 60.0
+        (x, y, z), (px, py, pz) = self.actual.tolist(), self.actual_prev.tolist()
+        speed_per_min = math.sqrt((x - px) ** 2 + (y - py) ** 2 + (z - pz) ** 2) / self.period_s * 60.0
         self.feed_actual += 0.2 * (speed_per_min - self.feed_actual)   # ~5-sample smoothing
 
     # ------------------------------------------------------------------ transitions

@@ -20,6 +20,7 @@ class FaultMonitor:
         self.max_overruns = profile.max_overruns
         self.overruns_in_row = 0
         self.limits_before = [[False, False] for _ in range(3)]
+        self.any_before = False
 
     def ferror_limit(self, axis: int, vel_per_s: float) -> float:
         """LinuxCNC: FERROR scaled by speed / max speed, never below MIN_FERROR (units)."""
@@ -38,8 +39,15 @@ class FaultMonitor:
 
         So after a reset the operator can jog off a switch that is still made.
         """
+        lows, highs = reading.limit_min, reading.limit_max
+        if not (lows[0] or lows[1] or lows[2] or highs[0] or highs[1] or highs[2]):
+            if self.any_before:
+                self.limits_before = [[False, False] for _ in range(3)]
+                self.any_before = False
+            return ""
+        self.any_before = True
         for i in range(3):
-            lo, hi = reading.limit_min[i], reading.limit_max[i]
+            lo, hi = lows[i], highs[i]
             was_lo, was_hi = self.limits_before[i]
             self.limits_before[i] = [lo, hi]
             if lo and (not was_lo or vel[i] < 0.0):
@@ -49,11 +57,13 @@ class FaultMonitor:
         return ""
 
     def check_ferror(self, ferr, vel, skip_axis: int = -1) -> str:
+        min_ferror = self.min_ferror
         for i in range(3):
-            if i == skip_axis:
-                continue
+            e = ferr[i]
+            if -min_ferror <= e <= min_ferror or i == skip_axis:
+                continue                       # under MIN_FERROR: fine at any speed
             limit = self.ferror_limit(i, vel[i])
-            if abs(ferr[i]) > limit:
+            if abs(e) > limit:
                 return (f"following error {AXIS_NAMES[i]}: {abs(ferr[i]):.5f} over the limit {limit:.5f} "
                         f"at {abs(vel[i]) * 60.0:.2f}/min")
         return ""

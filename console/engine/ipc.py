@@ -11,7 +11,8 @@ from console.engine.status_layout import VECTOR_LEN
 from console.engine.trace import TraceRing, trace_nbytes, trace_rows
 
 # control words (int64)
-HEAD, TAIL, CLIENT_BEAT, ENGINE_PID, READY, EVENTS_WRITTEN, TIMING_WRITTEN, TEXT_LEN, STOP, OVERRUNS = range(10)
+(HEAD, TAIL, CLIENT_BEAT, ENGINE_PID, READY, EVENTS_WRITTEN, TIMING_WRITTEN, TEXT_LEN, STOP, OVERRUNS,
+ CMDS_SENT) = range(11)   # CMDS_SENT: the client counts commands it sent, so the engine polls no pipe
 CTRL_WORDS = 16
 TEXT_BYTES = 4096
 EVENT_SLOTS = 1024

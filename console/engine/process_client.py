@@ -13,7 +13,7 @@ import time
 
 from console.engine.api import Ack, Event, LoopStats, Status
 from console.engine.client_base import ClientBase, HeartbeatWatch, event_of
-from console.engine.ipc import CLIENT_BEAT, OVERRUNS, READY, STOP, EngineShm
+from console.engine.ipc import CLIENT_BEAT, CMDS_SENT, OVERRUNS, READY, STOP, EngineShm
 from console.engine.rt import loop_stats
 from console.engine.status_layout import IDX, unpack
 
@@ -98,6 +98,7 @@ class ProcessClient(ClientBase):
             try:
                 with self._lock:
                     self._conn.send((0, "shutdown", {}))
+                    self.shm.ctrl[CMDS_SENT] += 1
             except (OSError, BrokenPipeError):
                 pass
             self.shm.ctrl[STOP] = 1
@@ -163,6 +164,7 @@ class ProcessClient(ClientBase):
             seq = self._seq
             try:
                 self._conn.send((seq, name, args))
+                self.shm.ctrl[CMDS_SENT] += 1          # after the bytes are in the pipe
                 deadline = time.monotonic() + ACK_TIMEOUT_S
                 while time.monotonic() < deadline:
                     if self._conn.poll(0.05):

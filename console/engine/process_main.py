@@ -9,7 +9,7 @@ import time
 import numpy as np
 
 from console.engine.client_base import CLIENT_TIMEOUT_S, HeartbeatWatch
-from console.engine.ipc import CLIENT_BEAT, ENGINE_PID, OVERRUNS, READY, STOP, EngineShm
+from console.engine.ipc import CLIENT_BEAT, CMDS_SENT, ENGINE_PID, OVERRUNS, READY, STOP, EngineShm
 from console.engine.rt import freeze_collector, setup_realtime, wait_until
 from console.engine.status_layout import VECTOR_LEN, pack, texts
 
@@ -40,12 +40,13 @@ def engine_main(profile, card_spec: str, shm_name: str, conn, options: dict) -> 
             shm.close()
 
 
-def _handle_commands(eng, conn, acks: list) -> bool:
-    """Up to COMMANDS_PER_SAMPLE commands (seq, name, args); their acks wait in `acks`. False: shut down."""
+def _handle_commands(eng, conn, acks: list, pending: int) -> bool:
+    """Up to COMMANDS_PER_SAMPLE of the `pending` commands (seq, name, args); acks wait in `acks`.
+
+    Returns False to shut down.
+    """
     from console.engine.dispatch import handle
-    for _ in range(COMMANDS_PER_SAMPLE):
-        if not conn.poll():
-            return True
+    for _ in range(min(pending, COMMANDS_PER_SAMPLE)):
         try:
             seq, name, args = conn.recv()
         except (EOFError, OSError):
@@ -97,6 +98,7 @@ def _loop(eng, shm, conn) -> None:
     overrun = False
     lost_since_s = None
     acks: list = []
+    received = 0
     text_gen = _publish(eng, shm, vec, text_gen)
     freeze_collector()
     ctrl[READY] = 1
@@ -106,7 +108,11 @@ def _loop(eng, shm, conn) -> None:
         start = wait_until(deadline, clock)
         cpu0 = cpu_clock()
         eng.cycle(start - t0, overrun)                   # steps 1-6
-        running = _handle_commands(eng, conn, acks)      # step 7: a few commands, then publish
+        pending = int(ctrl[CMDS_SENT]) - received
+        running = True
+        if pending:                                      # step 7: a few commands, then publish
+            running = _handle_commands(eng, conn, acks, pending)
+            received += len(acks)
         text_gen = _publish(eng, shm, vec, text_gen)
         if acks:
             _send_acks(eng, conn, acks)

@@ -10,6 +10,8 @@ from console.engine.api import AutoState, LoopStats, Status, TaskState
 
 STATES = list(TaskState)
 AUTO_STATES = list(AutoState)
+STATE_INDEX = {s: i for i, s in enumerate(STATES)}
+AUTO_INDEX = {s: i for i, s in enumerate(AUTO_STATES)}
 
 # name -> (first index, length) in the status vector
 FIELDS = {}
@@ -28,45 +30,16 @@ IDX = {k: v[0] for k, v in FIELDS.items()}
 
 
 def pack(eng, vec: np.ndarray) -> None:
-    """Write the engine's numbers into vec (preallocated, VECTOR_LEN float64)."""
-    i = IDX
-    vec[i["heartbeat"]] = eng.sample
-    vec[i["time_s"]] = eng.time_s
-    vec[i["state"]] = STATES.index(eng.state)
-    vec[i["auto_state"]] = AUTO_STATES.index(eng.auto_state)
-    vec[i["enabled"]] = eng.enabled
-    k = i["homed"]
-    vec[k:k + 3] = eng.homed
-    k = i["machine_pos"]
+    """Write the engine's numbers into vec (preallocated, VECTOR_LEN float64), in FIELDS order."""
+    line, block, total, feed_cmd, to_go = eng.program_numbers()
     # DRO: actual motor position less the backlash correction the planner is adding
-    vec[k:k + 3] = eng.actual - (eng.ref - eng.path_ref)
-    k = i["commanded_pos"]
-    vec[k:k + 3] = eng.path_ref
-    k = i["work_offset"]
-    vec[k:k + 3] = eng.work_offset
-    k = i["ferror"]
-    vec[k:k + 3] = eng.ferr
-    k = i["dac"]
-    vec[k:k + 3] = eng.dac
-    k = i["table_pos"]
-    for a in range(3):
-        t = eng.table_pos[a]
-        vec[k + a] = math.nan if t is None else t
-    vec[i["feed_override"]] = eng.feed_override
-    vec[i["rapid_override"]] = eng.rapid_override
-    vec[i["single_block"]] = eng.single_block
-    prog = eng.program_numbers()
-    vec[i["line"]] = prog[0]
-    vec[i["block_index"]] = prog[1]
-    vec[i["blocks_total"]] = prog[2]
-    vec[i["feed_cmd"]] = prog[3]
-    vec[i["distance_to_go"]] = prog[4]
-    vec[i["feed_actual"]] = eng.feed_actual
-    vec[i["spindle_rpm"]] = eng.spindle_rpm
-    vec[i["spindle_dir"]] = eng.spindle_dir
-    vec[i["text_gen"]] = eng.text_gen
-    vec[i["estop_input"]] = eng.estop_input
-    vec[i["rate_hz"]] = 1.0 / eng.period_s
+    machine = (eng.actual - (eng.ref - eng.path_ref)).tolist()
+    table = [math.nan if t is None else t for t in eng.table_pos]
+    vec[:] = [eng.sample, eng.time_s, STATE_INDEX[eng.state], AUTO_INDEX[eng.auto_state], eng.enabled,
+              *eng.homed, *machine, *eng.path_ref.tolist(), *eng.work_offset, *eng.ferr.tolist(), *eng.dac,
+              *table, eng.feed_override, eng.rapid_override, eng.single_block, line, block, total, feed_cmd,
+              eng.feed_actual, to_go, eng.spindle_rpm, eng.spindle_dir, eng.text_gen, eng.estop_input,
+              1.0 / eng.period_s]
 
 
 def texts(eng) -> dict:

@@ -8,6 +8,7 @@ from console.gcode.canon import Kind
 from console.gcode.cycles import run_cycle
 from console.gcode.errors import BlockError, GcodeError
 from console.gcode.lexer import lex_line
+from console.gcode.records import Sink
 from console.gcode.records import rec as _rec
 from console.gcode.state import ModalState, initial_state
 
@@ -23,7 +24,7 @@ class Interp:
         self.dialect = dialect
         self.machine_metric = profile.units == "mm"
         self.state: ModalState = initial_state(profile, start, work_offsets)
-        self.out: list[tuple] = []
+        self.out = Sink()
         self.errors: list[GcodeError] = []
         self.warnings: list[GcodeError] = []
         self.r_tolerance = R_TOLERANCE_INCH * (MM_PER_INCH if self.machine_metric else 1.0)

@@ -9,7 +9,7 @@ import numpy as np
 
 from console.gcode.errors import GcodeError
 from console.gcode.interp import Interp
-from console.gcode.records import to_array
+from console.gcode.records import Sink, to_array
 
 PROGRESS_EVERY_LINES = 20000
 
@@ -35,6 +35,12 @@ def as_text(data) -> str:
     return data if isinstance(data, str) else str(data)
 
 
+def _as_bytes(data) -> bytes:
+    if isinstance(data, (bytes, bytearray, memoryview)):
+        return bytes(data)
+    return as_text(data).encode("utf-8", errors="replace")
+
+
 def split_lines(text: str) -> list[str]:
     """File lines as an editor counts them: split on \\n only, no empty line after a final newline."""
     lines = text.split("\n")
@@ -47,10 +53,11 @@ def decode_text(text, profile, dialect: str | None = None, *, start=(0.0, 0.0, 0
                 progress=None, work_offsets=None, fast: bool = True) -> Program:
     """Decode a part program. Never raises for any text or bytes: problems come back as errors."""
     dialect = dialect or profile.dialect
+    data = _as_bytes(text)
     lines = split_lines(as_text(text))
     interp = Interp(profile, dialect, start, work_offsets)
     try:
-        run_lines(interp, lines, max_errors, progress, fast and dialect == "ngc")
+        run_lines(interp, lines, max_errors, progress, data if fast and dialect == "ngc" else None)
     except Exception as exc:   # a bug of ours must still not become a traceback for the machinist
         interp.errors.append(GcodeError(0, 0, "E098", f"internal decoder error, please report: "
                                                       f"{type(exc).__name__}: {exc}"))
@@ -65,17 +72,20 @@ def decode_file(path, profile, dialect: str | None = None, *, start=(0.0, 0.0, 0
                        work_offsets=work_offsets, fast=fast)
 
 
-def run_lines(interp: Interp, lines: list[str], max_errors: int, progress, fast: bool) -> None:
+def run_lines(interp: Interp, lines: list[str], max_errors: int, progress, data: bytes | None) -> None:
     """Feed the lines to the interpreter (through the fast path where it applies), then end-of-program checks."""
     from console.gcode.fastpath import FastPath
     total = len(lines)
-    fastpath = FastPath(interp, lines) if fast else None
+    fastpath = FastPath(interp, data, total) if data is not None else None
     tape_open = False
     i = 0
     next_report = PROGRESS_EVERY_LINES
     while i < total:
         if fastpath is not None:
             i = fastpath.run_from(i)
+            if progress is not None and i >= next_report:
+                progress(i, total)
+                next_report = i + PROGRESS_EVERY_LINES
             if i >= total:
                 break
         if interp.state.ended:
@@ -125,7 +135,7 @@ class MdiSession:
         interp = self.interp
         interp.state.pos = tuple(float(v) for v in pos)
         interp.state.ended = False
-        interp.out, interp.errors, interp.warnings = [], [], []
+        interp.out, interp.errors, interp.warnings = Sink(), [], []
         lines = split_lines(as_text(text))
         try:
             for n, line in enumerate(lines, start=1):

@@ -13,7 +13,36 @@ def rec(kind: Kind, st, line: int, *, end=None, center=(0.0, 0.0, 0.0), feed: fl
     return (int(kind), st.plane // 10, direction, turns, line, st.pos if end is None else end, center, feed, p)
 
 
-def to_array(records: list[tuple]) -> np.ndarray:
+def to_array(records) -> np.ndarray:
+    """A list of record tuples, or a Sink, as one BLOCK_DTYPE array."""
+    if isinstance(records, Sink):
+        return records.array()
     if not records:
         return np.zeros(0, dtype=BLOCK_DTYPE)
     return np.array(records, dtype=BLOCK_DTYPE)
+
+
+class Sink:
+    """Output in order: record tuples from the interpreter and whole arrays from the fast path."""
+
+    def __init__(self):
+        self.pending: list[tuple] = []
+        self.chunks: list[np.ndarray] = []
+
+    def extend(self, records: list[tuple]) -> None:
+        self.pending.extend(records)
+
+    def add_array(self, array: np.ndarray) -> None:
+        self._flush()
+        self.chunks.append(array)
+
+    def _flush(self) -> None:
+        if self.pending:
+            self.chunks.append(np.array(self.pending, dtype=BLOCK_DTYPE))
+            self.pending = []
+
+    def array(self) -> np.ndarray:
+        self._flush()
+        if not self.chunks:
+            return np.zeros(0, dtype=BLOCK_DTYPE)
+        return self.chunks[0] if len(self.chunks) == 1 else np.concatenate(self.chunks)

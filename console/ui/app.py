@@ -23,7 +23,7 @@ class MillApp(App):
     VERTICAL_BREAKPOINTS = [(0, "-short"), (36, "-tall")]
     BINDINGS = [
         Binding("f1", "estop_toggle", "E-stop", priority=True, id="estop"),
-        Binding("f2", "machine_toggle", "Machine", priority=True, id="machine"),
+        Binding("f2", "machine_toggle", "On/Off", priority=True, id="machine"),
         Binding("ctrl+q", "quit", "Quit", show=False, priority=True, id="quit"),
     ]
 

@@ -14,9 +14,9 @@ def main_bindings() -> list[Binding]:
     keys = [
         # F1/F2 are priority bindings on the app (every screen); listed here first so the footer leads with them
         Binding("f1", "app.estop_toggle", "E-stop", id="estop_footer"),
-        Binding("f2", "app.machine_toggle", "Machine", id="machine_footer"),
+        Binding("f2", "app.machine_toggle", "On/Off", id="machine_footer"),
         Binding("f3", "reset_fault", "Reset", id="reset"),
-        Binding("ctrl+home", "home_all", "Home all", id="home_all"),
+        Binding("ctrl+home", "home_all", "Home", id="home_all"),
         Binding("o", "open_program", "Open", id="open"),
         Binding("ctrl+r", "reload_program", "Reload", show=False, id="reload"),
         Binding("r", "run", "Run", id="run"),

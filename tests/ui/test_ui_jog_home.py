@@ -153,3 +153,48 @@ async def test_feed_override_keys(setup):
         await pilot.press("equals_sign")
         assert client.feed_override == 1.2
         assert "FO 110%" in widget_text(app, "#status")
+
+
+async def test_dro_toggles_and_preview_views(setup):
+    client, app = setup
+    async with app.run_test(size=(80, 24)) as pilot:
+        await power_up(pilot, app, client, home=False)
+        client.offset[:] = (1.0, 0.0, 0.0)
+        client.pos[:] = (3.0, 0.0, 0.0)
+        await advance(pilot, app, client)
+        dro = widget_text(app, "#dro")
+        assert "WORK ACT" in dro and dro.index("2.0000") < dro.index("3.0000")   # work leads
+        await pilot.press("number_sign")
+        dro = widget_text(app, "#dro")
+        assert "MACH ACT" in dro and dro.index("3.0000") < dro.index("2.0000")
+        await pilot.press("at")
+        assert "MACH CMD" in widget_text(app, "#dro")
+        assert app.main.query_one("#preview").view == "XY"
+        await pilot.press("v")
+        assert app.main.query_one("#preview").view == "XZ"
+        await pilot.press("v", "v")
+        assert app.main.query_one("#preview").view == "XY"
+
+
+async def test_f9_opens_calibration_or_says_why_not(setup):
+    client, app = setup
+    async with app.run_test(size=(80, 24)) as pilot:
+        await power_up(pilot, app, client, home=False)
+        await pilot.press("f9")
+        await pilot.pause()
+        opened = type(app.screen).__name__ == "CalibrateScreen"
+        assert opened or "calibration not available" in log_text(app)
+        await pilot.press("f1")                      # E-stop works on that screen too
+        assert client.state == TaskState.ESTOP
+
+
+async def test_touch_off_sets_the_selected_axis(setup):
+    client, app = setup
+    async with app.run_test(size=(80, 24)) as pilot:
+        await power_up(pilot, app, client, home=False)
+        client.pos[:] = (0.0, 2.0, 0.0)
+        await pilot.press("y", "end")
+        await pilot.press("backspace", "1", ".", "5", "enter")
+        await advance(pilot, app, client)
+        assert ("touch_off", {"axis": "y", "value": 1.5}) in client.commands
+        assert "1.5000" in widget_text(app, "#dro")

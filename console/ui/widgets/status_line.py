@@ -54,6 +54,11 @@ class StatusLine(Widget):
         line.append(f"  FO {s.feed_override * 100:.0f}% RO {s.rapid_override * 100:.0f}%")
         if s.single_block:
             line.append("  SB", "yellow")
+        limits = getattr(s, "limits", ())
+        if limits:
+            line.append(f"  LIMIT {' '.join(limits)}", "bold white on red")
+        if getattr(s, "estop_input", False):
+            line.append("  E-STOP INPUT OPEN", "bold white on red")
         line.append("\n")
         if s.fault or not s.engine_alive:
             line.append(f" {s.fault or 'engine not answering'}", "bold red")

@@ -83,3 +83,20 @@ def test_engine_process_never_loads_control_or_textual():
             "print(','.join(m for m in ('control', 'textual', 'scipy', 'matplotlib') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == ""
+
+
+def test_stalled_engine_is_reported_and_recovery_noticed(profile):
+    import os
+    import signal
+    client = connect(profile, "sim", virtual=False)
+    try:
+        os.kill(client.proc.pid, signal.SIGSTOP)
+        try:
+            assert _wait(client, lambda s: not s.engine_alive, 5.0)
+            assert client.status().fault.startswith("engine lost: no heartbeat")
+        finally:
+            os.kill(client.proc.pid, signal.SIGCONT)
+        assert _wait(client, lambda s: s.engine_alive, 5.0)
+        assert any(e.kind == "warning" and "heartbeat is back" in e.text for e in client.events())
+    finally:
+        client.close()

@@ -13,8 +13,12 @@ WIZARDS = {
 
 def make_wizard(name: str, client, profile, *, axis: str | None = None, save: bool = False,
                 profile_path=None, auto: bool = True, repeats: int = 5, ff1: bool = False,
-                start: float | None = None, end: float | None = None, spacing: float | None = None):
-    """Build a wizard; `axis` None means every axis where the wizard takes several."""
+                start: float | None = None, end: float | None = None, spacing: float | None = None,
+                drive: dict | None = None):
+    """Build a wizard; `axis` None means every axis where the wizard takes several.
+
+    drive: {axis: (km_rad_per_s_per_v, tau_s)} measured by the tau wizard, for pid to design from.
+    """
     axes = ("x", "y", "z") if axis is None else (axis,)
     common = {"save": save, "profile_path": profile_path}
     if name == "backlash":
@@ -28,7 +32,7 @@ def make_wizard(name: str, client, profile, *, axis: str | None = None, save: bo
         return GainsWizard(client, profile, axes, **common)
     if name == "pid":
         from console.calibration.pid import PidWizard
-        return PidWizard(client, profile, axes, ff1=ff1, **common)
+        return PidWizard(client, profile, axes, ff1=ff1, drive=drive, **common)
     if name == "pitch":
         from console.calibration.pitch import PitchWizard
         return PitchWizard(client, profile, axis or "x", start=start, end=end, spacing=spacing, **common)

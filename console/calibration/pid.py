@@ -92,7 +92,7 @@ class PidWizard(Wizard):
         out: dict[str, Any] = {}
         for axis, d in self.designs.items():
             entry = d.to_json()
-            entry["crossover_hz"] = round(d.crossover_rad_s / (2.0 * math.pi), 4)
+            entry["model"] = "measured" if axis in self.drive else "profile"
             entry["current_sample_hz"] = self.profile.sample_hz
             seen = self.steps_seen.get(axis)
             if seen is not None:

@@ -20,6 +20,8 @@ def add_arguments(parser) -> None:
                         help="write the results into the profile (atomic; the previous file kept as .bak)")
     parser.add_argument("--repeats", type=int, default=5, help="backlash: measurements to average (default 5)")
     parser.add_argument("--ff1", action="store_true", help="pid: also propose velocity feedforward FF1")
+    parser.add_argument("--measured", action="store_true",
+                        help="pid: run the tau wizard first and design from the measured Km and tau_m")
     parser.add_argument("--start", type=float, default=None, help="pitch: first map position")
     parser.add_argument("--end", type=float, default=None, help="pitch: last map position")
     parser.add_argument("--spacing", type=float, default=None, help="pitch: distance between map points")
@@ -40,9 +42,10 @@ def run(args) -> int:
     from console.engine import connect
     client = connect(profile, "sim", virtual=True)
     try:
+        drive = _measure_drive(client, profile, args.axis) if args.wizard == "pid" and args.measured else None
         wizard = make_wizard(args.wizard, client, profile, axis=args.axis, save=args.save, auto=not manual,
                              repeats=args.repeats, ff1=args.ff1, start=args.start, end=args.end,
-                             spacing=args.spacing)
+                             spacing=args.spacing, drive=drive)
         state = _drive_manual(wizard) if manual else wizard.run_to_end(confirm=_announce)
     except ValueError as exc:
         raise CliError(str(exc), EXIT_USAGE) from None
@@ -59,6 +62,15 @@ def run(args) -> int:
         from console.commands.calibrate_text import print_result
         print_result(wizard, out)
     return EXIT_OK
+
+
+def _measure_drive(client, profile, axis) -> dict:
+    """Run the tau wizard (nothing saved) and return {axis: (Km, tau_m)} for the PID design."""
+    from console.calibration.tau import TauWizard
+    tau = TauWizard(client, profile, ("x", "y", "z") if axis is None else (axis,), save=False)
+    if tau.run_to_end(confirm=_announce) != "done":
+        raise CliError(f"measuring the drives failed: {tau.error}", EXIT_REFUSED)
+    return {a: (f.km_rad_per_s_per_v, f.tau_s) for a, f in tau.fits.items()}
 
 
 def _announce(step) -> bool:

@@ -28,4 +28,11 @@ def print_result(wizard, result: dict) -> None:
                 print(f"   {s['dac_counts']:>5} {s['volts']:>6.2f} {s['tau_s'] * 1000:>7.2f} {s['speed_per_min']:>10.3f} "
                       f"{s['residual_counts']:>6.2f}  {'no: current limit' if s['current_limited'] else 'yes'}")
         return
+    if name == "backlash":
+        u = wizard.profile.unit_name
+        mean = wizard.stats.mean if wizard.stats else float("nan")
+        print(f"\n{result['axis'].upper()} backlash {result['backlash']:.4f} {u} (mean {mean:.6f}, spread "
+              f"{result['spread']:.6f} over {result['samples']}); residual with compensation "
+              f"{result['residual']:.6f} {u}")
+        return
     print(json.dumps(result, indent=2))

@@ -63,6 +63,7 @@ class Planner:
         self._rate = self._dlast = 0.0
         self._nominal = True
         self._dwell_left = 0
+        self._end_line = 0
         self._hold = self._abort = False
         self._single = False
         self._optional_stop = True
@@ -334,9 +335,7 @@ class Planner:
         while True:
             op = self._next_op()
             if op is None or op.kind == O.END:
-                if op is not None:
-                    self.line, self.block_index = op.line, op.block_index
-                self._after_queue()
+                self._after_queue(op.line if op is not None else None)
                 return
             kind = op.kind
             if kind == O.EVENT:
@@ -394,12 +393,13 @@ class Planner:
         self._dlast = trap.dcl_last
         return True
 
-    def _after_queue(self) -> None:
+    def _after_queue(self, end_line=None) -> None:
         """No more moves: let offset ramps finish, then DONE."""
+        if end_line is not None:
+            self._end_line = end_line
         if self._ramp is not None and self._ramp.active:
-            settle = O.Op(_SETTLE, self.line, self.block_index)
-            self._op = settle
+            self._op = O.Op(_SETTLE, self.line, self.block_index)
             return
         self.state = PlannerState.DONE
         self.feed_per_min = 0.0
-        self._events.append(("end", self.line, 0.0))
+        self._events.append(("end", self._end_line or self.line, 0.0))

@@ -146,6 +146,8 @@ def test_a_program_completes_with_one_percent_dropped_and_corrupted_frames(emula
     card = SerialCard(path, prof, reply_timeout_s=0.025, watchdog_s=GENEROUS_S)
     card.sent_log = []
     status, kinds = run_program(engine_on(prof, card, clients), prof)
+    # A STATS round trip: the card has handled all we sent, and we have read all it sent before.
+    assert card.card_stats() is not None
     counts = emu.counts()
     assert "program_end" in kinds and status.state.value != "FAULT", status.fault
     for got, want in zip(status.machine_pos, on_sim.machine_pos):

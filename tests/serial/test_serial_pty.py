@@ -74,6 +74,8 @@ def test_drops_and_corruption_are_counted_and_never_applied(emulator_factory, pr
     card = open_card(path, profile, cards, reply_timeout_s=0.025)
     card.sent_log = []
     final = closed_loop_move(card, profile, ramp_periods=600, settle_periods=200)
+    # A STATS round trip: the card has handled all we sent, and we have read all it sent before.
+    assert card.card_stats() is not None
     counts = emu.counts()
     assert card.read().status.ok, card.read().status.reason
     for got, want in zip(final, MOVE_COUNTS):

@@ -157,11 +157,10 @@ def jog_increment(eng, axis, step):
 
 
 def jog_stop(eng, axis=None):
+    """Always accepted, as every stop is (a key release may come in any state)."""
     i = None if axis is None else axis_index(axis)
     if isinstance(eng.source, JogSource):
         eng.source.stop(i)
-    elif eng.state not in (S.IDLE, S.OFF):
-        raise Refused(f"not jogging ({eng.state.value})")
 
 
 def set_jog_feed(eng, feed):

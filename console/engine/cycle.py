@@ -227,7 +227,11 @@ class Engine:
                 self.drop_amps()
                 self.set_state(TaskState.OFF)
             return
-        still = src.tick(self)
+        try:
+            still = src.tick(self)
+        except Exception as exc:             # a broken source must fault, never kill the loop
+            self.enter_fault(f"{src.name} failed: {type(exc).__name__}: {exc}")
+            return
         if not still and src.name in ("program", "mdi"):
             self.comp[:] = self.ref - self.path_ref   # the takeup stays in the mechanics after the program
         if not still:

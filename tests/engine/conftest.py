@@ -34,6 +34,8 @@ class RecordingCard:
         self.inner.arm_index(axis)
 
     def __getattr__(self, name):       # inject, set_estop_input, true_table_pos, ...
+        if name == "inner" or name.startswith("__"):
+            raise AttributeError(name)     # (copy.deepcopy probes before inner exists)
         return getattr(self.inner, name)
 
 
@@ -78,7 +80,8 @@ def fast_home(client, profile):
 def quick_profile(profile):
     """Axes start near their switches and latch fast, so homing takes a few seconds of engine time."""
     quick = sim_start(profile, x=-0.2, y=-0.2, z=0.2)
-    axes = {n: dataclasses.replace(a, homing=dataclasses.replace(a.homing, latch_vel=6.0))
+    axes = {n: dataclasses.replace(a, homing=dataclasses.replace(
+                a.homing, latch_vel=12.0, search_vel=24.0 if a.homing.search_vel > 0 else -24.0))
             for n, a in quick.axes.items()}
     return dataclasses.replace(quick, axes=axes)
 

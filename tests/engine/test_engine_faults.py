@@ -129,3 +129,20 @@ def test_killed_client_stops_motion(on, profile):
     assert st.state == S.OFF and not st.enabled
     assert on.engine.ref[0] < 1.0            # stopped well short of the 2.0 target
     assert any(e.kind == "warning" and "client lost" in e.text for e in on.events())
+
+
+def test_a_failing_motion_source_faults_instead_of_killing_the_loop(on):
+    class Broken:
+        name = "program"
+
+        def tick(self, eng):
+            raise ZeroDivisionError("planner bug")
+
+        def stop(self):
+            pass
+
+    on.engine.source = Broken()
+    on.sleep(0.05)
+    st = on.status()
+    assert st.state == S.FAULT and st.fault == "program failed: ZeroDivisionError: planner bug"
+    assert st.dac == (0, 0, 0)

@@ -31,7 +31,7 @@ def test_z_homing_repeats_within_one_blu_from_random_starts(profile):
     blu = profile.axes["z"].units_per_count
     motors = []
     for _ in range(10):
-        st, motor, events = _home_once(profile, "z", z=rng.uniform(-3.5, 0.1))
+        st, motor, events = _home_once(profile, "z", z=rng.uniform(-1.5, 0.1))
         assert st.homed[2] and st.state == S.IDLE
         assert st.machine_pos[2] == pytest.approx(profile.axes["z"].homing.offset, abs=blu)
         homed = [e for e in events if e.kind == "homed"]

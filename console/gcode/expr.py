@@ -7,7 +7,7 @@ import re
 
 from console.gcode.errors import BlockError
 
-_NUMBER = re.compile(r"\d+\.?\d*|\.\d+")
+_NUMBER = re.compile(r"[0-9]+\.?[0-9]*|\.[0-9]+")
 _FUNCS = ("ABS", "ACOS", "ASIN", "ATAN", "COS", "EXP", "FIX", "FUP", "LN", "ROUND", "SIN", "SQRT", "TAN",
           "EXISTS")
 # binary operators by precedence level (LinuxCNC: power, multiplicative, additive, relational, logical)

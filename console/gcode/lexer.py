@@ -10,7 +10,7 @@ from console.gcode.errors import BlockError
 from console.gcode.expr import parse_expression
 
 # ngc: explicit decimals; rs274d: optional sign, digits with the decimal point implied (or explicit)
-_NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)")
+_NUMBER = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)")
 LETTERS = frozenset("GMFSTNPQRLXYZIJK")
 OTHER_AXES = frozenset("ABCUVW")
 LENGTH_LETTERS = frozenset("XYZIJKRQ")

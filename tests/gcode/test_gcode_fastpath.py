@@ -1,0 +1,77 @@
+"""The vectorised fast path and the line-by-line interpreter give identical programs."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from console.gcode import decode_text
+from console.gcode.veclex import lex_columns
+from console.profile import load_profile
+from gcode_programs import random_program
+
+CORPUS = Path(__file__).resolve().parents[3] / "shared" / "corpus" / "linuxcnc"
+PERF = CORPUS / "tests" / "trajectory-planner" / "circular-arcs" / "nc_files" / "performance"
+
+
+@pytest.fixture(scope="module")
+def lc30a():
+    return load_profile("lc30a")
+
+
+def assert_same(text, profile, dialect="ngc"):
+    fast = decode_text(text, profile, dialect, fast=True, max_errors=10**6)
+    slow = decode_text(text, profile, dialect, fast=False, max_errors=10**6)
+    assert fast.blocks.tobytes() == slow.blocks.tobytes()
+    assert fast.errors == slow.errors
+    assert fast.warnings == slow.warnings
+    return fast
+
+
+@pytest.mark.parametrize("seed", range(6))
+@pytest.mark.parametrize("messy", [False, True])
+def test_generated_programs_agree(lc30a, seed, messy):
+    program = assert_same(random_program(3000, seed, messy=messy), lc30a)
+    assert len(program.blocks) > 1000
+    assert bool(program.errors) == messy
+
+
+def test_mm_machine_and_metric_program_agree():
+    text = random_program(2000, 7).replace("G20", "G21")
+    assert_same(text, load_profile("bench-mill-mm"))
+    assert_same(text, load_profile("lc30a"))
+
+
+@pytest.mark.skipif(not PERF.is_dir(), reason="LinuxCNC corpus not present")
+@pytest.mark.parametrize("name", ["stellabee1.ngc", "trochoidal.ngc", "contour.ngc", "wheels.ngc"])
+def test_corpus_performance_programs_agree(lc30a, name):
+    path = PERF / name
+    if not path.exists():
+        pytest.skip(f"{name} not in the corpus")
+    assert_same(path.read_bytes(), lc30a)
+
+
+_word = st.sampled_from(["G0", "G1", "G2", "G3", "G4", "X", "Y", "Z", "I", "J", "R", "F", "N", "x", " ", "\t",
+                         "(", ")", ";", "-", "+", ".", "1", "0", "5", "12.5", "-0.25", "M2", "%", "/", "#",
+                         "\r", "G17", "G18", "G91", "G90", "G20", "G21", "[", "]"])
+_line = st.lists(_word, max_size=12).map("".join)
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.lists(_line, min_size=5, max_size=40))
+def test_word_soup_agrees(lines):
+    profile = load_profile("lc30a")
+    assert_same("G20 F10 G1 X0\n" + "\n".join(lines), profile)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.from_regex(r"[+-]?([0-9]{1,8}\.?[0-9]{0,7}|\.[0-9]{1,7})", fullmatch=True))
+def test_vector_lexer_reads_numbers_exactly_as_float(number):
+    cols = lex_columns(f"X{number}\n".encode(), 1)
+    digits = sum(ch.isdigit() for ch in number)
+    if digits <= 15:
+        assert cols.plain[0]
+        value = cols.values["X"][0]
+        assert value == float(number) and np.signbit(value) == np.signbit(float(number))

@@ -1,0 +1,72 @@
+"""Property tests: no input raises; a valid program round-trips through the decoder to the same blocks."""
+
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
+
+from console.gcode import MdiSession, decode_text
+from console.gcode.writer import write_ngc
+from console.profile import load_profile
+
+PROFILE = load_profile("lc30a")
+FIELDS = ("kind", "plane", "direction", "turns", "end", "center", "feed", "p")
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.text(max_size=400), st.sampled_from(["ngc", "rs274d"]))
+def test_any_text_never_raises(text, dialect):
+    program = decode_text(text, PROFILE, dialect)
+    for e in program.errors + program.warnings:
+        assert e.code != "E098", e
+        assert e.line >= 0 and e.col >= 0 and e.message
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.binary(max_size=400), st.sampled_from(["ngc", "rs274d"]))
+def test_any_bytes_never_raise(data, dialect):
+    program = decode_text(data, PROFILE, dialect)
+    assert all(e.code != "E098" for e in program.errors)
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.text(alphabet="GXYZIJKRFPQLMST0123456789.-+[]*/ ()\n#", max_size=300))
+def test_gcode_alphabet_never_raises_in_mdi(text):
+    session = MdiSession(PROFILE, "ngc")
+    for line in text.split("\n"):
+        session.execute(line, (0.0, 0.0, 0.0))
+
+
+_coord = st.floats(min_value=-10, max_value=10, allow_nan=False).map(lambda v: round(v, 4))
+
+
+@st.composite
+def _program(draw):
+    lines = [draw(st.sampled_from(["G20", "G21"])), "G90 F" + str(draw(st.integers(1, 50)))]
+    for _ in range(draw(st.integers(1, 25))):
+        choice = draw(st.integers(0, 9))
+        x, y, z = draw(_coord), draw(_coord), draw(_coord)
+        if choice < 4:
+            lines.append(f"G{draw(st.sampled_from('01'))} X{x} Y{y} Z{z}")
+        elif choice < 6:
+            plane = draw(st.sampled_from(["G17", "G18", "G19"]))
+            offsets = {"G17": "I{} J{}", "G18": "I{} K{}", "G19": "J{} K{}"}[plane]
+            lines.append(f"{plane} G{draw(st.sampled_from('23'))} {offsets.format(x, y)} P{draw(st.integers(1, 3))}")
+        elif choice == 6:
+            lines.append(f"G4 P{abs(x)}")
+        elif choice == 7:
+            lines.append(draw(st.sampled_from(["M3 S1000", "M4 S200", "M5", "M7", "M8", "M9", "T2 M6", "M1", "M0"])))
+        else:
+            lines.append(f"G{draw(st.sampled_from('23'))} X{x} Y{y} R{draw(st.sampled_from(['', '-']))}{abs(z) + 25}")
+    lines.append("M2")
+    return "\n".join(lines) + "\n"
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
+@given(_program())
+def test_valid_program_round_trips(text):
+    first = decode_text(text, PROFILE, "ngc")
+    assume(not first.errors)
+    again = decode_text(write_ngc(first.blocks, PROFILE.units), PROFILE, "ngc")
+    assert again.errors == []
+    assert len(again.blocks) == len(first.blocks)
+    for name in FIELDS:
+        assert again.blocks[name].tobytes() == first.blocks[name].tobytes(), name

@@ -143,7 +143,8 @@ def _wait(client, bar, faults, done, timeout_s, describe, ferr_max=None) -> bool
         _collect(client, faults)
         bar.show(describe(st), st.block_index)
         if st.state.value in ("FAULT", "ESTOP") or not st.engine_alive:
-            faults.append(st.fault or st.state.value) if not faults else None
+            if not faults:
+                faults.append(st.fault or st.state.value)
             return False
         if done(st):
             return True
@@ -152,9 +153,12 @@ def _wait(client, bar, faults, done, timeout_s, describe, ferr_max=None) -> bool
 
 
 def _collect(client, faults: list) -> None:
+    """Faults into the result; warnings (real-time refused, ambiguous home switch) onto stderr."""
     for e in client.events():
         if e.kind == "fault" and e.text not in faults:
             faults.append(e.text)
+        elif e.kind == "warning":
+            print(f"mill-console run: warning: {e.text}", file=sys.stderr)
 
 
 def _result(ok, blocks, sim_time_s, ferr_max, st, faults) -> dict:

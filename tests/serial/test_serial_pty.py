@@ -176,3 +176,19 @@ def test_a_very_noisy_link_trips_the_error_counter(emulator_factory, profile, ca
             break
     assert reasons and ("error limit" in reasons[0] or "link lost" in reasons[0])
     assert card.stats()["bad"] > 0
+
+
+def test_a_new_session_after_a_watchdog_trip_starts_clean(emulator_factory, profile, cards):
+    plant = FakePlant(profile)
+    emu, path = emulator_factory(plant)
+    first = open_card(path, profile, cards, watchdog_s=0.05)
+    first.read()
+    first.write([40, 40, 40], True)
+    first.read()
+    first.close()                                   # the host goes away
+    assert wait_for(lambda: emu.fault == fr.FAULT_WATCHDOG)
+    second = open_card(path, profile, cards)        # the same pty, opened again
+    reading = second.read()
+    assert reading.status.ok and second.latest.fault == fr.FAULT_NONE
+    second.write([8, 8, 8], True)
+    assert second.read().status.ok and second.latest.dac_applied == [8, 8, 8]

@@ -33,7 +33,7 @@ class SerialCard:
         self.reply_timeout_s = 0.8 * self.period_s if reply_timeout_s is None else reply_timeout_s
         self.watchdog_s = max(5 * self.period_s, 0.02) if watchdog_s is None else watchdog_s
         self.port = Port(path_or_url, baudrate=baudrate, write_timeout_s=max(self.period_s, 0.01))
-        self.decoder = StreamDecoder(fr.payload_sizes(None))
+        self.decoder = StreamDecoder({t: n for t, n in fr.payload_sizes(None).items() if t & fr.REPLY})
         self.errors = ErrorCounter()
         self.hello: dict = {}
         self.sent_log: list[tuple[int, list[int], bool]] | None = None   # tests: (tick, dac, enable)
@@ -156,12 +156,17 @@ class SerialCard:
         if result != fr.OK or wrong:
             raise SerialCardError(f"card on {self.path} does not match: {', '.join(wrong) or f'result {result}'}")
         self._codec = fr.CardCyclicCodec(cbits, bool(caps & fr.CAP_TABLE_POS))
-        self.decoder.sizes = fr.payload_sizes(self._codec)
+        self.decoder.sizes = {t: n for t, n in fr.payload_sizes(self._codec).items() if t & fr.REPLY}
         period_us, watchdog_us = round(self.period_s * 1e6), round(self.watchdog_s * 1e6)
         reply = self._request(fr.CONFIG, fr.CONFIG_REQ.pack(period_us, watchdog_us))
         if reply is None or reply.payload[0] != fr.OK:
             why = "no answer" if reply is None else f"refused (result {reply.payload[0]})"
             raise SerialCardError(f"card config (period {period_us} us, watchdog {watchdog_us} us): {why}")
+        # A new session clears what an earlier one left latched (its watchdog trip): the engine
+        # starts in ESTOP with the amps off, so nothing moves until the operator says so.
+        reply = self._request(fr.RESET, b"")
+        if reply is None or reply.payload[0] != fr.OK:
+            raise SerialCardError(f"card on {self.path} did not accept a reset")
         self._latest_seen = False
         reply = self._request(fr.START, b"")
         deadline = time.monotonic() + REQUEST_TIMEOUT_S * REQUEST_TRIES

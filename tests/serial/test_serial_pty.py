@@ -192,3 +192,18 @@ def test_a_new_session_after_a_watchdog_trip_starts_clean(emulator_factory, prof
     assert reading.status.ok and second.latest.fault == fr.FAULT_NONE
     second.write([8, 8, 8], True)
     assert second.read().status.ok and second.latest.dac_applied == [8, 8, 8]
+
+
+def test_clear_faults_reconnects_after_a_lost_link(emulator_factory, profile, cards):
+    emu, path = emulator_factory(FakePlant(profile), stall_after_s=0.0)
+    card = open_card(path, profile, cards, reply_timeout_s=0.02)
+    for _ in range(4):
+        card.write([0, 0, 0], False)
+        card.read()
+    assert not card.read().status.ok
+    assert not card.clear_faults()                  # the card still hangs: still lost, with the reason
+    assert "no card answers" in card.read().status.reason
+    emu.stalled, emu.stall_after_s = False, None    # the card recovers
+    assert card.clear_faults()
+    card.write([5, 5, 5], True)
+    assert card.read().status.ok and card.latest.dac_applied == [5, 5, 5]

@@ -56,6 +56,8 @@ class SerialCard:
 
     # --- Card interface -------------------------------------------------
     def open(self) -> None:
+        self._lost, self._misses, self._awaiting, self._replies = "", 0, None, {}
+        self.errors.reset()
         try:
             self.port.open()
             self._handshake()
@@ -99,9 +101,18 @@ class SerialCard:
 
     # --- extras (the SimCard has clear_faults too) ------------------------
     def clear_faults(self) -> bool:
-        """Clear the card's latched fault (RESET) and the host's error counter; True if the card agreed."""
+        """Clear the card's latched fault (RESET) and the host's error counter; True if the card agreed.
+
+        After a lost link this reconnects (close, open, handshake); False if the card is still gone.
+        """
         if self._lost:
-            return False
+            self.port.close()
+            try:
+                self.open()
+            except SerialCardError as exc:
+                self._lost = f"card link lost: {exc}"
+                return False
+            return True
         try:
             reply = self._request(fr.RESET, b"")
         except LinkLost as exc:

@@ -3,10 +3,14 @@
 Each test is one program on a fresh simulated mill at rest: a single-axis
 line (following error, overshoot), a line at an angle in a plane (linear
 contour error), or a full circle (circular contour error). As in the seed's
-software test (§4.3), errors are measured from the encoders, so the
-controller alone is judged: the planner runs with backlash compensation off
-and the plant's backlash (which the motor encoders do not see) plays no part.
-All figures are in 1e-4 in, whatever the profile's units.
+software test (§4.3) the controller alone is judged: the planner runs with
+backlash compensation off and contour errors and overshoot are taken on the
+true motor-side position (the template test the seed likens its software
+test to), so neither the plant's backlash nor the encoder's one-count
+quantising of the measurement enters them. The worst encoder-based values
+(the seed's own measurement) are kept beside them. Following error is the
+controller's own: reference minus encoder count. All figures are in 1e-4 in,
+whatever the profile's units.
 """
 
 from __future__ import annotations
@@ -38,6 +42,7 @@ class AccuracyReport:
     linear: dict = field(default_factory=dict)
     circular: dict = field(default_factory=dict)
     circular_mean: dict = field(default_factory=dict)   # plane -> speed -> radius -> mean radial error
+    encoder_worst: dict = field(default_factory=dict)   # "linear"/"circular" -> plane -> [min, max] from encoders
 
     def to_json(self) -> dict:
         """Exactly the `accuracy --json` object of issue 5 (every number in 1e-4 in)."""
@@ -61,7 +66,7 @@ class Bench:
     def run(self, blocks, start):
         planner = self.planner_factory(self.profile, blocks, tuple(start))
         res = simulate(self.profile, blocks, start=tuple(start), ff=self.ff, trace=True, planner=planner,
-                       settle_s=SETTLE_S, contour_source="encoder", estimate=False)
+                       settle_s=SETTLE_S, contour_source="motor", estimate=False)
         return res.trace
 
     def feed(self, speed_ipm: float) -> float:
@@ -78,8 +83,10 @@ def run_accuracy(profile, *, ff=False, speeds=seed.SPEEDS_IPM, angles=seed.ANGLE
         report.overshoot.append(over)
         _tick(progress, f"following error {speed} in/min")
     for plane in planes:
-        report.linear[plane] = {str(s): {str(a): linear_range(bench, plane, s, a) for a in angles}
-                                for s in speeds}
+        cells = {str(s): {str(a): linear_range(bench, plane, s, a) for a in angles} for s in speeds}
+        report.linear[plane] = {s: {a: c[0] for a, c in row.items()} for s, row in cells.items()}
+        report.encoder_worst.setdefault("linear", {})[plane] = _worst(c[1] for row in cells.values()
+                                                                      for c in row.values())
         _tick(progress, f"linear {plane}")
     for plane in planes:
         report.circular[plane], report.circular_mean[plane] = {}, {}
@@ -87,6 +94,8 @@ def run_accuracy(profile, *, ff=False, speeds=seed.SPEEDS_IPM, angles=seed.ANGLE
             cells = {_radius_key(r): circular_range(bench, plane, s, r) for r in radii}
             report.circular[plane][str(s)] = {k: c[0] for k, c in cells.items()}
             report.circular_mean[plane][str(s)] = {k: c[1] for k, c in cells.items()}
+            enc = report.encoder_worst.setdefault("circular", {})
+            enc[plane] = _worst([enc.get(plane, [0.0, 0.0])] + [c[2] for c in cells.values()])
         _tick(progress, f"circular {plane}")
     return report
 
@@ -104,7 +113,7 @@ def following_and_overshoot(bench: Bench, speed_ipm: float) -> tuple[dict, dict]
         ferr = tr.following_error[:, i]
         per_axis[a] = round(float(ferr[_steady(tr.ref[:, i], v, prof.sample_hz)].mean()) * bench.to_e4, 2)
         done = np.flatnonzero(tr.ref[:, i] == end[i])
-        past = tr.actual[done, i] - end[i] if done.size else np.zeros(1)
+        past = tr.motor[done, i] - end[i] if done.size else np.zeros(1)
         overshoot[a] = round(max(0.0, float(past.max())) * bench.to_e4, 2)
     kt = {a: prof.axis_model(a).loop_gain_per_s for a in AXES}
     theory = round(v / kt["x"] * bench.to_e4, 2)
@@ -117,8 +126,11 @@ def following_and_overshoot(bench: Bench, speed_ipm: float) -> tuple[dict, dict]
     return fe, over
 
 
-def linear_range(bench: Bench, plane: str, speed_ipm: float, angle_deg: float) -> list[float]:
-    """Tables 4.3-4.5: range of the signed perpendicular error over a move at an angle in a plane."""
+def linear_range(bench: Bench, plane: str, speed_ipm: float, angle_deg: float):
+    """Tables 4.3-4.5: range of the signed perpendicular error over a move at an angle in a plane.
+
+    Returns ([min, max] on the true position, [min, max] on the encoders).
+    """
     i, j = PLANE_PAIRS[plane]
     start = bench.middle.copy()
     end = start.copy()
@@ -127,15 +139,17 @@ def linear_range(bench: Bench, plane: str, speed_ipm: float, angle_deg: float) -
     end[j] += length * math.sin(math.radians(angle_deg))
     end[i] = start[i] if abs(end[i] - start[i]) < 1e-12 else end[i]
     tr = bench.run(_line(end, bench.feed(speed_ipm)), start)
-    err = signed_line_error(tr.actual, start, end, (i, j))
-    return _range(err * bench.to_e4)
+    err = signed_line_error(tr.motor, start, end, (i, j))
+    enc = signed_line_error(tr.actual, start, end, (i, j))
+    return _range(err * bench.to_e4), _range(enc * bench.to_e4)
 
 
-def circular_range(bench: Bench, plane: str, speed_ipm: float, radius_in: float) -> tuple[list[float], float]:
+def circular_range(bench: Bench, plane: str, speed_ipm: float, radius_in: float):
     """Tables 4.6-4.8: range of the radial error over a full counter-clockwise circle.
 
     Also returns the mean radial error over the middle half of the circle:
-    the radius shrink of the loop, about r*(omega/Kt)^2/2 for a first-order loop.
+    the radius shrink of the loop, about r*(omega/Kt)^2/2 for a first-order loop,
+    and the encoder-based range.
     """
     i, j = PLANE_PAIRS[plane]
     r = radius_in * bench.units_per_in
@@ -146,11 +160,28 @@ def circular_range(bench: Bench, plane: str, speed_ipm: float, radius_in: float)
                   turns=1, feed=bench.feed(speed_ipm))
     blocks = blocks_to_array([block])
     tr = bench.run(blocks, start)
-    err = radial_error(tr.actual, blocks[0], start) * bench.to_e4
+    err = radial_error(tr.motor, blocks[0], start) * bench.to_e4
+    enc = radial_error(tr.actual, blocks[0], start) * bench.to_e4
     on_arc = np.flatnonzero(tr.block_index == 0)
     n = on_arc.size
     middle = err[on_arc[n // 4: 3 * n // 4]] if n >= 4 else err
-    return _range(err), round(float(middle.mean()), 2)
+    return _range(err), round(float(middle.mean()), 2), _range(enc)
+
+
+def sampled_loop_shrink_e4(profile, plane: str, speed_ipm: float, radius_in: float) -> float:
+    """r*(1 - |H|) for the sampled loop actually run: ZOH drive Kt/(s(1+tau s)), PD of eq. 2.8,
+    reference one sample ahead; nominal gains, mean of the plane's two axes; in 1e-4 in."""
+    omega = speed_ipm / 60.0 / radius_in
+    out = []
+    for a in (AXES[k] for k in PLANE_PAIRS[plane]):
+        m, pid, ts = profile.axis_model(a), profile.axes[a].pid, profile.period_s
+        kt, tau = m.loop_gain_per_s / pid.kp if pid.kp else m.kt_per_s, m.tau_s
+        e = math.exp(-ts / tau)
+        z = complex(math.cos(omega * ts), math.sin(omega * ts))
+        g = kt * ((ts - tau * (1 - e)) * z + (tau * (1 - e) - e * ts)) / ((z - 1) * (z - e))
+        c = pid.kp + pid.kd / ts * (1 - 1 / z)
+        out.append(radius_in * (1 - abs(z * g * c / (1 + g * c))) * 1e4)
+    return sum(out) / len(out)
 
 
 def radius_shrink_theory_e4(profile, plane: str, speed_ipm: float, radius_in: float) -> float:
@@ -177,6 +208,11 @@ def _steady(ref: np.ndarray, v: float, sample_hz: float) -> np.ndarray:
     mask[:first] = False
     mask[last + 1:] = False
     return mask
+
+
+def _worst(ranges) -> list[float]:
+    ranges = list(ranges)
+    return [min(r[0] for r in ranges), max(r[1] for r in ranges)]
 
 
 def _range(err_e4: np.ndarray) -> list[float]:

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from console.offline import seed_tables as seed
-from console.offline.accuracy import AccuracyReport, radius_shrink_theory_e4
+from console.offline.accuracy import AccuracyReport, radius_shrink_theory_e4, sampled_loop_shrink_e4
 
 NUMBERS = {"linear": ("4.3", "4.4", "4.5"), "circular": ("4.6", "4.7", "4.8")}
 
@@ -17,7 +17,12 @@ def format_report(report: AccuracyReport, profile) -> str:
         ours = getattr(report, kind)
         for num, plane in zip(nums, seed.PLANES):
             if plane in ours:
-                out += _ranges(kind, num, plane, ours[plane]) + [""]
+                out += _ranges(kind, num, plane, ours[plane])
+                enc = report.encoder_worst.get(kind, {}).get(plane)
+                if enc:
+                    out.append(f"  (true axis positions; from the encoders, the seed's measurement with its "
+                               f"one-count steps: {enc[0]:+.1f}..{enc[1]:+.1f})")
+                out.append("")
     out += _shrink(report, profile)
     return "\n".join(out) + "\n"
 
@@ -33,7 +38,7 @@ def _following(report) -> list[str]:
 
 
 def _overshoot(report) -> list[str]:
-    out = ["Table 4.2  Final position overshoot (encoder; per axis, max)",
+    out = ["Table 4.2  Final position overshoot (true axis position; per axis, max)",
            f"{'in/min':>7}{'X':>7}{'Y':>7}{'Z':>7}{'max':>7}{'seed':>7}"]
     for r in report.overshoot:
         ax = r["axes"]
@@ -64,14 +69,18 @@ def _ranges(kind: str, num: str, plane: str, table: dict) -> list[str]:
 def _shrink(report, profile) -> list[str]:
     if not report.circular_mean:
         return []
-    out = ["Radius shrink: mean radial error over the middle of each circle, and r*(omega/Kt)^2/2"]
+    out = ["Radius change: mean radial error over the middle of each circle (measured), beside the shrink",
+           "a continuous first-order loop gives, -r*(omega/Kt)^2/2, and the sampled loop's -r*(1-|H|)"]
     for plane, table in report.circular_mean.items():
         cols = list(next(iter(table.values())))
-        out.append(f"{plane:>7}" + "".join(f"{'r=' + c:>16}" for c in cols))
+        out.append(f"{plane:>7}" + "".join(f"{'r=' + c:>21}" for c in cols) + "   (measured/1st-order/sampled)")
         for speed, row in table.items():
-            cells = [f"{row[c]:+6.2f} ({-radius_shrink_theory_e4(profile, plane, float(speed), float(c)):+5.2f})"
-                     for c in cols]
-            out.append(f"{speed:>7}" + "".join(f"{c:>16}" for c in cells))
+            cells = []
+            for c in cols:
+                first = -radius_shrink_theory_e4(profile, plane, float(speed), float(c))
+                sampled = -sampled_loop_shrink_e4(profile, plane, float(speed), float(c))
+                cells.append(f"{row[c]:+.2f}/{first:+.2f}/{sampled:+.2f}")
+            out.append(f"{speed:>7}" + "".join(f"{c:>21}" for c in cells))
     return out
 
 

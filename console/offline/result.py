@@ -25,6 +25,7 @@ class Trace:
     dac: np.ndarray             # (n, 3) int DAC counts
     block_index: np.ndarray     # (n,)
     contour_error: np.ndarray   # (n,)
+    motor: np.ndarray | None = None  # (n, 3) true motor-side position (no backlash, no quantising)
 
     @property
     def following_error(self) -> np.ndarray:

@@ -48,8 +48,9 @@ def simulate(profile, blocks, *, start=None, ff=False, trace=False, dialect=None
     """Run `blocks` on the simulated mill; figures as the `simulate --json` object.
 
     contour_source "table" measures the true table position (what the cut
-    shows, backlash and all); "encoder" measures what the encoders show
-    minus the planner's backlash offset (the seed's software test, §4.3).
+    shows, backlash and all); "encoder" what the encoders show and "motor"
+    the true motor-side position (unquantised), both less the planner's
+    backlash offset: the controller alone, as the seed's software test (§4.3).
     """
     start = default_start(profile) if start is None else tuple(float(v) for v in start)
     card = card if card is not None else SimCard(profile, start=start)
@@ -59,78 +60,108 @@ def simulate(profile, blocks, *, start=None, ff=False, trace=False, dialect=None
         model_feedforward(profile, clu)
     clu.reset(card.read().counters, card.power_on_counts())
     wall0 = time.perf_counter()
-    rec, planned = _loop(profile, planner, card, clu, ff, settle_s)
+    want_path = contour_source != "table"
+    rec, planned = _loop(profile, planner, card, clu, ff, settle_s, want_path)
+    path_end = _final_path(planner)
     wall = time.perf_counter() - wall0
-    result = _result(profile, blocks, start, rec, planned, wall, trace, contour_source, card)
+    result = _result(profile, blocks, start, rec, planned, wall, trace, contour_source, card, path_end)
     result.estimated_time_s = _estimate(profile, blocks, start, planned, dialect) if estimate else planned * profile.period_s
     return result
 
 
-def _loop(profile, planner, card, clu, ff, settle_s):
-    """The sample loop; returns per-sample rows and the number of planner samples."""
+def _loop(profile, planner, card, clu, ff, settle_s, want_path):
+    """The sample loop; returns per-sample rows and the number of planner samples.
+
+    An M0/M1 stop is resumed at once (no operator offline). The planner's
+    plain-float `ref_tuple` is used when it has one (cheaper than arrays).
+    """
     cpu = clu.counts_per_unit.tolist()
     c0, c1, c2 = cpu
     settle = int(math.ceil(settle_s * profile.sample_hz))
     limit = int(MAX_SIM_S * profile.sample_hz)
     plants = card.plants
+    p0, p1, p2 = plants
     rows = []
     append = rows.append
     update = clu.update_list
     actual = clu._actual                       # read-only view of the CLU's unwrapped counts
+    tick = planner.tick
+    has_tuple = hasattr(type(planner), "ref_tuple")
+    stopped = _stopped_state()
     planned = None
     k = 0
     while k < limit:
         reading = card.read()
-        tx, ty, tz = plants[0].table_pos, plants[1].table_pos, plants[2].table_pos
-        if planned is None and not planner.tick():
-            planned = k
-        r = planner.ref.tolist()
-        refc = (r[0] * c0, r[1] * c1, r[2] * c2)
+        tx, ty, tz = p0.table_pos, p1.table_pos, p2.table_pos
+        mx, my, mz = p0.motor_pos, p1.motor_pos, p2.motor_pos
+        if planned is None:
+            if not tick():
+                planned = k
+            elif planner.state is stopped:
+                planner.resume()
+        rx, ry, rz = planner.ref_tuple if has_tuple else planner.ref.tolist()
         if ff:
             v, a = planner.vel.tolist(), planner.acc.tolist()
-            dac = update(reading.counters, refc, (v[0] * c0, v[1] * c1, v[2] * c2),
+            dac = update(reading.counters, (rx * c0, ry * c1, rz * c2), (v[0] * c0, v[1] * c1, v[2] * c2),
                          (a[0] * c0, a[1] * c1, a[2] * c2))
         else:
-            dac = update(reading.counters, refc)
+            dac = update(reading.counters, (rx * c0, ry * c1, rz * c2))
         card.write(dac, True)
-        p = planner.path_ref.tolist()
-        append((r[0], r[1], r[2], p[0], p[1], p[2], actual[0] / c0, actual[1] / c1, actual[2] / c2,
-                tx, ty, tz, dac[0], dac[1], dac[2], planner.block_index,
-                reading.limit_min[0] or reading.limit_min[1] or reading.limit_min[2]
-                or reading.limit_max[0] or reading.limit_max[1] or reading.limit_max[2]))
+        lmin, lmax = reading.limit_min, reading.limit_max
+        row = (rx, ry, rz, actual[0] / c0, actual[1] / c1, actual[2] / c2, tx, ty, tz, dac[0], dac[1], dac[2],
+               planner.block_index, lmin[0] or lmin[1] or lmin[2] or lmax[0] or lmax[1] or lmax[2],
+               mx, my, mz)
+        append(row + tuple(planner.path_ref.tolist()) if want_path else row)
         k += 1
         if planned is not None and k >= planned + settle:
             break
+        if not k & 1023:
+            planner.pop_events()
     return rows, (k if planned is None else planned)
 
 
-def _result(profile, blocks, start, rows, planned, wall, want_trace, contour_source, card) -> SimResult:
+def _stopped_state():
+    try:
+        from console.motion import PlannerState
+        return PlannerState.STOPPED
+    except ImportError:
+        return object()
+
+
+def _final_path(planner) -> np.ndarray:
+    return np.asarray(planner.path_ref, dtype=float)
+
+
+def _result(profile, blocks, start, rows, planned, wall, want_trace, contour_source, card, path_end) -> SimResult:
     n = len(rows)
-    arr = np.array(rows, dtype=float).reshape(n, 17)
-    ref, path_ref, actual, table = arr[:, 0:3], arr[:, 3:6], arr[:, 6:9], arr[:, 9:12]
-    block_index = arr[:, 15].astype(np.int64)
-    points = table if contour_source == "table" else actual - (ref - path_ref)
+    width = 20 if contour_source != "table" else 17
+    arr = np.array(rows, dtype=float).reshape(n, width)
+    ref, actual, table, motor = arr[:, 0:3], arr[:, 3:6], arr[:, 6:9], arr[:, 14:17]
+    path_ref = arr[:, 17:20] if width == 20 else ref
+    block_index = arr[:, 12].astype(np.int64)
+    points = {"table": table, "encoder": actual, "motor": motor}[contour_source]
+    if contour_source != "table":
+        points = points - (ref - path_ref)      # the table is where the motor is, less the backlash offset
     contour = contour_errors(blocks, start, block_index, points)
     ferr = np.abs(ref - actual).max(axis=0) if n else np.zeros(3)
     final_table = np.array(card.true_table_pos())
-    final_path = path_ref[-1] if n else np.asarray(start, dtype=float)
-    problems = _problems(profile, arr, ferr)
+    problems = _problems(profile, arr[:, 13], ferr)
     trace = None
     if want_trace:
         trace = Trace(np.arange(n) * profile.period_s, ref, path_ref, actual, table,
-                      arr[:, 12:15].astype(np.int64), block_index, contour)
+                      arr[:, 9:12].astype(np.int64), block_index, contour, motor)
     return SimResult(
         ok=not problems, samples=n, sim_time_s=n * profile.period_s, wall_time_s=wall,
         estimated_time_s=0.0,
         max_following_error=per_axis(ferr), max_contour_error=float(np.abs(contour).max()) if n else 0.0,
         rms_contour_error=float(np.sqrt(np.mean(contour ** 2))) if n else 0.0,
-        final_position_error=per_axis(final_table - final_path), units=profile.units,
+        final_position_error=per_axis(final_table - path_end), units=profile.units,
         problems=problems, trace=trace)
 
 
-def _problems(profile, arr, ferr) -> list[str]:
+def _problems(profile, limit_made, ferr) -> list[str]:
     out = []
-    if len(arr) and arr[:, 16].any():
+    if len(limit_made) and limit_made.any():
         out.append("a limit switch was made (the engine would have stopped)")
     for a, e in zip(AXES, ferr):
         if e > profile.ferror:

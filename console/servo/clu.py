@@ -15,19 +15,22 @@ class Clu:
     """Per sample: unwrap counters, error = reference - actual, PID, quantise and clip for the DAC.
 
     Timing: the command computed at sample k holds during the period k..k+1
-    (zero-order hold). The feedforward therefore uses the reference velocity
-    at the middle of that period, vel + acc*Ts/2, not the velocity at k;
-    otherwise FF1 would lag the reference by half a sample.
+    (zero-order hold), so feedforward must ask for the speed of that coming
+    period. The planner's `vel` at sample k is the backward difference
+    (ref[k] - ref[k-1])/Ts, the speed of the period just gone, so the CLU
+    feeds forward vel + acc*ff_lead_s with ff_lead_s = Ts by default: the
+    reference speed one period ahead. (Without it FF1 lags by a whole sample.)
     """
 
-    def __init__(self, profile):
+    def __init__(self, profile, *, ff_lead_s: float | None = None):
         self.profile = profile
         self.period_s = profile.period_s
+        self.ff_lead_s = self.period_s if ff_lead_s is None else float(ff_lead_s)
         self.dac_max_counts = profile.dac_max_counts
         self.counts_per_unit = np.array([profile.axes[a].counts_per_unit for a in AXES], dtype=float)
         self._pids = [Pid(PidGains.of_axis(profile.axes[a]), self.period_s, self.dac_max_counts) for a in AXES]
         self._unwrap = [CounterUnwrapper(profile.counter_bits) for _ in AXES]
-        self._half_ts = 0.5 * self.period_s
+        self._lead_s = self.ff_lead_s
         self._actual = [0.0, 0.0, 0.0]
         self._ferror = [0.0, 0.0, 0.0]
         self._dac = [0, 0, 0]
@@ -42,7 +45,7 @@ class Clu:
         """update() returning a plain list (the cheaper form for the 1 kHz loop)."""
         dac = self._dac
         dmax = self.dac_max_counts
-        half_ts = self._half_ts
+        lead = self._lead_s
         for i in range(3):
             actual = self._unwrap[i].update(int(raw_counters[i]))
             err = float(ref_counts[i]) - actual
@@ -50,7 +53,7 @@ class Clu:
             self._ferror[i] = err
             vel = float(vel_counts_per_s[i]) if vel_counts_per_s is not None else 0.0
             acc = float(acc_counts_per_s2[i]) if acc_counts_per_s2 is not None else 0.0
-            q = self._pids[i].update(err, vel + acc * half_ts, acc)
+            q = self._pids[i].update(err, vel + acc * lead, acc)
             # quantise: nearest count, halves away from zero, clipped (servo.dac.quantise_dac inlined)
             n = math.floor(q + 0.5) if q >= 0.0 else -math.floor(0.5 - q)
             dac[i] = dmax if n > dmax else (-dmax if n < -dmax else int(n))

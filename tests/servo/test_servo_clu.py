@@ -32,13 +32,17 @@ def test_unwraps_the_profile_counter_width(lc30a):
     assert clu.counts_per_unit.tolist() == [10000.0, 10000.0, 10000.0]
 
 
-def test_feedforward_uses_mid_period_velocity(lc30a):
+def test_feedforward_asks_for_the_speed_of_the_coming_period(lc30a):
     clu = Clu(lc30a)
     clu.set_axis(0, kp=0.0, kd=0.0, ff1=0.01, ff2=0.0)
     clu.reset([0, 0, 0], [0, 0, 0])
-    dac = clu.update([0, 0, 0], [0, 0, 0], [1000.0, 0, 0], [1500.0, 0, 0])
-    # (1000 + 1500 * Ts/2) * 0.01 = 10.05
-    assert dac[0] == 10
+    dac = clu.update([0, 0, 0], [0, 0, 0], [1000.0, 0, 0], [7500.0, 0, 0])
+    # (1000 + 7500 * Ts) * 0.01 = 10.5 -> 11 (the backward-difference speed advanced one period)
+    assert dac[0] == 11
+    half = Clu(lc30a, ff_lead_s=0.5 / 150)
+    half.set_axis(0, kp=0.0, kd=0.0, ff1=0.01, ff2=0.0)
+    half.reset([0, 0, 0], [0, 0, 0])
+    assert half.update([0, 0, 0], [0, 0, 0], [1000.0, 0, 0], [7500.0, 0, 0])[0] == 10
 
 
 def test_reset_clears_derivative_memory(lc30a):

@@ -1,10 +1,10 @@
-"""The offline runner on a stand-in reference generator: following error, backlash, determinism."""
+"""The offline runner with the real planner: following error, backlash compensation, determinism, output."""
 
 import dataclasses
 
 import numpy as np
 import pytest
-from conftest import LineRefs, line_blocks
+from conftest import line_blocks
 
 from console.offline.runner import simulate
 
@@ -12,35 +12,41 @@ START = (3.0, 2.0, -1.0)
 
 
 def _run(profile, moves, feed, **kw):
-    blocks = line_blocks(START, moves, feed)
-    return simulate(profile, blocks, start=START, planner=LineRefs(profile, blocks, START), trace=True, **kw)
+    return simulate(profile, line_blocks(START, moves, feed), start=START, trace=True, estimate=False, **kw)
 
 
 @pytest.mark.parametrize("speed_ipm", [6, 24])
 def test_following_error_is_speed_over_kt_at_constant_speed(lc30a, speed_ipm):
-    res = _run(lc30a, [(2.0, 0, 0)], speed_ipm)
+    res = _run(lc30a, [(1.0, 0, 0)], speed_ipm)
     tr = res.trace
     v = speed_ipm / 60.0
-    steady = np.abs(np.linalg.norm(tr.ref - np.roll(tr.ref, 1, axis=0), axis=1) * lc30a.sample_hz - v) < 1e-9
-    steady &= np.arange(len(steady)) > np.argmax(steady) + 50       # past the transient
+    speed = np.abs(np.diff(tr.ref[:, 0], prepend=tr.ref[0, 0])) * lc30a.sample_hz
+    at = np.flatnonzero(np.abs(speed - v) < 1e-6 * v)
+    steady = at[(at > at[0] + 30) & (at < at[-1])]            # 30 samples ~ 7 closed-loop time constants
     ferr = tr.following_error[steady, 0]
-    km = 2878.5 / 2850.0                                            # the [sim] drive gain of X
-    kt_true = lc30a.axis_model("x").kt_per_s * km
+    kt_true = lc30a.axis_model("x").kt_per_s * 2878.5 / 2850.0   # the [sim] drive gain of X (+1%)
     # the DAC takes whole counts: the error dithers within a count of speed/Kt
-    assert abs(ferr.mean() - v / kt_true) < 0.5e-4
+    assert abs(ferr.mean() - v / kt_true) < 0.3e-4
     assert np.all(np.abs(ferr - v / kt_true) < 1.0e-4)
 
 
-def test_backlash_is_lost_motion_without_compensation(lc30a):
-    res = _run(lc30a, [(0.5, 0, 0), (-0.5, 0, 0)], 12)
-    assert res.final_position_error["x"] == pytest.approx(lc30a.sim.axes["x"].backlash, abs=1.5e-4)
-    assert abs(res.trace.actual[-1, 0] - START[0]) < 1.5e-4              # the encoder is back home
+@pytest.mark.parametrize("mode", ["takeup", "offset"])
+def test_planner_backlash_compensation_removes_the_plants_lost_motion(lc30a, mode):
+    moves = [(0.3, 0.2, 0.1), (-0.3, -0.2, -0.1)]           # out and back: every axis reverses
+    lost = _run(dataclasses.replace(lc30a, backlash_mode="none"), moves, 12)
+    b = [lc30a.sim.axes[a].backlash for a in "xyz"]
+    for a, bb in zip("xyz", b):                               # uncompensated: short by the backlash
+        assert lost.final_position_error[a] == pytest.approx(bb, abs=1.5e-4)
+    comp = _run(dataclasses.replace(lc30a, backlash_mode=mode), moves, 12)
+    for a in "xyz":
+        assert abs(comp.final_position_error[a]) <= 1.5e-4
+    assert comp.max_contour_error < lost.max_contour_error
 
 
 def test_same_run_twice_gives_identical_traces(lc30a):
     noisy = dataclasses.replace(lc30a, sim=dataclasses.replace(lc30a.sim, noise_counts=0.7))
-    a = _run(noisy, [(0.3, 0.2, 0.0), (-0.1, 0.3, -0.05)], 18)
-    b = _run(noisy, [(0.3, 0.2, 0.0), (-0.1, 0.3, -0.05)], 18)
+    a = _run(noisy, [(0.3, 0.2, 0.0), (-0.1, 0.3, -0.05)], 18, ff=True)
+    b = _run(noisy, [(0.3, 0.2, 0.0), (-0.1, 0.3, -0.05)], 18, ff=True)
     assert a.samples == b.samples
     for name in ("ref", "actual", "table", "dac", "contour_error"):
         assert np.array_equal(getattr(a.trace, name), getattr(b.trace, name))
@@ -55,6 +61,12 @@ def test_json_shape(lc30a):
                         "final_position_error", "units"]
     assert set(js["max_following_error"]) == {"x", "y", "z"} and js["units"] == "inch"
     assert js["ok"] is True and js["samples"] == res.trace.t_s.size
+    assert js["sim_time_s"] == pytest.approx(js["samples"] / 150.0)
+
+
+def test_leaving_the_travel_is_not_ok(lc30a):
+    res = _run(lc30a, [(0.0, 0.0, 1.48)], 24)                 # Z to +0.48: past the +0.45 limit switch
+    assert not res.ok and "limit switch" in res.problems[0]
 
 
 def test_trace_csv(lc30a, tmp_path):

@@ -57,8 +57,19 @@ class ClientBase:
 
     profile = None
 
-    def command(self, name: str, **args) -> Ack:  # pragma: no cover - overridden
+    def command(self, name: str, /, **args) -> Ack:  # pragma: no cover - overridden
         raise NotImplementedError
+
+    def _client_side(self, name: str, args: dict) -> Ack | None:
+        """command("load_program", ...) and command("mdi", blocks=array) work as the methods do."""
+        try:
+            if name == "load_program":
+                return self.load_program(**args)
+            if name == "mdi" and not isinstance(args.get("blocks"), (bytes, bytearray)):
+                return self.mdi(**args)
+        except TypeError as exc:
+            return Ack(0, False, f"bad arguments for {name}: {exc}")
+        return None
 
     def estop(self): return self.command("estop")
     def estop_reset(self): return self.command("estop_reset")

@@ -156,7 +156,10 @@ class ProcessClient(ClientBase):
             self._events.append(event)
 
     # --- the API ---
-    def command(self, name: str, **args) -> Ack:
+    def command(self, name: str, /, **args) -> Ack:
+        routed = self._client_side(name, args)
+        if routed is not None:
+            return routed
         if self._lost:
             return Ack(0, False, self._lost)
         with self._lock:

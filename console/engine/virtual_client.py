@@ -83,8 +83,11 @@ class VirtualClient(ClientBase):
         self._client_beats = False
 
     # --- the API ---
-    def command(self, name: str, **args) -> Ack:
+    def command(self, name: str, /, **args) -> Ack:
         self.start()
+        routed = self._client_side(name, args)
+        if routed is not None:
+            return routed
         self._seq += 1
         ok, reason = handle(self.engine, name, args)
         if not ok:

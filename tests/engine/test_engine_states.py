@@ -143,3 +143,11 @@ def test_homing_then_motion_allowed(on, profile):
     events = fast_home(on, profile)
     assert [e.data["axis"] for e in events if e.kind == "homed"] == list(profile.homing_order)
     assert on.status().state == S.IDLE
+
+
+def test_program_commands_work_through_command_too(on):
+    blocks = blocks_to_array([Block(Kind.LINE, 1, end=(1.0, 1.0, -1.0), feed=10.0), Block(Kind.END, 2)])
+    assert on.command("load_program", blocks=blocks, name="via command").ok
+    assert on.status().program_name == "via command"
+    assert on.command("mdi", blocks=blocks[:1]).reason == "not homed"
+    assert on.command("load_program", blocks=blocks, colour=1).reason.startswith("bad arguments")

@@ -15,6 +15,8 @@ def add_arguments(parser) -> None:
     add_profile_option(parser)
     add_dialect_option(parser)
     add_json_option(parser)
+    parser.add_argument("--no-estimate", action="store_true",
+                        help="skip the planner's run-time estimate (estimated_time_s is null)")
 
 
 @guarded
@@ -23,7 +25,8 @@ def run(args) -> int:
     from console.gcode.verify import verify_program
     bar = _ProgressBar()
     try:
-        report = verify_program(args.file, profile, args.dialect, progress=bar.update)
+        report = verify_program(args.file, profile, args.dialect, progress=bar.update,
+                                estimate=not args.no_estimate)
     except IsADirectoryError:
         raise CliError(f"{args.file} is a directory, not a program file", EXIT_USAGE) from None
     except FileNotFoundError:

@@ -46,13 +46,17 @@ class VerifyReport:
 
 
 def verify_program(path, profile, dialect: str | None = None, *, progress=None, start=(0.0, 0.0, 0.0),
-                   work_offsets=None) -> VerifyReport:
-    """Decode the file (OSError propagates) and measure what the program would do."""
+                   work_offsets=None, estimate: bool = True) -> VerifyReport:
+    """Decode the file (OSError propagates) and measure what the program would do.
+
+    estimate=False skips the planner's time estimate (estimated_time_s stays null).
+    """
     program = decode_file(path, profile, dialect, start=start, progress=progress, work_offsets=work_offsets)
-    return report_for(str(path), program, profile, start)
+    return report_for(str(path), program, profile, start, estimate=estimate)
 
 
-def report_for(file: str, program: Program, profile, start=(0.0, 0.0, 0.0)) -> VerifyReport:
+def report_for(file: str, program: Program, profile, start=(0.0, 0.0, 0.0), *,
+               estimate: bool = True) -> VerifyReport:
     geo = geometry(program.blocks, start)
     if len(geo.kind):
         lo = np.minimum(geo.lo.min(axis=0), start)
@@ -62,7 +66,7 @@ def report_for(file: str, program: Program, profile, start=(0.0, 0.0, 0.0)) -> V
     limit_warnings = _soft_limits(geo, profile, program.units)
     feed = float(geo.length[geo.kind != Kind.RAPID].sum())
     rapid = float(geo.length[geo.kind == Kind.RAPID].sum())
-    estimate, note = _estimate(profile, program, start)
+    estimate, note = _estimate(profile, program, start) if estimate else (None, None)
     if note is not None:
         limit_warnings.append(note)
     return VerifyReport(file, program, [float(v) for v in lo], [float(v) for v in hi], not _limit_hits(limit_warnings),

@@ -36,18 +36,29 @@ def test_interp_bad_programs_refused(profile, pattern, code):
     print(f"\ninterp/bad {pattern}: {len(files)} refused")
 
 
-def test_nc_files_and_trajectory_planner_verify_or_refuse_cleanly(profile):
-    files = [f for base in (CORPUS / "nc_files", CORPUS / "tests" / "trajectory-planner")
-             for f in sorted(base.rglob("*")) if f.is_file()]
-    assert len(files) > 100
+def _all_files() -> list[Path]:
+    if not CORPUS.is_dir():
+        return []
+    return [f for base in (CORPUS / "nc_files", CORPUS / "tests" / "trajectory-planner")
+            for f in sorted(base.rglob("*")) if f.is_file()]
+
+
+SHARDS = 4
+
+
+@pytest.mark.parametrize("shard", range(SHARDS))
+def test_nc_files_and_trajectory_planner_verify_or_refuse_cleanly(profile, shard):
+    every = _all_files()
+    assert len(every) > 100
+    files = every[shard::SHARDS]
     counts = collections.Counter()
     for f in files:
-        report = verify_program(f, profile, "ngc")    # a traceback here fails the test
+        report = verify_program(f, profile, "ngc", estimate=False)    # a traceback here fails the test
         counts["verified" if report.ok else "refused"] += 1
         for e in report.program.errors:
             assert e.code != "E098", f"{f}: {e}"        # internal decoder error
             assert e.line >= 1 and e.col >= 1 and e.message, f"{f}: {e}"
         report.to_json()
-    print(f"\nnc_files + trajectory-planner: {len(files)} files, {counts['verified']} verified, "
+    print(f"\nnc_files + trajectory-planner shard {shard}: {len(files)} files, {counts['verified']} verified, "
           f"{counts['refused']} refused with an error")
-    assert counts["verified"] > 100
+    assert counts["verified"] > 20

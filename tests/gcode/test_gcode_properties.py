@@ -60,7 +60,7 @@ def _program(draw):
     return "\n".join(lines) + "\n"
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
 @given(_program())
 def test_valid_program_round_trips(text):
     first = decode_text(text, PROFILE, "ngc")

@@ -91,3 +91,46 @@ async def test_cancel_halfway_leaves_the_profile_byte_identical(setup):
     # the runtime changes (compensation off, then on with the proposal) were undone in the engine
     assert client.engine.profile.backlash_mode == profile.backlash_mode
     assert client.engine.profile.axes["z"].backlash == pytest.approx(0.003)
+
+
+async def test_tau_then_pid_designs_from_the_measured_drive(setup):
+    path, profile, client = setup
+    original = path.read_bytes()
+    app = Host(client, profile)
+    async with app.run_test(size=(140, 60)) as pilot:
+        screen = app.screen
+        await pilot.press("x", "down", "enter", "enter")     # wizard 2 (tau) on X; confirm its step
+        w = screen.wizard
+        assert w.name == "tau"
+        await _until(pilot, lambda: w.state == "waiting" and w.index == 1)   # at Save
+        await pilot.press("escape", "escape")           # do not save; back to the list
+        assert "x" in screen.measured_drive
+        await pilot.press("down", "down", "enter")      # wizard 4 (pid)
+        p = screen.wizard
+        assert p.name == "pid" and "x" in p.drive
+        await pilot.press("enter")                      # design (nothing moves)
+        await _until(pilot, lambda: p.index == 1 and p.state == "waiting")
+        await pilot.press("enter")                      # the measured step
+        await _until(pilot, lambda: p.index == 2 and p.state == "waiting")
+        plot = str(screen.query_one("#cal-plot").render())
+        assert "magnitude dB" in plot and "measured" in plot
+        assert abs(p.designs["x"].tau_s - 0.030) < 0.0015
+        await pilot.press("escape")
+    assert path.read_bytes() == original                # nothing was saved
+
+
+async def test_leaving_the_screen_mid_step_cancels_the_wizard(setup):
+    path, profile, client = setup
+    original = path.read_bytes()
+    app = Host(client, profile)
+    async with app.run_test() as pilot:
+        screen = app.screen
+        await pilot.press("x", "enter", "enter")       # X: the measuring step takes ~30 s of engine time
+        w = screen.wizard
+        assert w.state == "running"
+        app.pop_screen()
+        await pilot.pause()
+        assert w.state == "cancelled"
+    assert path.read_bytes() == original
+    assert client.engine.profile.backlash_mode == "takeup"
+    assert client.status().state == "IDLE"              # the jog was stopped

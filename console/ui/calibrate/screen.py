@@ -46,6 +46,7 @@ class CalibrateScreen(Screen):
         self.wizard = None
         self.driver: Driver | None = None
         self.outcome = ""           # "saved", "cancelled", "failed: ...", "done"
+        self.measured_drive: dict = {}   # {axis: (Km, tau_m)} from a finished tau run, for pid
 
     # --- layout ---
     def compose(self) -> ComposeResult:
@@ -68,6 +69,19 @@ class CalibrateScreen(Screen):
         self.query_one("#cal-results", DataTable).add_columns("result", "value")
         self._show_options()
         self.set_interval(TICK_S, self._tick)
+
+    def on_unmount(self) -> None:
+        """Leaving with a wizard still going (the app popped us): stop it and put the settings back."""
+        w = self.wizard
+        if w is None or w.state not in ("waiting", "running", "cancelling"):
+            return
+        w.cancel()
+        for _ in range(1000):             # bounded: at most a few seconds of engine time
+            if w.state != "cancelling":
+                break
+            wait = w.pump()
+            if wait:
+                self.client.sleep(wait)
 
     # --- actions ---
     def action_confirm(self) -> None:
@@ -118,9 +132,12 @@ class CalibrateScreen(Screen):
         axis = None if self.axis == "all" else self.axis
         if name in SINGLE_AXIS and axis is None:
             axis = "x"
+        options = dict(self.wizard_options)
+        if name == "pid" and self.measured_drive:
+            options["drive"] = self.measured_drive
         try:
             self.wizard = make_wizard(name, self.client, self.profile, axis=axis, save=True, auto=self.auto,
-                                      profile_path=self.profile_path, **self.wizard_options)
+                                      profile_path=self.profile_path, **options)
         except (ValueError, KeyError) as exc:
             self.query_one("#cal-step", Label).update(f"cannot start {name}: {exc}")
             return
@@ -152,6 +169,9 @@ class CalibrateScreen(Screen):
                 live += f"   dial gauge {gauge:+.4f} {self.profile.unit_name}"
             self.query_one("#cal-live", Label).update(live)
         if (w.state, w.index) != before:
+            if w.name == "tau" and getattr(w, "fits", None):
+                self.measured_drive.update({a: (f.km_rad_per_s_per_v, f.tau_s) for a, f in w.fits.items()})
+                self._show_options()
             if w.state == "done":
                 self.outcome = "saved" if w.saved_path else "done"
             elif w.state == "failed":
@@ -164,8 +184,9 @@ class CalibrateScreen(Screen):
     # --- display ---
     def _show_options(self) -> None:
         sensor = "table-side sensor (auto)" if self.auto else "dial gauge: you press M"
+        model = "measured (tau run)" if self.measured_drive else "the profile's (run tau first to measure)"
         self.query_one("#cal-options", Label).update(
-            f"axis: {self.axis.upper()} (keys X Y Z, 0 = all)\nbacklash: {sensor} (key A)")
+            f"axis: {self.axis.upper()} (keys X Y Z, 0 = all)\nbacklash: {sensor} (key A)\npid model: {model}")
 
     def _show_step(self) -> None:
         w = self.wizard

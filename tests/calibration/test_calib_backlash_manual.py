@@ -1,0 +1,40 @@
+"""Manual backlash: the operator marks the dial gauge late, the table's own travel is taken off."""
+
+import pytest
+
+from console.calibration.backlash import BacklashWizard
+from console.engine import connect
+from console.profile import load_profile
+
+
+@pytest.mark.parametrize("late_by", [0.0001, 0.0008])
+def test_a_late_mark_costs_no_accuracy(late_by):
+    profile = load_profile("lc30a")
+    client = connect(profile, "sim", virtual=True)
+    w = BacklashWizard(client, profile, "y", repeats=2, auto=False, save=False)
+    assert "press M" in w.step.moves
+    w.confirm()
+    marks = 0
+    while w.state == "running" and w.index == 0:
+        wait = w.pump()
+        if wait:
+            client.sleep(wait)
+        if w.gauge <= -late_by and not w._marked:       # the needle has moved by late_by on the - run
+            w.mark()
+            marks += 1
+    assert w.state == "waiting" and w.index == 1, w.error
+    assert marks >= 2
+    assert all(abs(v - 0.0360) <= 1e-4 for v in w.samples)
+    assert abs(w.stats.proposal - 0.0360) <= 1e-4 + 1e-12       # one reading each: +-1 count
+    client.close()
+
+
+def test_no_mark_fails_with_a_reason():
+    profile = load_profile("lc30a")
+    client = connect(profile, "sim", virtual=True)
+    w = BacklashWizard(client, profile, "z", repeats=1, auto=False, save=False)
+    assert w.run_to_end() == "failed"
+    assert "press M" in w.error
+    # the failure put the engine's settings back once the axis was at rest
+    assert client.engine.profile.backlash_mode == "takeup"
+    client.close()

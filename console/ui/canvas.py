@@ -37,6 +37,13 @@ class BrailleCanvas:
             np.bitwise_or.at(mask, (dy // 4, dx // 2), _BITS[dy % 4, dx % 2])
         self._layers.append((mask, style))
 
+    def add_mask(self, mask: np.ndarray, style: str) -> None:
+        """Add a layer rasterised earlier (a cached `mask_of`)."""
+        self._layers.append((mask, style))
+
+    def mask_of(self, index: int) -> np.ndarray:
+        return self._layers[index][0]
+
     def polyline(self, dx: np.ndarray, dy: np.ndarray, style: str, max_dots: int = 200_000) -> None:
         """Add a layer with straight segments joining consecutive points (NaN breaks the line)."""
         self.points(*segment_dots(np.asarray(dx, float), np.asarray(dy, float), max_dots), style)

@@ -24,6 +24,7 @@ class Snapshot:
     status: Status
     trace: np.ndarray
     generation: int                     # increments with every new status read
+    trace_generation: int = 0           # increments with every new trace read
 
 
 @dataclass(frozen=True)
@@ -80,7 +81,9 @@ class _BaseLink:
                             fault=f"engine lost: {type(exc).__name__}: {exc}")
             events, trace = [], self._snapshot.trace
         self._inbox.events.extend(events)
-        self._snapshot = Snapshot(status, trace, self._snapshot.generation + 1)
+        old = self._snapshot
+        self._snapshot = Snapshot(status, trace, old.generation + 1,
+                                  old.trace_generation + (1 if with_trace else 0))
 
     def shared_client(self) -> "LockedClient":
         return LockedClient(self)
@@ -106,7 +109,7 @@ class SyncLink(_BaseLink):
 class ThreadLink(_BaseLink):
     """One engine thread: runs queued commands, drives a virtual clock, reads status at poll_hz."""
 
-    def __init__(self, client, *, virtual: bool, poll_hz: float = 50.0, trace_hz: float = 12.5,
+    def __init__(self, client, *, virtual: bool, poll_hz: float = 50.0, trace_hz: float = 15.0,
                  trace_s: float = 5.0):
         super().__init__(client, trace_s=trace_s)
         self.virtual = virtual

@@ -52,4 +52,7 @@ def test_mdi_dialog_80x24(snap_compare, lc30a):
         app.main.poll_engine()
         await pilot.press("f5")
         await pilot.pause()
+        app.screen.query_one("Input").cursor_blink = False   # a blinking cursor is not a picture
+        await pilot.press("g", "0")
+        await pilot.pause()
     assert snap_compare(app, terminal_size=(80, 24), run_before=run)

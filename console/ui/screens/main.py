@@ -25,7 +25,7 @@ from console.ui.widgets.report import VerifyReport
 from console.ui.widgets.status_line import StatusLine
 
 STATUS_POLL_S = 0.04      # 25 Hz: the DRO goal is 20 refreshes a second
-TRACE_EVERY = 2           # the plot redraws every 2nd poll: 12.5 Hz
+TRACE_EVERY = 2           # SyncLink reads the trace every 2nd poll; the plot redraws on each new trace
 
 
 class MessageLog(RichLog):
@@ -58,6 +58,7 @@ class MainScreen(MainActions, Screen):
         self._poll = poll
         self._polls = 0
         self._generation = -1
+        self._trace_generation = -1
         self._last_state = None
         self._blocks = None
         self.mdi_history: list[str] = []
@@ -120,8 +121,9 @@ class MainScreen(MainActions, Screen):
             listing.set_exec_line(status.line)
         moving = status.state in (TaskState.AUTO, TaskState.MDI, TaskState.JOG, TaskState.HOMING)
         self.query_one("#preview").move_tool(status.commanded_pos if self.query_one(Dro).commanded
-                                             else status.machine_pos, trail=moving)
-        if with_trace:
+                                             else status.machine_pos, trail=moving, force=not moving)
+        if snap.trace_generation != self._trace_generation:
+            self._trace_generation = snap.trace_generation
             self.query_one(FerrorPlot).show(snap.trace)
         key = (status.state, status.auto_state, status.homed, status.engine_alive)
         if key != self._last_state:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 from rich.text import Text
 from textual.widget import Widget
@@ -11,10 +13,11 @@ from console.ui.toolpath_geometry import VIEWS, Toolpath, project
 
 _FEED, _RAPID, _BACK, _TOOL, _LIMIT, _EXTENT = "green", "grey50", "cyan", "bold red", "magenta", "blue"
 BACKPLOT_POINTS = 20_000
+PREVIEW_PERIOD_S = 0.1
 
 
 class ToolpathView(Widget):
-    """Scaled to fit the path, the tool and its backplot; soft-limit lines shown where they fall in view."""
+    """Scaled to the program (the tool alone without one); static layers cached; at most 10 redraws a second."""
 
     def __init__(self, soft_min, soft_max, **kwargs):
         super().__init__(**kwargs)
@@ -24,6 +27,9 @@ class ToolpathView(Widget):
         self.toolpath: Toolpath | None = None
         self.tool = np.zeros(3)
         self._back = np.zeros((0, 3))
+        self._static_key = None
+        self._static: list = []
+        self._last_refresh_s = 0.0
 
     def set_toolpath(self, toolpath: Toolpath | None) -> None:
         self.toolpath = toolpath
@@ -39,39 +45,28 @@ class ToolpathView(Widget):
         self.refresh()
         return self.view
 
-    def move_tool(self, pos, trail: bool) -> None:
+    def move_tool(self, pos, trail: bool, force: bool = False) -> None:
         pos = np.array(pos, float)
         if trail and (len(self._back) == 0 or np.any(self._back[-1] != pos)):
             self._back = np.vstack([self._back[-(BACKPLOT_POINTS - 1):], pos])
         if np.any(pos != self.tool):
             self.tool = pos
-            self.refresh()
+            now = time.monotonic()
+            if force or now - self._last_refresh_s >= PREVIEW_PERIOD_S:  # the preview need not follow at DRO rate
+                self._last_refresh_s = now
+                self.refresh()
 
     def render(self) -> Text:
         width, height = self.size.width, max(self.size.height - 1, 1)
         canvas = BrailleCanvas(width, height)
         h, v = VIEWS[self.view]
-        tp = self.toolpath
-        pts = [self.tool[None, :]] + ([tp.feed, tp.rapid] if tp else [])
-        allp = np.vstack([p for p in pts if len(p)])
-        allp = allp[np.isfinite(allp).all(axis=1)]
-        lo, hi = allp.min(axis=0), allp.max(axis=0)
-        span = max(hi[h] - lo[h], hi[v] - lo[v], 1e-3) * 1.1
-        scale = min((canvas.dots_x - 1) / span, (canvas.dots_y - 1) / span * 1.0)
-        cx, cy = (lo[h] + hi[h]) / 2, (lo[v] + hi[v]) / 2
-
-        def to_dots(a, b):
-            return (np.asarray(a) - cx) * scale + (canvas.dots_x - 1) / 2, \
-                   (canvas.dots_y - 1) / 2 - (np.asarray(b) - cy) * scale
-
-        self._limits(canvas, to_dots, h, v)
-        if tp:
-            emin, emax = np.array(tp.extents_min), np.array(tp.extents_max)
-            box = np.array([[emin[h], emin[v]], [emax[h], emin[v]], [emax[h], emax[v]],
-                            [emin[h], emax[v]], [emin[h], emin[v]]])
-            canvas.polyline(*to_dots(box[:, 0], box[:, 1]), _EXTENT)
-            canvas.polyline(*to_dots(*project(tp.rapid, self.view)), _RAPID)
-            canvas.polyline(*to_dots(*project(tp.feed, self.view)), _FEED)
+        to_dots = self._transform(canvas, h, v)
+        key = (self.view, width, height, id(self.toolpath))
+        if self._static_key != key:   # the path, extents and limits only change with view, size, program
+            self._static = self._static_layers(width, height, to_dots, h, v)
+            self._static_key = key
+        for mask, style in self._static:
+            canvas.add_mask(mask, style)
         if len(self._back):
             canvas.polyline(*to_dots(*project(self._back, self.view)), _BACK)
         tx, ty = to_dots(self.tool[h], self.tool[v])
@@ -81,12 +76,47 @@ class ToolpathView(Widget):
         out.append("feed", _FEED)
         out.append(" rapid", _RAPID)
         out.append(" back", _BACK)
+        out.append(" tool", _TOOL)
         out.append(" limits", _LIMIT)
-        if tp and tp.decimated:
+        if self.toolpath and self.toolpath.decimated:
             out.append(" decimated", "dim")
+        if not (0 <= tx < canvas.dots_x and 0 <= ty < canvas.dots_y):
+            out.append(" tool off view", "bold red")
         out.append("\n")
         out.append_text(canvas.render())
         return out
+
+    def _transform(self, canvas, h, v):
+        """Machine (h, v) -> dots, scaled to the toolpath (or the tool alone when no program)."""
+        tp = self.toolpath
+        if tp:
+            lo, hi = np.array(tp.extents_min), np.array(tp.extents_max)
+        else:
+            lo = hi = self.tool
+        span = max(hi[h] - lo[h], hi[v] - lo[v], 1e-3) * 1.1
+        scale = min((canvas.dots_x - 1) / span, (canvas.dots_y - 1) / span)
+        cx, cy = (lo[h] + hi[h]) / 2, (lo[v] + hi[v]) / 2
+        mx, my = (canvas.dots_x - 1) / 2, (canvas.dots_y - 1) / 2
+
+        def to_dots(a, b):
+            return (np.asarray(a) - cx) * scale + mx, my - (np.asarray(b) - cy) * scale
+        return to_dots
+
+    def _static_layers(self, width, height, to_dots, h, v) -> list:
+        canvas = BrailleCanvas(width, height)
+        styles = []
+        self._limits(canvas, to_dots, h, v)
+        styles += [_LIMIT] * 4
+        tp = self.toolpath
+        if tp:
+            emin, emax = np.array(tp.extents_min), np.array(tp.extents_max)
+            box = np.array([[emin[h], emin[v]], [emax[h], emin[v]], [emax[h], emax[v]],
+                            [emin[h], emax[v]], [emin[h], emin[v]]])
+            canvas.polyline(*to_dots(box[:, 0], box[:, 1]), _EXTENT)
+            canvas.polyline(*to_dots(*project(tp.rapid, self.view)), _RAPID)
+            canvas.polyline(*to_dots(*project(tp.feed, self.view)), _FEED)
+            styles += [_EXTENT, _RAPID, _FEED]
+        return [(canvas.mask_of(i), style) for i, style in enumerate(styles)]
 
     def _limits(self, canvas, to_dots, h, v) -> None:
         big = 1e6

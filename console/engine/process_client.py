@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import json
 import multiprocessing as mp
 import os
@@ -81,10 +82,15 @@ class ProcessClient(ClientBase):
         child.close()
         deadline = time.monotonic() + START_TIMEOUT_S
         while not self.shm.ctrl[READY]:
+            if self._conn.poll(0):
+                _, _, reason = self._conn.recv()
+                self._abandon()
+                raise EngineStartError(f"engine did not start: {reason}")
             if not self.proc.is_alive():
+                self._abandon()
                 raise EngineStartError(f"engine process exited at start (code {self.proc.exitcode})")
             if time.monotonic() > deadline:
-                self._kill()
+                self._abandon()
                 raise EngineStartError("engine process did not start in time")
             time.sleep(0.01)
         self._watch_thread = threading.Thread(target=self._watch, name="engine-watch", daemon=True)
@@ -110,6 +116,7 @@ class ProcessClient(ClientBase):
         self._conn.close()
         self.shm.close()
         self.proc = None
+        self._lost = "engine closed"
 
     def __enter__(self):
         self.start()
@@ -117,6 +124,15 @@ class ProcessClient(ClientBase):
 
     def __exit__(self, *exc):
         self.close()
+
+    def _abandon(self) -> None:
+        """A failed start: nothing left behind (process, pipe, shared memory)."""
+        self.proc.join(1.0)
+        if self.proc.is_alive():
+            self._kill()
+        self._conn.close()
+        self.shm.close()
+        self.proc = None
 
     def _kill(self) -> None:
         self.proc.kill()
@@ -182,10 +198,13 @@ class ProcessClient(ClientBase):
 
     def status(self) -> Status:
         snap = self.shm.snapshot() if self.shm is not None and self.shm.vec is not None else None
-        if snap is None:
-            if self._last_status is not None:
-                return self._last_status
-            return Status(engine_alive=False, fault=self._lost or "engine not started")
+        if snap is None:                      # closed, or the writer kept the seqlock busy
+            last = self._last_status
+            if last is None:
+                return Status(engine_alive=False, fault=self._lost or "engine not started")
+            if self._lost:
+                return dataclasses.replace(last, engine_alive=False, enabled=False, fault=self._lost)
+            return last
         seq, vec, text = snap
         txt = json.loads(text) if text else {}
         now = time.monotonic()

@@ -8,7 +8,10 @@ import time
 
 import numpy as np
 
+from console.cards.factory import open_card
 from console.engine.client_base import CLIENT_TIMEOUT_S, HeartbeatWatch
+from console.engine.cycle import Engine
+from console.engine.dispatch import handle
 from console.engine.ipc import CLIENT_BEAT, CMDS_SENT, ENGINE_PID, OVERRUNS, READY, STOP, EngineShm
 from console.engine.rt import freeze_collector, setup_realtime, wait_until
 from console.engine.status_layout import VECTOR_LEN, pack, texts
@@ -23,11 +26,13 @@ def engine_main(profile, card_spec: str, shm_name: str, conn, options: dict) -> 
     try:
         policy, warning = ("normal (real time not requested)", "") if not options.get("realtime", True) \
             else setup_realtime(options.get("cpu"), options.get("priority", 50))
-        from console.cards.factory import open_card
-        from console.engine.cycle import Engine
-        card = open_card(card_spec, profile)
-        card.open()
-        eng = Engine(profile, card)
+        try:
+            card = open_card(card_spec, profile)
+            card.open()
+            eng = Engine(profile, card)
+        except Exception as exc:             # tell the client why, instead of a bare exit code
+            conn.send((0, False, f"{type(exc).__name__}: {exc}"))
+            return
         eng.policy = policy
         if warning:
             eng.emit("warning", f"engine: {warning}")
@@ -45,7 +50,6 @@ def _handle_commands(eng, conn, acks: list, pending: int) -> bool:
 
     Returns False to shut down.
     """
-    from console.engine.dispatch import handle
     for _ in range(min(pending, COMMANDS_PER_SAMPLE)):
         try:
             seq, name, args = conn.recv()

@@ -169,6 +169,8 @@ class CalibrateScreen(Screen):
                 live += f"   dial gauge {gauge:+.4f} {self.profile.unit_name}"
             self.query_one("#cal-live", Label).update(live)
         if (w.state, w.index) != before:
+            if w.state != "running":
+                self.query_one("#cal-live", Label).update("")
             if w.name == "tau" and getattr(w, "fits", None):
                 self.measured_drive.update({a: (f.km_rad_per_s_per_v, f.tau_s) for a, f in w.fits.items()})
                 self._show_options()

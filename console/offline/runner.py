@@ -60,8 +60,8 @@ def simulate(profile, blocks, *, start=None, ff=False, trace=False, dialect=None
         model_feedforward(profile, clu)
     clu.reset(card.read().counters, card.power_on_counts())
     wall0 = time.perf_counter()
-    want_path = contour_source != "table"
-    rec, planned = _loop(profile, planner, card, clu, ff, settle_s, want_path)
+    extended = contour_source != "table"
+    rec, planned = _loop(profile, planner, card, clu, ff, settle_s, extended)
     path_end = _final_path(planner)
     wall = time.perf_counter() - wall0
     result = _result(profile, blocks, start, rec, planned, wall, trace, contour_source, card, path_end)
@@ -69,21 +69,22 @@ def simulate(profile, blocks, *, start=None, ff=False, trace=False, dialect=None
     return result
 
 
-def _loop(profile, planner, card, clu, ff, settle_s, want_path):
+def _loop(profile, planner, card, clu, ff, settle_s, extended):
     """The sample loop; returns per-sample rows and the number of planner samples.
 
     An M0/M1 stop is resumed at once (no operator offline). The planner's
     plain-float `ref_tuple` is used when it has one (cheaper than arrays).
+    A row is (ref xyz, CLU counts xyz, table xyz, dac xyz, block index), plus
+    (motor xyz, path_ref xyz) when `extended`; units are converted afterwards.
     """
-    cpu = clu.counts_per_unit.tolist()
-    c0, c1, c2 = cpu
+    c0, c1, c2 = clu.counts_per_unit.tolist()
     settle = int(math.ceil(settle_s * profile.sample_hz))
     limit = int(MAX_SIM_S * profile.sample_hz)
-    plants = card.plants
-    p0, p1, p2 = plants
+    p0, p1, p2 = card.plants
     rows = []
     append = rows.append
     update = clu.update_list
+    read, write = card.read, card.write
     actual = clu._actual                       # read-only view of the CLU's unwrapped counts
     tick = planner.tick
     has_tuple = hasattr(type(planner), "ref_tuple")
@@ -91,9 +92,10 @@ def _loop(profile, planner, card, clu, ff, settle_s, want_path):
     planned = None
     k = 0
     while k < limit:
-        reading = card.read()
+        reading = read()
         tx, ty, tz = p0.table_pos, p1.table_pos, p2.table_pos
-        mx, my, mz = p0.motor_pos, p1.motor_pos, p2.motor_pos
+        if extended:
+            mx, my, mz = p0.motor_pos, p1.motor_pos, p2.motor_pos
         if planned is None:
             if not tick():
                 planned = k
@@ -106,12 +108,13 @@ def _loop(profile, planner, card, clu, ff, settle_s, want_path):
                          (a[0] * c0, a[1] * c1, a[2] * c2))
         else:
             dac = update(reading.counters, (rx * c0, ry * c1, rz * c2))
-        card.write(dac, True)
-        lmin, lmax = reading.limit_min, reading.limit_max
-        row = (rx, ry, rz, actual[0] / c0, actual[1] / c1, actual[2] / c2, tx, ty, tz, dac[0], dac[1], dac[2],
-               planner.block_index, lmin[0] or lmin[1] or lmin[2] or lmax[0] or lmax[1] or lmax[2],
-               mx, my, mz)
-        append(row + tuple(planner.path_ref.tolist()) if want_path else row)
+        write(dac, True)
+        if extended:
+            append((rx, ry, rz, actual[0], actual[1], actual[2], tx, ty, tz, dac[0], dac[1], dac[2],
+                    planner.block_index, mx, my, mz, *planner.path_ref.tolist()))
+        else:
+            append((rx, ry, rz, actual[0], actual[1], actual[2], tx, ty, tz, dac[0], dac[1], dac[2],
+                    planner.block_index))
         k += 1
         if planned is not None and k >= planned + settle:
             break
@@ -134,10 +137,12 @@ def _final_path(planner) -> np.ndarray:
 
 def _result(profile, blocks, start, rows, planned, wall, want_trace, contour_source, card, path_end) -> SimResult:
     n = len(rows)
-    width = 20 if contour_source != "table" else 17
+    width = 19 if contour_source != "table" else 13
     arr = np.array(rows, dtype=float).reshape(n, width)
-    ref, actual, table, motor = arr[:, 0:3], arr[:, 3:6], arr[:, 6:9], arr[:, 14:17]
-    path_ref = arr[:, 17:20] if width == 20 else ref
+    cpu = np.array([profile.axes[a].counts_per_unit for a in AXES])
+    ref, actual, table = arr[:, 0:3], arr[:, 3:6] / cpu, arr[:, 6:9]
+    motor = arr[:, 13:16] if width == 19 else None
+    path_ref = arr[:, 16:19] if width == 19 else ref
     block_index = arr[:, 12].astype(np.int64)
     points = {"table": table, "encoder": actual, "motor": motor}[contour_source]
     if contour_source != "table":
@@ -145,7 +150,7 @@ def _result(profile, blocks, start, rows, planned, wall, want_trace, contour_sou
     contour = contour_errors(blocks, start, block_index, points)
     ferr = np.abs(ref - actual).max(axis=0) if n else np.zeros(3)
     final_table = np.array(card.true_table_pos())
-    problems = _problems(profile, arr[:, 13], ferr)
+    problems = _problems(profile, _limit_made(profile, table), ferr)
     trace = None
     if want_trace:
         trace = Trace(np.arange(n) * profile.period_s, ref, path_ref, actual, table,
@@ -157,6 +162,17 @@ def _result(profile, blocks, start, rows, planned, wall, want_trace, contour_sou
         rms_contour_error=float(np.sqrt(np.mean(contour ** 2))) if n else 0.0,
         final_position_error=per_axis(final_table - path_end), units=profile.units,
         problems=problems, trace=trace)
+
+
+def _limit_made(profile, table: np.ndarray) -> np.ndarray:
+    """Per sample: was any limit switch made (as SimCard.read() reports them)?"""
+    made = np.zeros(len(table), dtype=bool)
+    if profile.sim is None:
+        return made
+    for i, a in enumerate(AXES):
+        s = profile.sim.axes[a]
+        made |= (table[:, i] <= s.limit_min) | (table[:, i] >= s.limit_max)
+    return made
 
 
 def _problems(profile, limit_made, ferr) -> list[str]:

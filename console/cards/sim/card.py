@@ -47,6 +47,8 @@ class SimCard:
         self._faults: dict[str, set[int]] = {f: set() for f in FAULTS}
         self._estop = False
         self._stale: CardReading | None = None
+        self._switches, self._linear = self._switch_table()
+        self._status = CardStatus(ok=True)       # shared by readings until the E-stop input changes
         self.samples = 0
         self.is_open = False
 
@@ -70,6 +72,9 @@ class SimCard:
         """Hold these DAC counts for one period and advance the mill (amps off: drives coast to rest)."""
         drive_on = enable and not self._estop and not self._faults["link_lost"]
         stalled, polarity = self._faults["stall"], self._faults["wrong_polarity"]
+        if not (stalled or polarity or self._faults["encoder_loss"] or self._noise or any(self._index_armed)):
+            self._write_plain(dac_counts if drive_on else (0, 0, 0))
+            return
         for i in range(AXIS_COUNT):
             plant = self.plants[i]
             volts = dac_counts[i] * self._kdac if drive_on else 0.0
@@ -80,6 +85,14 @@ class SimCard:
             else:
                 plant.step(volts)
             self._advance_encoder(i)
+        self.samples += 1
+
+    def _write_plain(self, dac_counts) -> None:
+        """write() with no fault, no noise and no index armed: the common case, kept cheap."""
+        kdac, cpu, counts, floor = self._kdac, self._cpu, self._counts, math.floor
+        for i, plant in enumerate(self.plants):
+            plant.step(dac_counts[i] * kdac)
+            counts[i] = floor(plant.motor_pos * cpu[i] + 0.5)
         self.samples += 1
 
     def arm_index(self, axis: int) -> None:
@@ -137,18 +150,31 @@ class SimCard:
                 self._index_armed[i] = False
 
     def _reading(self) -> CardReading:
-        home, lmin, lmax, table = [], [], [], []
-        for i in range(AXIS_COUNT):
-            t = self.plants[i].table_pos
-            s = self._sim_axes[i]
-            if s is None:
-                home.append(False), lmin.append(False), lmax.append(False), table.append(t)
-                continue
-            home.append(t <= s.home_switch if self._search_neg[i] else t >= s.home_switch)
-            lmin.append(t <= s.limit_min)
-            lmax.append(t >= s.limit_max)
-            res = s.linear_encoder_resolution
-            table.append(math.floor(t / res + 0.5) * res if res > 0 else t)
-        counters = [(self._counts[i] - self._offset[i]) & self._mask for i in range(AXIS_COUNT)]
+        t0, t1, t2 = (p.table_pos for p in self.plants)
+        sw = self._switches
+        home = [sw[0][1] and (t0 <= sw[0][0] if sw[0][2] else t0 >= sw[0][0]),
+                sw[1][1] and (t1 <= sw[1][0] if sw[1][2] else t1 >= sw[1][0]),
+                sw[2][1] and (t2 <= sw[2][0] if sw[2][2] else t2 >= sw[2][0])]
+        lmin = [t0 <= sw[0][3], t1 <= sw[1][3], t2 <= sw[2][3]]
+        lmax = [t0 >= sw[0][4], t1 >= sw[1][4], t2 >= sw[2][4]]
+        table = [t0, t1, t2]
+        for i, res in self._linear:
+            table[i] = math.floor(table[i] / res + 0.5) * res
+        c, o, m = self._counts, self._offset, self._mask
+        counters = [(c[0] - o[0]) & m, (c[1] - o[1]) & m, (c[2] - o[2]) & m]
+        if self._status.estop_input != self._estop:
+            self._status = CardStatus(ok=True, estop_input=self._estop)
         return CardReading(counters, list(self._index_latched), list(self._index_raw), home, lmin, lmax, table,
-                           CardStatus(ok=True, estop_input=self._estop))
+                           self._status)
+
+    def _switch_table(self):
+        """Per axis (home position, has switch, search is -, limit min, limit max); linear encoders."""
+        sw, linear = [], []
+        for i, s in enumerate(self._sim_axes):
+            if s is None:
+                sw.append((0.0, False, True, -math.inf, math.inf))
+                continue
+            sw.append((s.home_switch, True, self._search_neg[i], s.limit_min, s.limit_max))
+            if s.linear_encoder_resolution > 0:
+                linear.append((i, s.linear_encoder_resolution))
+        return sw, tuple(linear)

@@ -131,6 +131,16 @@ def path_of(kind: int, start, end, center, plane: int, direction: int, turns: in
     return None
 
 
+def end_dirs_of(path):
+    """Direction of each axis's last motion along a path (an arc: within its last quadrant)."""
+    if isinstance(path, ArcPath):
+        cuts = path.quadrant_splits()
+        d0, d1 = path.axis_dirs(cuts[-1] if cuts else 0.0, 1.0)
+        # an axis whose tangent vanishes right at the end still moved just before it
+        return tuple(e if e != 0 else s for s, e in zip(d0, d1))
+    return path.axis_dirs()[1]
+
+
 def _field(block, name):
     try:
         return block[name]

@@ -128,12 +128,7 @@ class OpStream:
         self.pos = tuple(path.end)
         feed = self.p.feed_for(kind, float(b["feed"]), path)
         rate = self.p.rate_blu(feed)
-        pieces = [path]
-        if self.takeup is not None and isinstance(path, ArcPath):
-            cuts = [u for u in path.quadrant_splits() if self._cut_matters(path, u)]
-            if cuts:
-                us = [0.0] + cuts + [1.0]
-                pieces = [O.SubPath(path, us[k], us[k + 1]) for k in range(len(us) - 1)]
+        pieces = arc_pieces(path, self.p.backlash) if self.takeup is not None else [path]
         out = []
         after = None
         takeup = self.takeup
@@ -145,7 +140,7 @@ class OpStream:
                 d0, d1 = piece.axis_dirs()
                 t = takeup.before_move(d0, after if k == 0 else None)
                 if t is not None:
-                    out.append(self._takeup_op(line, j, t, rest))
+                    out.append(takeup_op(self.p, line, j, t, rest))
                 takeup.after_move(d1)
             op = O.Op(O.MOVE, line, j)
             op.path = piece
@@ -158,21 +153,32 @@ class OpStream:
         out[-1].block_end = True
         return out
 
-    def _cut_matters(self, path: ArcPath, u: float) -> bool:
-        """A quadrant point only needs a stop if the axis reversing there has backlash."""
-        a, b, _ = path.axes
-        th = path.theta0 + path.sweep * u
-        # at angle k*pi/2 the axis whose tangent component vanishes is a (at 0, pi) or b
-        k = round(th / (math.pi / 2))
-        axis = a if k % 2 == 0 else b
-        return self.p.backlash[axis] > 0
 
-    def _takeup_op(self, line, j, offsets, rest):
-        frm, to = offsets
-        op = O.Op(O.TAKEUP, line, j)
-        op.path = LinePath(frm, to)
-        op.comp_from, op.comp_to = frm, to
-        op.length_blu = op.path.length / self.p.blu
-        op.rate_blu = self.p.rate_blu(self.p.profile.backlash_takeup_feed)
-        op.rest_after = rest                 # the block's whole path is still to go
-        return op
+def arc_pieces(path, backlash):
+    """A path cut where an axis with backlash reverses inside it (arcs at quadrant points)."""
+    if not isinstance(path, ArcPath):
+        return [path]
+    cuts = [u for u in path.quadrant_splits() if backlash[_reversing_axis(path, u)] > 0]
+    if not cuts:
+        return [path]
+    us = [0.0] + cuts + [1.0]
+    return [O.SubPath(path, us[k], us[k + 1]) for k in range(len(us) - 1)]
+
+
+def _reversing_axis(path: ArcPath, u: float) -> int:
+    """At angle k*pi/2 the in-plane axis whose tangent component vanishes: a at 0/pi, else b."""
+    a, b, _ = path.axes
+    k = round((path.theta0 + path.sweep * u) / (math.pi / 2))
+    return a if k % 2 == 0 else b
+
+
+def takeup_op(params, line, j, offsets, rest):
+    """A takeup move from one backlash offset to another (the path stands still)."""
+    frm, to = offsets
+    op = O.Op(O.TAKEUP, line, j)
+    op.path = LinePath(frm, to)
+    op.comp_from, op.comp_to = frm, to
+    op.length_blu = op.path.length / params.blu
+    op.rate_blu = params.rate_blu(params.profile.backlash_takeup_feed)
+    op.rest_after = rest                 # the block's whole path is still to go
+    return op

@@ -1,0 +1,184 @@
+"""Vectorised sample count for whole programs: the same float operations as the planner, in numpy.
+
+Lines and rapids are planned as arrays (eqs 3.1-3.8 elementwise, in the same
+order of operations as trapezoid.plan, so the counts are identical); arcs and
+backlash takeups go through the planner's own scalar code. Returns None when a
+program has a move shorter than trapezoid.MIN_DELTA_BLU but not zero (the
+scalar path then handles where the next block starts).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from console.gcode.canon import Kind
+from console.motion import trapezoid as T
+from console.motion.backlash import TakeupTracker
+from console.motion.path import LinePath, end_dirs_of, path_of
+from console.motion.stream import arc_pieces
+
+
+def plan_counts(delta, rate, acl: float, dcl: float) -> np.ndarray:
+    """trapezoid.plan(...).samples for arrays of DELTA and RATE (0 where there is no move)."""
+    delta = np.asarray(delta, dtype=np.float64)
+    rate = np.array(rate, dtype=np.float64)
+    ok = (delta >= T.MIN_DELTA_BLU) & (rate > 0.0)
+    rate = np.where(ok, rate, 1.0)
+    red = np.zeros(len(delta), dtype=np.int64)
+    while True:
+        pt1 = rate / acl
+        pt3 = rate / dcl
+        area3 = 0.5 * pt3 * rate
+        n1 = np.maximum(np.ceil(pt1 - 1e-9), 1.0)
+        s1 = acl * n1 * (n1 - 1) / 2.0
+        area2 = delta - s1 - area3 - 0.5 * rate
+        need = ok & (area2 < 0.0) & (red < T.MAX_REDUCTIONS)
+        if not need.any():
+            break
+        rate = np.where(need, rate * T.FEED_REDUCTION, rate)
+        red += need
+    area2 = np.maximum(area2, 0.0)
+    pt2 = area2 / rate
+    n2 = np.floor(pt2 + 1e-12)
+    remaining = delta - s1 - n2 * rate
+    area3m = remaining + 0.5 * rate
+    dclmod = 0.5 * rate * rate / area3m
+    with np.errstate(divide="ignore", invalid="ignore"):
+        pt3mod = rate / dclmod
+        n3 = np.maximum(np.floor(pt3mod + 1e-12), 1.0)
+    total = n1 + n2 + n3
+    return np.where(ok, total, 0.0).astype(np.int64)
+
+
+def fast_count(params, blocks, start):
+    """(samples, motion_info) for an uninterrupted run, or None to use the scalar path.
+
+    motion_info = (motion block indices, their start points, samples after each block,
+    end directions per axis) for the offset-mode tail.
+    """
+    kind = np.asarray(blocks["kind"]).astype(np.int64)
+    ends_at = np.nonzero(kind == int(Kind.END))[0]
+    n = int(ends_at[0]) if len(ends_at) else len(kind)
+    kind = kind[:n]
+    end = np.asarray(blocks["end"][:n], dtype=np.float64)
+    feed = np.asarray(blocks["feed"][:n], dtype=np.float64)
+    is_motion = kind <= int(Kind.ARC)
+    midx = np.nonzero(is_motion)[0]
+    starts = np.empty((len(midx), 3))
+    if len(midx):
+        starts[0] = start
+        starts[1:] = end[midx[:-1]]
+    mend = end[midx]
+    mkind = kind[midx]
+    d = mend - starts
+    length = np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1] + d[:, 2] * d[:, 2])    # LinePath
+    is_arc = mkind == int(Kind.ARC)
+    arcs = {}
+    for k in np.nonzero(is_arc)[0]:
+        b = blocks[int(midx[k])]
+        path = path_of(int(Kind.ARC), tuple(starts[k]), tuple(mend[k]), b["center"], int(b["plane"]),
+                       int(b["direction"]), int(b["turns"]))
+        arcs[int(k)] = path
+        length[k] = path.length
+    blu = params.blu
+    lblu = length / blu
+    if np.any((lblu < T.MIN_DELTA_BLU) & (length > 0.0)):
+        return None
+    rate = _rates(params, mkind, feed[midx], d, length, is_arc)
+    real = lblu >= T.MIN_DELTA_BLU
+    per = plan_counts(np.where(is_arc, 0.0, lblu), rate, params.acl_blu, params.dcl_blu)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        dcos = np.where(length[:, None] > 0, d / np.where(length > 0, length, 1.0)[:, None], 0.0)
+    sdir = np.where(dcos > 1e-12, 1, np.where(dcos < -1e-12, -1, 0))
+    end_dirs = sdir.copy()
+    takeup = params.mode == "takeup"
+    for k, path in arcs.items():
+        if not real[k]:
+            continue
+        rate[k] = params.rate_blu(params.feed_for(int(Kind.ARC), float(feed[midx[k]]), path))
+        pieces = arc_pieces(path, params.backlash) if takeup else [path]
+        per[k] = sum(_plan_samples(params, pc.length / blu, rate[k]) for pc in pieces)
+        end_dirs[k] = end_dirs_of(path)
+        sdir[k] = path.axis_dirs()[0]
+    if takeup and any(b > 0 for b in params.backlash):
+        per = per + _takeup_samples(params, blocks, kind, midx, real, sdir, arcs, rate)
+    per = np.where(real, per, 0)
+    dwell = kind == int(Kind.DWELL)
+    dw = np.zeros(n, dtype=np.int64)
+    if dwell.any():
+        p = np.asarray(blocks["p"][:n], dtype=np.float64)
+        dw[dwell] = [max(0, math.ceil(float(v) * params.sample_hz - 1e-9)) for v in p[dwell]]
+    # samples done when each motion block ends, dwells before it included (offset-mode tail)
+    after = np.cumsum(per) + np.cumsum(dw)[midx]
+    total = int(per.sum()) + int(dw.sum())
+    keep = real
+    info = (midx[keep], starts[keep], after[keep], np.where(real[:, None], end_dirs, 0)[keep])
+    return total, info
+
+
+def _rates(params, mkind, feed, d, length, is_arc) -> np.ndarray:
+    """MotionParams.feed_for and rate_blu, elementwise."""
+    prof = params.profile
+    is_rapid = mkind == int(Kind.RAPID)
+    if params.dialect == "rs274d":
+        rapid = np.where(feed > 0, feed, prof.rapid_feed)
+    else:
+        rapid = np.full(len(feed), float(prof.rapid_feed))
+    r = np.where(is_rapid, rapid, np.minimum(feed, prof.max_feed))
+    safe = np.where(length > 0, length, 1.0)
+    for i, lim in enumerate(params.axis_max_feed):
+        if lim <= 0:
+            continue
+        c = np.abs(d[:, i] / safe)
+        line_lim = np.where(c > 1e-12, lim / np.where(c > 1e-12, c, 1.0), np.inf)
+        r = np.where(is_arc, r, np.minimum(r, line_lim))
+    return r / 60.0 * params.period_s / params.blu      # arcs are redone by the scalar path
+
+
+def _plan_samples(params, delta_blu: float, rate_blu: float) -> int:
+    trap = T.plan(delta_blu, rate_blu, params.acl_blu, params.dcl_blu)
+    return 0 if trap is None else trap.samples
+
+
+def _takeup_samples(params, blocks, kind, midx, real, sdir, arcs, rate) -> np.ndarray:
+    """Samples of the takeup moves before each motion block: OpStream's rules, replayed."""
+    tracker = TakeupTracker(params.backlash)
+    out = np.zeros(len(midx), dtype=np.int64)
+    takeup_rate = params.rate_blu(params.profile.backlash_takeup_feed)
+    cache = {}
+    pos_of = {int(j): k for k, j in enumerate(midx)}
+    n = len(kind)
+    stop_kinds = (int(Kind.END), int(Kind.STOP))
+    for k, j in enumerate(midx):
+        if not real[k]:
+            continue
+        after = None
+        for m in range(int(j) + 1, min(n, int(j) + 9)):
+            km = int(kind[m])
+            if km <= int(Kind.ARC):
+                q = pos_of[m]
+                if real[q]:
+                    after = tuple(int(v) for v in sdir[q])
+                    break
+                continue
+            if km in stop_kinds:
+                break
+        path = arcs.get(k)
+        pieces = arc_pieces(path, params.backlash) if path is not None else None
+        if pieces is None:
+            dirs = [(tuple(int(v) for v in sdir[k]),) * 2]
+        else:
+            dirs = [pc.axis_dirs() for pc in pieces]
+        total = 0
+        for i, (d0, d1) in enumerate(dirs):
+            t = tracker.before_move(d0, after if i == 0 else None)
+            if t is not None:
+                if t not in cache:
+                    length = LinePath(t[0], t[1]).length / params.blu
+                    cache[t] = _plan_samples(params, length, takeup_rate)
+                total += cache[t]
+            tracker.after_move(d1)
+        out[k] = total
+    return out

@@ -52,7 +52,8 @@ class PidWizard(Wizard):
         for axis in self.axes:
             km, tau = self._model_of(axis)
             m = self.profile.axis_model(axis)
-            self.designs[axis] = design_pid(km, tau, m.kdac_v_per_count, m.ke_counts_per_rad)
+            self.designs[axis] = design_pid(km, tau, m.kdac_v_per_count, m.ke_counts_per_rad,
+                                            current_kp=self.profile.axes[axis].pid.kp)
         return
         yield 0.0
 

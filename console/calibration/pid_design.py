@@ -30,8 +30,8 @@ class PidDesign:
     ki: float
     kd_s: float                      # Kd = tau_m * Kp: the PD zero cancels the motor pole
     ff1_dac_per_count_per_s: float   # velocity feedforward 1/(Kt*Kp), as console/servo/pid.py takes it
-    crossover_rad_s: float           # uncompensated drive, asymptotic Bode (Fig. 2.9)
-    crossover_exact_rad_s: float     # uncompensated drive, exact |G| = 1 (python-control)
+    crossover_rad_s: float           # Kp*drive without the PD zero, asymptotic Bode (Fig. 2.9)
+    crossover_exact_rad_s: float     # the same, exact |G| = 1 (python-control)
     bandwidth_hz: float              # eq. 2.6: crossover / 2 pi
     recommended_sample_hz: float     # 20 x bandwidth, rounded up to a whole hertz
     compensated_crossover_rad_s: float
@@ -49,10 +49,10 @@ def kt_per_s(kdac_v_per_count: float, km_rad_per_s_per_v: float, ke_counts_per_r
     return kdac_v_per_count * km_rad_per_s_per_v * ke_counts_per_rad
 
 
-def choose_kp(kt: float) -> float:
-    """Unity when the drive alone meets the following-error gain (§2.5.2), else just enough."""
-    if kt >= MIN_LOOP_GAIN_PER_S:
-        return 1.0
+def choose_kp(kt: float, current_kp: float = 1.0) -> float:
+    """Keep the present Kp when Kp*Kt meets the following-error gain (§2.5.2: unity on lc30a), else just enough."""
+    if current_kp > 0 and kt * current_kp >= MIN_LOOP_GAIN_PER_S:
+        return current_kp
     return math.ceil(MIN_LOOP_GAIN_PER_S / kt * 100.0) / 100.0
 
 
@@ -69,16 +69,17 @@ def models(kt: float, tau_s: float, kp: float, kd_s: float, ki: float = 0.0):
 
 
 def design_pid(km_rad_per_s_per_v: float, tau_s: float, kdac_v_per_count: float,
-               ke_counts_per_rad: float, kp: float | None = None) -> PidDesign:
+               ke_counts_per_rad: float, kp: float | None = None, current_kp: float = 1.0) -> PidDesign:
+    """The seed's design; the crossover, bandwidth and rate are those of Kp*Kt/(s(1+tau s)) (Kp = 1: Fig. 2.9)."""
     import control
     kt = kt_per_s(kdac_v_per_count, km_rad_per_s_per_v, ke_counts_per_rad)
-    kp = choose_kp(kt) if kp is None else kp
+    kp = choose_kp(kt, current_kp) if kp is None else kp
     kd = tau_s * kp
     drive, _, open_loop, closed = models(kt, tau_s, kp, kd)
-    wc_asym = crossover_rad_s(kt, tau_s)
+    wc_asym = crossover_rad_s(kp * kt, tau_s)
     bw_hz = wc_asym / (2.0 * math.pi)
     omega = np.logspace(-1, 3, 200)
-    _, _, _, _, wgc_drive, _ = control.stability_margins(drive)
+    _, _, _, _, wgc_drive, _ = control.stability_margins(kp * drive)
     _, pm, _, _, wgc, _ = control.stability_margins(open_loop)
     return PidDesign(
         kt_per_s=kt, tau_s=tau_s, kp=kp, ki=0.0, kd_s=kd,

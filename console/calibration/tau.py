@@ -11,7 +11,7 @@ from console.calibration.machine import axis_index, command, power_on, settle
 from console.calibration.tau_fit import DriveFit, StepFit, combine_steps, fit_step
 from console.calibration.wizard import Step, Wizard, WizardError
 
-STEP_DAC_COUNTS = (8, 16, 24, 32, 48, 64, 96, 127)   # increasing voltage steps, as Fig. 2.7
+STEP_DAC_COUNTS = (8, 16, 24, 32, 48, 64, 96, 127)   # increasing voltage steps, as Fig. 2.7, on an 8-bit DAC
 STEP_S = 0.4                                          # > 10 tau: the speed has settled
 REST_S = 0.5
 
@@ -24,7 +24,9 @@ class TauWizard(Wizard):
     def __init__(self, client, profile, axes: tuple[str, ...] = ("x", "y", "z"), *,
                  steps: tuple[int, ...] = STEP_DAC_COUNTS, **kw):
         self.axes = axes
-        self.dac_steps = tuple(min(abs(s), profile.dac_max_counts) for s in steps)
+        # the same fractions of full scale on any DAC width
+        scale = profile.dac_max_counts / 127.0
+        self.dac_steps = tuple(min(max(1, round(abs(s) * scale)), profile.dac_max_counts) for s in steps)
         self.fits: dict[str, DriveFit] = {}
         self.traces: dict[str, list[tuple[np.ndarray, np.ndarray]]] = {}   # per step: (t_s, pos_counts)
         super().__init__(client, profile, **kw)

@@ -37,9 +37,19 @@ def test_python_control_figures(lc30a_design):
     assert d.bode_drive.phase_deg[-1] < -170
 
 
-def test_weak_drive_gets_more_kp():
+def test_weak_drive_gets_more_kp_and_a_good_kp_is_kept():
     assert choose_kp(40.0) == 1.0
     assert choose_kp(20.0) * 20.0 >= 33.3
+    assert choose_kp(6.1, current_kp=20.0) == 20.0          # bench-mill-mm: 122 1/s, kept
+
+
+def test_rate_follows_the_loop_gain_with_kp():
+    # bench-mill-mm: Kt 6.1 1/s, Kp 20, tau 10 ms -> Kp*Kt = 122 1/s, asymptotic crossover sqrt(122/0.01)
+    m = load_profile("bench-mill-mm").axis_model("x")
+    d = design_pid(m.km_rad_per_s_per_v, m.tau_s, m.kdac_v_per_count, m.ke_counts_per_rad, current_kp=20.0)
+    assert d.kd_s == pytest.approx(0.2)
+    assert d.crossover_rad_s == pytest.approx(math.sqrt(20 * m.kt_per_s / 0.01), rel=1e-6)
+    assert d.recommended_sample_hz == m.recommended_sample_hz
 
 
 def test_predicted_step_is_critically_damped():

@@ -148,29 +148,33 @@ def _takeup_samples(params, blocks, kind, midx, real, sdir, arcs, rate) -> np.nd
     out = np.zeros(len(midx), dtype=np.int64)
     takeup_rate = params.rate_blu(params.profile.backlash_takeup_feed)
     cache = {}
-    pos_of = {int(j): k for k, j in enumerate(midx)}
-    n = len(kind)
+    midx_l = midx.tolist()
+    pos_of = {j: k for k, j in enumerate(midx_l)}
+    kinds = kind.tolist()
+    real_l = real.tolist()
+    sdir_l = [tuple(r) for r in sdir.tolist()]
+    n = len(kinds)
     stop_kinds = (int(Kind.END), int(Kind.STOP))
-    for k, j in enumerate(midx):
-        if not real[k]:
+    arc_kind = int(Kind.ARC)
+    for k, j in enumerate(midx_l):
+        if not real_l[k]:
             continue
         after = None
-        for m in range(int(j) + 1, min(n, int(j) + 9)):
-            km = int(kind[m])
-            if km <= int(Kind.ARC):
+        for m in range(j + 1, min(n, j + 9)):
+            km = kinds[m]
+            if km <= arc_kind:
                 q = pos_of[m]
-                if real[q]:
-                    after = tuple(int(v) for v in sdir[q])
+                if real_l[q]:
+                    after = sdir_l[q]
                     break
                 continue
             if km in stop_kinds:
                 break
         path = arcs.get(k)
-        pieces = arc_pieces(path, params.backlash) if path is not None else None
-        if pieces is None:
-            dirs = [(tuple(int(v) for v in sdir[k]),) * 2]
+        if path is None:
+            dirs = ((sdir_l[k], sdir_l[k]),)
         else:
-            dirs = [pc.axis_dirs() for pc in pieces]
+            dirs = [pc.axis_dirs() for pc in arc_pieces(path, params.backlash)]
         total = 0
         for i, (d0, d1) in enumerate(dirs):
             t = tracker.before_move(d0, after if i == 0 else None)

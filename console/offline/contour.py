@@ -58,36 +58,63 @@ def radial_error(points: np.ndarray, block, start) -> np.ndarray:
     return np.hypot(points[:, i] - c[i], points[:, j] - c[j]) - r
 
 
-def contour_errors(blocks: np.ndarray, start, block_index: np.ndarray, points: np.ndarray) -> np.ndarray:
-    """Contour error of each sample's point against the block that sample belonged to.
+def contour_errors(blocks: np.ndarray, start, block_index: np.ndarray, points: np.ndarray,
+                   feed_only: bool = False) -> np.ndarray:
+    """Contour error of each sample's point against the path around that sample's block.
 
-    Arcs give the signed radial error, lines the (unsigned) distance to the
-    segment; samples of non-motion blocks (dwell, spindle, ...) and before the
-    first block are measured from the point where the tool should stand.
+    The path near a sample is its block and the motion block before it: at a
+    block change the axes are still finishing the previous move, which is
+    on the path, so the smaller of the two errors is taken. Arcs give the
+    signed radial error, lines the (unsigned) distance to the segment;
+    samples of non-motion blocks (dwell, spindle, ...) and before the first
+    block are measured from the point where the tool should stand. With
+    feed_only, samples of rapid and non-motion blocks are NaN (not cutting).
     """
     out = np.zeros(len(points))
     if len(points) == 0:
         return out
     starts = block_starts(blocks, start) if len(blocks) else np.zeros((0, 3))
-    first_start = np.asarray(start, dtype=float)
+    prev = _previous_motion(blocks)
     order = np.argsort(block_index, kind="stable")
     bounds = np.flatnonzero(np.diff(block_index[order])) + 1
     for group in np.split(order, bounds):
         k = int(block_index[group[0]])
         pts = points[group]
-        if k < 0 or k >= len(blocks):
-            anchor = first_start if k < 0 else _final_point(blocks, starts)
-            out[group] = np.linalg.norm(pts - anchor, axis=1)
-            continue
-        b = blocks[k]
-        kind = int(b["kind"])
-        if kind == int(Kind.ARC):
-            out[group] = radial_error(pts, b, starts[k])
-        elif kind in MOTION:
-            out[group] = segment_distance(pts, starts[k], b["end"])
-        else:
-            out[group] = np.linalg.norm(pts - starts[k], axis=1)
+        err = _block_error(blocks, starts, start, k, pts)
+        if 0 <= k < len(blocks) and prev[k] >= 0:
+            before = _block_error(blocks, starts, start, int(prev[k]), pts)
+            err = np.where(np.abs(before) < np.abs(err), before, err)
+        if feed_only and not (0 <= k < len(blocks) and int(blocks[k]["kind"]) in FEED):
+            err = np.full(len(pts), np.nan)
+        out[group] = err
     return out
+
+
+FEED = (int(Kind.LINE), int(Kind.ARC))
+
+
+def _previous_motion(blocks) -> np.ndarray:
+    """For each block, the index of the motion block before it (-1: none)."""
+    prev = np.full(len(blocks), -1, dtype=np.int64)
+    last = -1
+    for i, b in enumerate(blocks):
+        prev[i] = last
+        if int(b["kind"]) in MOTION:
+            last = i
+    return prev
+
+
+def _block_error(blocks, starts, start, k: int, pts: np.ndarray) -> np.ndarray:
+    if k < 0 or k >= len(blocks):
+        anchor = np.asarray(start, dtype=float) if k < 0 else _final_point(blocks, starts)
+        return np.linalg.norm(pts - anchor, axis=1)
+    b = blocks[k]
+    kind = int(b["kind"])
+    if kind == int(Kind.ARC):
+        return radial_error(pts, b, starts[k])
+    if kind in MOTION:
+        return segment_distance(pts, starts[k], b["end"])
+    return np.linalg.norm(pts - starts[k], axis=1)
 
 
 def _final_point(blocks, starts) -> np.ndarray:

@@ -24,7 +24,7 @@ class Trace:
     table: np.ndarray           # (n, 3) true table position
     dac: np.ndarray             # (n, 3) int DAC counts
     block_index: np.ndarray     # (n,)
-    contour_error: np.ndarray   # (n,)
+    contour_error: np.ndarray   # (n,) on feed moves (G1/G2/G3); NaN on rapids and other blocks
     motor: np.ndarray | None = None  # (n, 3) true motor-side position (no backlash, no quantising)
 
     @property

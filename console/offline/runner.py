@@ -147,7 +147,8 @@ def _result(profile, blocks, start, rows, planned, wall, want_trace, contour_sou
     points = {"table": table, "encoder": actual, "motor": motor}[contour_source]
     if contour_source != "table":
         points = points - (ref - path_ref)      # the table is where the motor is, less the backlash offset
-    contour = contour_errors(blocks, start, block_index, points)
+    contour = contour_errors(blocks, start, block_index, points, feed_only=True)
+    cutting = contour[~np.isnan(contour)]
     ferr = np.abs(ref - actual).max(axis=0) if n else np.zeros(3)
     final_table = np.array(card.true_table_pos())
     problems = _problems(profile, _limit_made(profile, table), ferr)
@@ -158,8 +159,9 @@ def _result(profile, blocks, start, rows, planned, wall, want_trace, contour_sou
     return SimResult(
         ok=not problems, samples=n, sim_time_s=n * profile.period_s, wall_time_s=wall,
         estimated_time_s=0.0,
-        max_following_error=per_axis(ferr), max_contour_error=float(np.abs(contour).max()) if n else 0.0,
-        rms_contour_error=float(np.sqrt(np.mean(contour ** 2))) if n else 0.0,
+        max_following_error=per_axis(ferr),
+        max_contour_error=float(np.abs(cutting).max()) if cutting.size else 0.0,
+        rms_contour_error=float(np.sqrt(np.mean(cutting ** 2))) if cutting.size else 0.0,
         final_position_error=per_axis(final_table - path_end), units=profile.units,
         problems=problems, trace=trace)
 

@@ -1,9 +1,10 @@
 """Vectorised lexer for plain lines: the whole file's bytes at once with numpy, one value column per word.
 
-A plain line holds only the words N G X Y Z I J K R F (each at most once, N first), spaces anywhere, and
-numbers of the form [+-]digits[.digits] with at most 15 digits. Its values are exactly what float() gives
-for the same text: mantissa and decimal exponent are integers below 2**53, so mantissa / 10**d is the
-correctly rounded decimal, as float() is. Every other line is marked for the full interpreter.
+A plain line holds only the words N G X Y Z I J K R F (each at most once, N first), each letter directly
+followed by its number ([+-]digits[.digits]), spaces between words. Character classes, word starts and
+the runs of number characters are whole-array operations; the numbers are then read in one C call
+(bytes.translate, split, numpy's string-to-float cast, which gives exactly what float() gives: the
+tests compare both). Every other line is marked for the full interpreter.
 """
 
 from __future__ import annotations
@@ -13,10 +14,9 @@ from dataclasses import dataclass
 import numpy as np
 
 LETTERS = "NGXYZIJKRF"
-MAX_DIGITS = 15
-WINDOW = MAX_DIGITS + 2      # sign, digits and a decimal point
 
-_CLASS = np.zeros(256, dtype=np.int8)      # 0 bad, 1 space, 2 digit, 3 dot, 4 sign, 5 letter, 6 newline
+# byte classes: 0 other, 1 space, 2 digit, 3 dot, 4 sign, 5 word letter, 6 newline
+_CLASS = np.zeros(256, dtype=np.int8)
 _CLASS[[ord(" "), ord("\t"), ord("\r")]] = 1
 _CLASS[ord("0"):ord("9") + 1] = 2
 _CLASS[ord(".")] = 3
@@ -26,6 +26,9 @@ _COLUMN = np.full(256, -1, dtype=np.int8)   # byte -> word column (upper and low
 for _k, _ch in enumerate(LETTERS):
     _CLASS[ord(_ch)] = _CLASS[ord(_ch.lower())] = 5
     _COLUMN[ord(_ch)] = _COLUMN[ord(_ch.lower())] = _k
+_IS_NUMBER = np.zeros(256, dtype=bool)
+_IS_NUMBER[[ord(c) for c in "0123456789.+-"]] = True
+_ONLY_NUMBERS = bytes(b if _IS_NUMBER[b] else 32 for b in range(256))    # translate table: rest -> space
 
 
 @dataclass
@@ -37,78 +40,67 @@ class Columns:
 def lex_columns(data: bytes, n_lines: int) -> Columns:
     """Per-line word values for the plain lines of `data` (lines split on \\n, n_lines of them)."""
     raw = np.frombuffer(data, dtype=np.uint8)
+    n = len(raw)
     cls = _CLASS[raw]
+    newlines = np.flatnonzero(cls == 6)
     plain = np.ones(n_lines + 1, dtype=bool)
     bad = np.flatnonzero(cls == 0)
     if len(bad):
-        plain[np.searchsorted(np.flatnonzero(cls == 6), bad)] = False
-    keep = cls != 1                                 # spaces mean nothing in G-code (as LinuxCNC reads it)
-    c_cls, c_raw = cls[keep], raw[keep]
-    n = len(c_cls)
-    newlines = np.flatnonzero(c_cls == 6)
-    line_starts = np.concatenate(([0], newlines + 1))[: n_lines + 1]
-    # a line must begin with a word letter (or be empty); anything else is for the interpreter
-    first = c_cls[np.minimum(line_starts, n - 1)] if n else np.zeros(0, dtype=np.int8)
-    plain[: len(first)] &= (first == 5) | (first == 6) | (line_starts >= n)
-    is_letter = c_cls == 5
-    starts = np.flatnonzero(is_letter)
-    cs_newline = np.cumsum(c_cls == 6, dtype=np.int32)
-    tok_line = cs_newline[starts] if n else np.zeros(0, dtype=np.int32)
-    line_end = np.append(newlines, n)
-    # a word ends at the next letter or at the end of its line, whichever comes first
-    ends = np.minimum(np.append(starts[1:], n), line_end[tok_line])
+        plain[np.searchsorted(newlines, bad)] = False
+    starts = np.flatnonzero(cls == 5)
+    tok_line = np.searchsorted(newlines, starts)
+    is_num = _IS_NUMBER[raw]
+    run_starts = np.flatnonzero(is_num & ~np.concatenate(([False], is_num[:-1])))
+    # a run of number characters that does not follow a letter ("X 1", "1 G1") is for the interpreter
+    stray = run_starts[(run_starts == 0) | (cls[np.maximum(run_starts - 1, 0)] != 5)]
+    if len(stray):
+        plain[np.searchsorted(newlines, stray)] = False
     a = starts + 1
-    values, ok = _numbers(c_raw, a, ends)
-    tok_col = _COLUMN[c_raw[starts]].astype(np.int64)
-    tok_line = tok_line.astype(np.int64)
-    plain[tok_line[~ok]] = False
-    # duplicates, and N anywhere but first, are for the interpreter to report
-    key = tok_line * 16 + tok_col
-    counts = np.bincount(key, minlength=(n_lines + 1) * 16)
-    plain[np.flatnonzero(counts > 1) // 16] = False
-    first_of_line = np.ones(len(starts), dtype=bool)
+    has_run = is_num[np.minimum(a, n - 1)] & (a < n) if n else np.zeros(0, dtype=bool)
+    plain[tok_line[~has_run]] = False                # a letter with no number right after it
+    tok_col = _COLUMN[raw[starts]].astype(np.int64)
+    _check_words(plain, tok_line, tok_col, n_lines)
+    good = np.flatnonzero(has_run)
+    run_of = np.searchsorted(run_starts, a[good]) if len(stray) else np.arange(len(good))
+    runs = data.translate(_ONLY_NUMBERS).split()
+    values, parsed = _parse(runs, run_of)
+    plain[tok_line[good[~parsed]]] = False
+    keep = good[parsed]
+    return Columns(plain[:n_lines], _scatter(values[parsed], tok_line[keep], tok_col[keep], n_lines))
+
+
+def _check_words(plain, tok_line, tok_col, n_lines) -> None:
+    """Duplicate words, and N anywhere but first, are for the interpreter to report."""
+    dupes = np.bincount(tok_line * 16 + tok_col, minlength=(n_lines + 1) * 16)
+    plain[np.flatnonzero(dupes > 1) // 16] = False
+    first_of_line = np.ones(len(tok_line), dtype=bool)
     first_of_line[1:] = tok_line[1:] != tok_line[:-1]
     plain[tok_line[(tok_col == 0) & ~first_of_line]] = False
-    return Columns(plain[:n_lines], _scatter(values, tok_line, tok_col, ok, n_lines))
 
 
-_POW10 = 10.0 ** np.arange(MAX_DIGITS + 2)
-_DIGIT = np.zeros(256)
-_DIGIT[48:58] = np.arange(10.0)
+def _parse(runs: list[bytes], run_of: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(values, parsed mask) of the selected runs; malformed ones ("1.2.3", "-") are not parsed."""
+    if not len(run_of):
+        return np.zeros(0), np.zeros(0, dtype=bool)
+    texts = np.array(runs, dtype=np.bytes_)[run_of]
+    try:
+        return texts.astype(np.float64), np.ones(len(texts), dtype=bool)
+    except ValueError:
+        values = np.full(len(texts), np.nan)
+        parsed = np.zeros(len(texts), dtype=bool)
+        for k, text in enumerate(texts.tolist()):
+            try:
+                values[k], parsed[k] = float(text), True
+            except ValueError:
+                pass
+        return values, parsed
 
 
-def _numbers(c_raw, a, ends) -> tuple[np.ndarray, np.ndarray]:
-    """Each word's number from a fixed window of its characters: (values, well-formed mask).
-
-    value = mantissa / 10**decimals, both exact integers (at most 15 digits), so it equals float(text).
-    """
-    length = ends - a
-    width = max(1, min(WINDOW, int(length.max()))) if len(a) else 1
-    cols = np.arange(width)
-    idx = np.minimum(a[:, None] + cols, len(c_raw) - 1) if len(c_raw) else np.zeros((0, width), dtype=np.int64)
-    window = c_raw[idx]
-    valid = cols < length[:, None]
-    kind = np.where(valid, _CLASS[window], 0)
-    digit = kind == 2
-    dot = kind == 3
-    n_digits = digit.sum(axis=1)
-    has_sign = kind[:, 0] == 4
-    ok = ((length <= WINDOW) & (n_digits >= 1) & (n_digits <= MAX_DIGITS) & (dot.sum(axis=1) <= 1)
-          & ((kind == 4).sum(axis=1) == has_sign))
-    after = np.cumsum(digit[:, ::-1], axis=1)[:, ::-1] - digit        # digits to the right of each one
-    terms = np.where(digit, _DIGIT[window] * _POW10[np.minimum(after, MAX_DIGITS + 1)], 0.0)
-    mantissa = terms.sum(axis=1)
-    decimals = (digit & (np.cumsum(dot, axis=1) > 0)).sum(axis=1)
-    value = mantissa / _POW10[np.minimum(decimals, MAX_DIGITS + 1)]
-    negative = has_sign & (window[:, 0] == ord("-"))
-    return np.where(negative, -value, value), ok
-
-
-def _scatter(values, tok_line, tok_col, ok, n_lines) -> dict[str, np.ndarray]:
+def _scatter(values, tok_line, tok_col, n_lines) -> dict[str, np.ndarray]:
     out = {}
     for k, letter in enumerate(LETTERS):
         column = np.full(n_lines + 1, np.nan)
-        sel = ok & (tok_col == k)
+        sel = tok_col == k
         column[tok_line[sel]] = values[sel]
         out[letter] = column[:n_lines]
     return out

@@ -45,6 +45,7 @@ class BacklashWizard(Wizard):
         self.residuals: list[float] = []
         self.stats: BacklashStats | None = None
         self.gauge = 0.0                      # live dial reading relative to the reversal (for the UI)
+        self.has_sensor = True                # False: a real dial gauge the software cannot read
         self._marked = False
         super().__init__(client, profile, **kw)
 
@@ -93,9 +94,9 @@ class BacklashWizard(Wizard):
             if status.fault:
                 raise WizardError(f"fault while measuring: {status.fault}")
             motor.append(status.machine_pos[self.i])
-            table.append(table_reading(status, self.axis))
+            table.append(self._table(status))
             marks.append(self._marked)
-            self.gauge = table[-1] - table[0]
+            self.gauge = table[-1] - table[0] if self.has_sensor else 0.0
             if at_rest(status) and waited > 0.0:
                 rest_left -= period           # the screw still closes its following error: keep recording
                 if rest_left <= 0.0:
@@ -122,12 +123,27 @@ class BacklashWizard(Wizard):
         if len(hit) == 0:
             raise WizardError("no mark: press M when the dial gauge needle moves")
         k = int(hit[0])
-        return lost_motion(m[k] - m[0], t[k] - t[0])
+        # a gauge the software cannot read: the seed's plain count from the reversal to the mark
+        table_travel = t[k] - t[0] if self.has_sensor else 0.0
+        return lost_motion(m[k] - m[0], table_travel)
+
+    def _table(self, status) -> float:
+        """The table-side reading; in manual mode a card without one is fine (the operator watches)."""
+        value = status.table_pos[self.i]
+        if value is None or value != value:
+            if self.auto:
+                table_reading(status, self.axis)       # raises: auto needs a sensor
+            self.has_sensor = False
+            return float("nan")
+        return float(value)
 
     # --- checking with compensation on ---
     def _residual(self) -> Iterator[float]:
         if self.stats is None:
             raise WizardError("measure first")
+        if not self.has_sensor:
+            self.note("no table-side sensor: the residual is not measured (check it on the dial gauge)")
+            return
         yield from power_on(self.client)
         yield from home(self.client, self.profile.homing_order)
         self._set_comp(True, self.stats.proposal)

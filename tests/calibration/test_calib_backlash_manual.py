@@ -1,5 +1,7 @@
 """Manual backlash: the operator marks the dial gauge late, the table's own travel is taken off."""
 
+import dataclasses
+
 import pytest
 
 from console.calibration.backlash import BacklashWizard
@@ -38,3 +40,40 @@ def test_no_mark_fails_with_a_reason():
     # the failure put the engine's settings back once the axis was at rest
     assert client.engine.profile.backlash_mode == "takeup"
     client.close()
+
+
+class NoSensor:
+    """A client whose card has no readable table sensor (a real dial gauge the operator watches)."""
+
+    def __init__(self, client):
+        self._c = client
+
+    def __getattr__(self, name):
+        return getattr(self._c, name)
+
+    def status(self):
+        return dataclasses.replace(self._c.status(), table_pos=(None, None, None))
+
+
+def test_manual_mode_without_a_readable_gauge_counts_to_the_mark():
+    profile = load_profile("lc30a")
+    real = connect(profile, "sim", virtual=True)
+    client = NoSensor(real)
+    w = BacklashWizard(client, profile, "y", repeats=1, auto=False, save=False)
+    w.confirm()
+    top = -1e9
+    while w.state == "running" and w.index == 0:
+        wait = w.pump()
+        if wait:
+            real.sleep(wait)
+        # the operator sees the needle move (the test peeks at the simulated table)
+        dial, vel = real.card.dial_gauge(1), real.engine.vel[1]
+        if vel > 0:
+            top = max(top, dial)
+        elif vel < 0 and dial < top - 0.0001 and not w._marked:
+            w.mark()
+    assert w.state == "waiting" and not w.has_sensor, w.error
+    assert abs(w.samples[0] - 0.0360) <= 2e-4                  # a plain count: a little late
+    assert w.run_to_end() == "done"
+    assert w.result()["residual"] is None
+    real.close()

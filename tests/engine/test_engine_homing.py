@@ -5,7 +5,7 @@ import random
 
 import pytest
 
-from conftest import RecordingCard, sim_start
+from engine_helpers import RecordingCard, sim_start
 from console.cards.sim import SimCard
 from console.engine import TaskState as S, connect
 

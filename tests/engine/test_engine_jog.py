@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from conftest import fast_home
+from engine_helpers import fast_home
 from console.engine import TaskState as S
 
 

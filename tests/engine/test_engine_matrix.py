@@ -4,7 +4,7 @@ import copy
 
 import pytest
 
-from conftest import RecordingCard, fast_home, quick_profile
+from engine_helpers import RecordingCard, fast_home, quick_profile
 from console.cards.sim import SimCard
 from console.engine import TaskState as S, connect
 from console.gcode.canon import Block, Kind, blocks_to_array

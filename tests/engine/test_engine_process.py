@@ -5,7 +5,7 @@ import sys
 
 import pytest
 
-from conftest import quick_profile as _quick_profile
+from engine_helpers import quick_profile as _quick_profile
 from console.engine import TaskState as S, connect
 from console.gcode.canon import Block, Kind, blocks_to_array
 

@@ -4,10 +4,13 @@ from __future__ import annotations
 
 import gc
 import json
+import os
 import signal
 import sys
 
 from console.commands.common import EXIT_OK, EXIT_USAGE, CliError, add_profile_option, guarded, profile_or_exit
+
+EMULATOR_FIFO_PRIORITY = 60     # the engine runs at 50: a card is hardware, it answers first
 
 
 def add_arguments(parser) -> None:
@@ -23,6 +26,19 @@ def add_arguments(parser) -> None:
     parser.add_argument("--stall-after", type=float, default=None, metavar="S",
                         help="hang (stop answering) S seconds after the host starts cyclic data")
     parser.add_argument("--seed", type=int, default=1, help="seed of the drop/corrupt choices (default 1)")
+    parser.add_argument("--no-realtime", action="store_true",
+                        help="do not ask for SCHED_FIFO (by default the emulator, like a card, answers at once)")
+
+
+def _realtime() -> str:
+    """SCHED_FIFO above the engine's priority, so the card answers within the period even on a busy host.
+
+    Safe: the emulator never spins, it blocks in select() between frames."""
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(EMULATOR_FIFO_PRIORITY))
+        return f"SCHED_FIFO {EMULATOR_FIFO_PRIORITY}"
+    except (AttributeError, OSError) as exc:
+        return f"normal priority (SCHED_FIFO not permitted: {exc})"
 
 
 @guarded
@@ -50,11 +66,12 @@ def run(args) -> int:
                             name=f"emulator:{profile.name}")
     for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):
         signal.signal(sig, lambda *_: emulator.stop())
+    policy = "normal priority" if args.no_realtime else _realtime()
     gc.collect()
     gc.freeze()          # keep the startup objects out of collections: fewer pauses while serving
     print(link.path, flush=True)
     print(f"card-emulator: {profile.name} at {profile.sample_hz:g} Hz on {link.path}; "
-          f"Ctrl-C or SIGTERM to stop", file=sys.stderr, flush=True)
+          f"{policy}; Ctrl-C or SIGTERM to stop", file=sys.stderr, flush=True)
     emulator.serve()
     print(f"card-emulator: stopped; {json.dumps(emulator.counts())}", file=sys.stderr, flush=True)
     return EXIT_OK

@@ -29,3 +29,12 @@ def closed_loop_move(card, profile, *, ramp_periods: int = 300, settle_periods: 
         readings.append(last)
     clu.update_list(last.counters, MOVE_COUNTS)
     return [float(v) for v in clu.actual_counts]
+
+
+def fast_homing(profile):
+    """Homing that latches quickly (host side only: the card does not know homing speeds)."""
+    import dataclasses
+    axes = {n: dataclasses.replace(a, homing=dataclasses.replace(
+        a.homing, latch_vel=12.0, search_vel=24.0 if a.homing.search_vel > 0 else -24.0))
+        for n, a in profile.axes.items()}
+    return dataclasses.replace(profile, axes=axes)

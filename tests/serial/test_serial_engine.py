@@ -7,6 +7,8 @@ import time
 
 import pytest
 
+from loop_helpers import fast_homing
+
 from console.cards.serial import SerialCard
 from console.cards.serial import frames as fr
 from console.cards.sim import SimCard
@@ -98,14 +100,14 @@ def test_stopping_the_host_trips_the_emulators_watchdog(emulator_factory, profil
     assert client.status().state.value == "OFF" and emu.fault == fr.FAULT_NONE
 
 
-PROGRAM = "G90 G20\nG1 X1.0 Y0.5 F20\nG1 X0.5 Y0.2\nG2 X0.8 Y0.5 I0.3 J0\nG0 X0.25 Y0.25 Z-0.1\nM2\n"
+PROGRAM = "G90 G20\nG1 X0.4 Y0.2 F24\nG2 X0.6 Y0.4 I0.2 J0\nG0 Z-0.05\nG1 X0.5 Y0.3 F18\nM2\n"
 
 
 def near_home(profile):
     """The lc30a with its simulated axes starting just off their home switches (short homing)."""
     axes = {name: dataclasses.replace(ax, start=ax.home_switch + (0.1 if name != "z" else -0.1))
             for name, ax in profile.sim.axes.items()}
-    return dataclasses.replace(profile, sim=dataclasses.replace(profile.sim, axes=axes))
+    return fast_homing(dataclasses.replace(profile, sim=dataclasses.replace(profile.sim, axes=axes)))
 
 
 def run_program(client, profile):

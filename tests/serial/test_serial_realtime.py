@@ -1,0 +1,78 @@
+"""The real engine process on the wall clock driving `mill-console card-emulator` over a pty (outcomes only)."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+
+import pytest
+
+from loop_helpers import fast_homing
+
+from console.engine import TaskState as S
+from console.engine import connect
+from console.gcode.canon import Block, Kind, blocks_to_array
+from console.profile import load_profile, resolve_profile_path
+
+pytestmark = pytest.mark.realtime
+
+LINK = "--pty"
+NEAR_HOME = {"x": -0.15, "y": -0.15, "z": 0.15}      # just off each home switch: homing is short
+
+
+@pytest.fixture
+def near_home_profile(tmp_path):
+    text = resolve_profile_path("lc30a").read_text()
+    for axis, start in NEAR_HOME.items():
+        text = re.sub(rf"(\[sim\.axes\.{axis}\][^\[]*?)^start = [^\n]*", rf"\g<1>start = {start}", text,
+                      flags=re.S | re.M)
+    path = tmp_path / "lc30a-near-home.toml"
+    path.write_text(text)
+    return str(path)
+
+
+@pytest.fixture
+def emulator(near_home_profile):
+    proc = subprocess.Popen([sys.executable, "-m", "console", "card-emulator", "--profile", near_home_profile,
+                             LINK], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    path = proc.stdout.readline().strip()
+    yield proc, path
+    if proc.poll() is None:
+        proc.terminate()
+        try:
+            proc.wait(timeout=5)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+    proc.stdout.close()
+
+
+def test_engine_process_runs_a_program_on_the_emulator_and_faults_when_it_dies(emulator, near_home_profile):
+    proc, path = emulator
+    profile = fast_homing(load_profile(near_home_profile))
+    assert profile.sim.axes["x"].start == NEAR_HOME["x"]
+    client = connect(profile, f"serial:{path}", virtual=False)
+    try:
+        assert client.status().engine_alive, client.status().fault
+        assert client.estop_reset().ok and client.machine_on().ok
+        assert client.home().ok
+        assert client.wait_until(lambda s: s.state != S.HOMING, 60.0, 0.05)
+        assert client.status().homed == (True, True, True), client.status().fault
+        program = blocks_to_array([Block(Kind.LINE, 1, end=(0.1, 0.05, -0.02), feed=18.0), Block(Kind.END, 2)])
+        assert client.load_program(program, "serial-smoke").ok and client.run().ok
+        assert client.wait_until(lambda s: s.state != S.AUTO, 60.0, 0.05)
+        client.sleep(0.3)
+        st = client.status()
+        assert st.fault == "" and st.state == S.IDLE
+        assert st.machine_pos[:2] == pytest.approx((0.1, 0.05), abs=3e-4)
+        assert "program_end" in [e.kind for e in client.events()]
+        assert client.jog("x", +1).ok
+        client.sleep(0.2)
+        proc.kill()                                       # the card dies: its pty closes
+        proc.wait(timeout=5)
+        assert client.wait_until(lambda s: s.state == S.FAULT, 10.0, 0.02)
+        st = client.status()
+        assert "link lost" in st.fault and st.dac == (0, 0, 0) and not st.enabled
+    finally:
+        client.close()

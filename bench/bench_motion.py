@@ -37,31 +37,34 @@ def make_program(n_lines: int, size: float, feed: float, seed: int = 1) -> "np.n
 def _measure(name: str, n_lines: int, size: float, feed: float) -> None:
     prof = load_profile(name)
     blocks = make_program(n_lines, size, feed)
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     est = estimate_time_s(prof, blocks, (0.0, 0.0, 0.0))
-    t_est = time.perf_counter() - t0
+    t_est = time.process_time() - t0
     pl = Planner(prof, blocks, (0.0, 0.0, 0.0))
     tick = pl.tick
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     n = 0
     while tick():
         n += 1
-    dt = time.perf_counter() - t0
-    # the worst single tick (block changes plan the next trapezoid inside a tick)
+    dt = time.process_time() - t0          # CPU time: the machine may be shared
+    # per-tick cost where blocks change (the next trapezoid is planned inside a tick)
     pl = Planner(prof, blocks[: min(2000, n_lines)], (0.0, 0.0, 0.0))
-    worst, clock = 0.0, time.perf_counter
+    times, clock = [], time.perf_counter
     while True:
         a = clock()
         more = pl.tick()
-        worst = max(worst, clock() - a)
+        times.append(clock() - a)
         if not more:
             break
+    times.sort()
+    p99, p999 = times[int(0.99 * len(times))], times[int(0.999 * len(times))]
     cb = profile_chord_bound(prof)
     print(f"{name:14s} {prof.sample_hz:6.0f} Hz  {n_lines:7d} lines  {n:9d} samples  "
-          f"{n / dt:10.0f} samples/s  {dt / n * 1e6:6.2f} us/sample  worst tick {worst * 1e6:6.1f} us  "
+          f"{n / dt:10.0f} samples/s  {dt / n * 1e6:6.2f} us/sample  tick p99 {p99 * 1e6:.1f} us "
+          f"p99.9 {p999 * 1e6:.1f} us max {times[-1] * 1e6:.0f} us (wall clock)  "
           f"backlash={prof.backlash_mode}")
-    print(f"{'':14s} estimate_time_s {est:9.1f} s program time in {t_est:.2f} s "
-          f"({t_est / n_lines * 1e6:.1f} us/line), samples match: {round(est * prof.sample_hz) == pl.samples or n == round(est * prof.sample_hz)}")
+    print(f"{'':14s} estimate_time_s {est:9.1f} s program time in {t_est:.2f} s CPU "
+          f"({t_est / n_lines * 1e6:.1f} us/line), samples match: {round(est * prof.sample_hz) == n}")
     print(f"{'':14s} chord bound at {cb.feed_per_min:g} {prof.unit_name}/min: segment {cb.segment_len:.5f} "
           f"{prof.unit_name}, error < 1 BLU above r = {cb.min_radius_seed:.4f} (seed's tangent step), "
           f"{cb.min_radius_chord:.4f} (our chords)")

@@ -91,6 +91,12 @@ def plan(delta_blu: float, rate_blu: float, acl_blu: float, dcl_blu: float) -> T
         return None
     rate = rate_blu
     reductions = 0
+    # AREA2 <= DELTA - RATE^2 (1/2ACL + 1/2DCL) (the staircase holds at least the ramp's
+    # area less 0.5*RATE), so above this RATE the 90% cut is certain: skip evaluating it.
+    certain = math.sqrt(delta_blu / (0.5 / acl_blu + 0.5 / dcl_blu)) * (1.0 + 1e-9)
+    while rate > certain and reductions < MAX_REDUCTIONS:
+        rate *= FEED_REDUCTION
+        reductions += 1
     while True:
         pt1, pt3, area1, area3, area2, n1, s1 = _phases(delta_blu, rate, acl_blu, dcl_blu)
         if area2 >= 0.0 or reductions >= MAX_REDUCTIONS:

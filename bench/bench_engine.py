@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 import dataclasses
+import multiprocessing as mp
+import os
 import time
 
 import numpy as np
 
 from console.engine import connect
 from console.engine.ipc import OVERRUNS
+from console.engine.rt import bare_clock_lateness_us
 from console.profile import load_profile
 
 GOAL_1KHZ = "goal at 1 kHz: p99.9 lateness < 100 us, no overruns, CPU per sample < 100 us"
@@ -52,6 +55,17 @@ def _virtual_cpu_us(profile, samples: int) -> float:
     return (time.process_time() - t0) / samples * 1e6
 
 
+def _bare_clock(hz: float, seconds: float) -> list[float]:
+    """The peer: the same clock in its own real-time process, doing nothing but waking up."""
+    ctx = mp.get_context("spawn")
+    out = ctx.Queue()
+    proc = ctx.Process(target=bare_clock_lateness_us, args=(hz, seconds, out))
+    proc.start()
+    figures = out.get(timeout=seconds + 30.0)
+    proc.join(5.0)
+    return figures
+
+
 def run(quick: bool = False) -> None:
     base = load_profile("lc30a")
     seconds = 2.0 if quick else 10.0
@@ -66,6 +80,10 @@ def run(quick: bool = False) -> None:
         print(f"{hz:>5.0f}Hz {p50:>10.1f} us {p99:>5.1f} us {p999:>5.1f} us {mx:>5.1f} us {m['overruns']:>9d} "
               f"{m['cpu'][0]:>5.1f} us {m['cpu'][1]:>5.1f} us {v:>9.1f} us  {m['policy']}"
               + (f"  FAULT: {m['fault']}" if m["fault"] else ""))
+        b50, b99, b999, bmax = _bare_clock(hz, seconds)
+        print(f"{'':>7} {b50:>10.1f} us {b99:>5.1f} us {b999:>5.1f} us {bmax:>5.1f} us {'':>9} {'':>8} {'':>8} "
+              f"{'':>12}  peer: the bare clock, no cycle (platform jitter)")
+    print(f"load average while measuring: {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs")
     print(GOAL_1KHZ)
     print(SEED)
 

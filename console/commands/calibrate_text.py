@@ -35,4 +35,33 @@ def print_result(wizard, result: dict) -> None:
               f"{result['spread']:.6f} over {result['samples']}); residual with compensation "
               f"{result['residual']:.6f} {u}")
         return
+    if name == "gains":
+        print(f"\nvelocity gain at {result['feed_per_min']:g}/min, target {result['target_gain_per_s']:.3f} 1/s")
+        print(f"   {'axis':>4} {'before 1/s':>11} {'factor':>8} {'after 1/s':>10}")
+        for a, g in result["gain_before_per_s"].items():
+            print(f"   {a.upper():>4} {g:>11.3f} {result['gain_factor'].get(a, 1.0):>8.5f} "
+                  f"{result['gain_after_per_s'].get(a, float('nan')):>10.3f}")
+        print(f"   mismatch {result['mismatch_before_pct']:.2f}% -> {result['mismatch_after_pct']:.2f}%")
+        for label, errs in result["contour_error"].items():
+            print(f"   contour error {label:>6}: 45-degree line {errs['line45_max']:.6f}, circle {errs['circle_max']:.6f}")
+        return
+    if name == "pitch":
+        u = wizard.profile.unit_name
+        print(f"\n{result['axis'].upper()} pitch map: {result['points']} points every {result['spacing']:g} {u}; "
+              f"peak error {result['peak_error_before']:.6f} -> {result['peak_error_after']:.6f} {u} "
+              f"({result['reduction']:g}x)")
+        for line in _pitch_plot(wizard):
+            print(line)
+        return
     print(json.dumps(result, indent=2))
+
+
+def _pitch_plot(wizard) -> list[str]:
+    from console.calibration.textplot import plot_lines
+    out = []
+    for label, err, where in (("before", wizard.err_before, wizard.nodes), ("with the map", wizard.err_after,
+                                                                              wizard.check)):
+        if err is not None:
+            out += plot_lines(where, {"forward": err[0] - wizard.ref_error, "reverse": err[1] - wizard.ref_error},
+                              width=60, height=8, x_label=wizard.profile.unit_name, y_label=f"error {label}")
+    return out

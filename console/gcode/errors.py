@@ -68,6 +68,7 @@ CODES: dict[str, str] = {
     "E033": "word with no code in the block that uses it",
     "E034": "N word not at the start of the block",
     "E035": "code not available in the rs274d dialect",
+    "E098": "internal decoder error (a bug: please report it with the program)",
     "E099": "too many errors: checking stopped",
     "W001": "program has no M2 or M30 end",
     "W002": "text after the program end is ignored",

@@ -107,6 +107,9 @@ class Interp:
             self.set_g92(st, block, sc, line, out)
         elif motion in (0, 10) and block.has_axes():
             self.straight(st, block, motion, sc, line, out, nonmodal == 530)
+            if motion == 0 and self.dialect == "rs274d" and st.feed_per_min > self.profile.rapid_feed:
+                warns.append(GcodeError(line, block.first_col, "W004", "G0 at the programmed feed "
+                                        f"is limited to the machine's rapid rate {self.profile.rapid_feed:g}/min"))
         elif motion in (20, 30) and (block.has_axes() or any(k in w for k in "IJKR")):
             self.arc(st, block, motion, sc, line, out)
         elif motion in CYCLES and block.has_axes():

@@ -119,6 +119,12 @@ def _value(text: str, pos: int, cols: list[int], letter: str, dialect: str, impl
     if m is None:
         raise BlockError("E002", col, f"{letter} has no number after it")
     digits = m.group()
+    after = m.end()
+    if after < len(text) and (text[after] == "." or text[after] in "+-" and after + 1 < len(text)
+                              and (text[after + 1].isdigit() or text[after + 1] == ".")):
+        junk = re.match(r"[0-9.+-]*", text[start:start + 40]).group()
+        raise BlockError("E003", col, f"{letter}{junk} is not a number: one sign at most, then digits with "
+                                      "at most one decimal point")
     value = float(digits)
     if dialect == "rs274d" and "." not in digits:
         if letter in LENGTH_LETTERS:

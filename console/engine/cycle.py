@@ -267,8 +267,8 @@ class Engine:
         self.dac = [0, 0, 0]
 
     def enter_fault(self, reason: str) -> None:
-        if self.state == TaskState.FAULT:
-            return
+        if self.state in (TaskState.FAULT, TaskState.ESTOP):
+            return      # E-stop is the stronger latch: the fault shows again once it is reset
         self.drop_amps()
         self.fault = reason
         self.set_state(TaskState.FAULT)

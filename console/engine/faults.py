@@ -19,6 +19,7 @@ class FaultMonitor:
         self.max_vel_per_s = [axis_max_feed(profile, a) / 60.0 for a in profile.axes.values()]
         self.max_overruns = profile.max_overruns
         self.overruns_in_row = 0
+        self.overruns_total = 0
         self.limits_before = [[False, False] for _ in range(3)]
         self.any_before = False
 
@@ -70,6 +71,7 @@ class FaultMonitor:
 
     def check_overrun(self, overrun: bool) -> str:
         self.overruns_in_row = self.overruns_in_row + 1 if overrun else 0
+        self.overruns_total += overrun
         if self.overruns_in_row >= self.max_overruns:
             return f"loop overruns: {self.overruns_in_row} samples in a row missed their deadline"
         return ""

@@ -98,7 +98,7 @@ class VirtualClient(ClientBase):
         self.start()
         eng = self.engine
         pack(eng, self._vec)
-        loop = LoopStats(rate_hz=1.0 / eng.period_s, policy="virtual", overruns=eng.faults.overruns_in_row)
+        loop = LoopStats(rate_hz=1.0 / eng.period_s, policy="virtual", overruns=eng.faults.overruns_total)
         return unpack(self._vec, texts(eng), seq=eng.sample, loop=loop)
 
     def events(self) -> list[Event]:

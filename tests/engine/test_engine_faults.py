@@ -146,3 +146,19 @@ def test_a_failing_motion_source_faults_instead_of_killing_the_loop(on):
     st = on.status()
     assert st.state == S.FAULT and st.fault == "program failed: ZeroDivisionError: planner bug"
     assert st.dac == (0, 0, 0)
+
+
+def test_a_fault_during_estop_keeps_the_estop_latch(client):
+    client.card.inject("link_lost")
+    client.sleep(0.05)
+    assert client.status().state == S.ESTOP          # not FAULT: estop_reset is still needed
+    assert client.reset().reason == "no fault to reset"
+    assert client.estop_reset().ok
+    client.sleep(0.02)
+    assert client.status().state == S.FAULT and client.status().fault == "card lost: link lost"
+
+
+def test_overruns_are_counted_in_loop_stats(on):
+    on.cycles(3, overrun=True)
+    on.cycles(1)
+    assert on.status().loop.overruns == 3 and on.status().loop.policy == "virtual"

@@ -77,3 +77,52 @@ def test_heartbeat_watch_reports_after_timeout_only():
     assert not w.see(2, 0.3)              # it moved: the clock restarts
     assert not w.see(2, 0.5)
     assert w.see(2, 0.56)
+
+
+def test_trace_rows_are_self_consistent_and_ten_seconds_long(on, profile):
+    from console.engine import TRACE_DTYPE
+    assert on.jog_increment("x", 0.05).ok
+    on.sleep(12.0)
+    rows = on.trace()
+    assert rows.dtype == TRACE_DTYPE
+    assert len(rows) == int(10.0 * profile.sample_hz)
+    assert np.allclose(rows["ferr"], rows["ref"] - rows["act"])
+    assert np.allclose(np.diff(rows["t"]), profile.period_s)
+    assert len(on.trace(0.5)) == round(0.5 * profile.sample_hz)
+
+
+def test_status_through_shared_memory_equals_the_local_status(on):
+    import json
+
+    from console.engine.status_layout import pack, texts, unpack
+    assert on.jog_increment("y", 0.02).ok
+    on.sleep(0.3)
+    eng = on.engine
+    vec = np.zeros(VECTOR_LEN)
+    pack(eng, vec)
+    shm = EngineShm.create(150.0)
+    try:
+        shm.publish(vec, json.dumps(texts(eng)).encode())
+        seq, got, text = shm.snapshot()
+        via_shm = unpack(got, json.loads(text), seq=seq)
+    finally:
+        shm.close()
+    local = unpack(vec, texts(eng), seq=seq)
+    assert via_shm == local
+    assert local.machine_pos[1] > 0 and local.state.value == "JOG" and local.motion == "jog"
+
+
+def test_realtime_refused_gives_normal_policy_and_a_warning(monkeypatch):
+    import os
+
+    from console.engine import rt
+
+    def refuse(*args):
+        raise PermissionError(1, "Operation not permitted")
+
+    monkeypatch.setattr(os, "sched_setscheduler", refuse)
+    monkeypatch.setattr(os, "sched_setaffinity", refuse)
+    monkeypatch.setattr(rt, "_set_timer_slack_ns", lambda ns: None)
+    policy, warning = rt.setup_realtime()
+    assert policy.startswith("normal (warning:") and "SCHED_FIFO not permitted" in warning
+    assert "no CPU affinity" in warning

@@ -29,6 +29,9 @@ class PitchWizard(Wizard):
         self.end = ax.soft_max - self.margin if end is None else end
         self.spacing = 0.1 * unit if spacing is None else spacing
         self.feed = profile.jog_feed
+        if not self.end - self.start >= self.spacing > 0:
+            raise ValueError(f"pitch map from {self.start:g} to {self.end:g} every {self.spacing:g}: "
+                             "the end must be at least one spacing above the start")
         self.nodes = points(self.start, self.end, self.spacing)
         self.check = points(self.start, self.end, self.spacing / 2.0)   # nodes and the midpoints between
         self.table: PitchTable | None = None

@@ -86,13 +86,14 @@ class Wizard:
             self.index += 1
             self.state = "waiting" if self.index < len(self.steps) else "done"
             return None
-        except (WizardError, ProfileError) as exc:
+        except Exception as exc:  # noqa: BLE001 - a wizard must end "failed" with a reason, never crash the UI
+            reason = str(exc) if isinstance(exc, (WizardError, ProfileError)) else f"{type(exc).__name__}: {exc}"
             if self.state == "cancelling":
-                self.note(f"while cancelling: {exc}")
+                self.note(f"while cancelling: {reason}")
                 self._run_undo()
                 self._gen, self.state = None, self._after_stop
                 return None
-            self._fail(str(exc))
+            self._fail(reason)
             return None
 
     def cancel(self) -> None:

@@ -10,7 +10,8 @@ from console.commands.common import (EXIT_OK, EXIT_REFUSED, EXIT_USAGE, CliError
 
 def add_arguments(parser) -> None:
     from console.calibration.catalog import WIZARDS
-    parser.add_argument("wizard", choices=tuple(WIZARDS), help="; ".join(f"{k}: {v}" for k, v in WIZARDS.items()))
+    listing = "; ".join(f"{k}: {v}" for k, v in WIZARDS.items()).replace("%", "%%")   # argparse formats help
+    parser.add_argument("wizard", choices=tuple(WIZARDS), help=listing)
     parser.add_argument("--axis", choices=("x", "y", "z"), type=str.lower, default=None,
                         help="the axis (backlash, pitch: default x; others: default all)")
     add_profile_option(parser)

@@ -109,3 +109,29 @@ def test_pitch_without_a_table_sensor_is_refused(capsys, lc30a_copy):
     _, err = capsys.readouterr()
     # the simulated card gives a dial-gauge reading on every axis, so Y works on the sim
     assert code == 0, err
+
+
+def test_help_lists_every_wizard(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["calibrate", "--help"])
+    out, _ = capsys.readouterr()
+    assert exc.value.code == 0
+    assert all(name in out for name in ("backlash", "tau", "gains", "pid", "pitch"))
+    assert "0.5%" in out
+
+
+def test_unknown_wizard_is_a_usage_error(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["calibrate", "spindle"])
+    assert exc.value.code == 2
+
+
+def test_pitch_range_checked_before_anything_moves(capsys):
+    assert main(["calibrate", "pitch", "--start", "3", "--end", "2"]) == 2
+    assert "at least one spacing" in capsys.readouterr().err
+
+
+def test_pitch_beyond_the_soft_limits_is_refused_by_the_engine(capsys):
+    assert main(["calibrate", "pitch", "--start", "11", "--end", "13"]) == 1
+    err = capsys.readouterr().err
+    assert "soft limits" in err and "Traceback" not in err

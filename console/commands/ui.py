@@ -46,6 +46,8 @@ def run(args) -> int:
     profile = profile_or_exit(args.profile)
     if args.program and not os.path.isfile(args.program):
         raise CliError(f"no such program file: {args.program}", EXIT_USAGE)
+    # The engine client's heartbeat is a thread in this process: let it take the GIL within 1 ms.
+    sys.setswitchinterval(0.001)
     client, virtual, _note = open_client(profile, args.card, args.virtual)
     from console.ui.app import MillApp
     from console.ui.link import ThreadLink

@@ -28,8 +28,10 @@ class MillApp(App):
     ]
 
     def __init__(self, link, profile, *, verifier: Callable | None = None, dialect: str | None = None,
-                 program: str | None = None, poll: bool = True, start_dir: str | None = None):
+                 program: str | None = None, poll: bool = True, start_dir: str | None = None,
+                 verify_in_process: bool = True):
         super().__init__()
+        self.verify_in_process = verify_in_process  # tests with an in-memory fake verifier pass False
         self.link = link
         self.profile = profile
         self.verifier = verifier or default_verifier

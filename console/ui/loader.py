@@ -29,6 +29,7 @@ class LoadResult:
     report: Any = None
     problem: str = ""
     failure: str = ""          # I/O or verifier crash: nothing to show but this
+    toolpath: Any = None       # preview polylines, built here so the UI thread only draws
 
 
 def load_and_verify(path: str, profile, dialect, verifier: Callable, progress: Callable,
@@ -49,4 +50,47 @@ def load_and_verify(path: str, profile, dialect, verifier: Callable, progress: C
         return LoadResult(path, lines, failure=f"cannot read {path}: {exc.strerror or exc}")
     except Exception as exc:  # a verifier bug must show as a refusal, not a traceback
         return LoadResult(path, lines, failure=f"verify failed: {type(exc).__name__}: {exc}")
-    return LoadResult(path, lines, report, program_problem(report))
+    from console.ui.toolpath_geometry import build_toolpath
+    blocks = report.program.blocks
+    toolpath = build_toolpath(blocks, context.get("start", (0, 0, 0)) if context else (0, 0, 0)) \
+        if len(blocks) else None
+    return LoadResult(path, lines, report, program_problem(report), toolpath=toolpath)
+
+
+def verify_in_subprocess(path: str, profile, dialect, verifier: Callable, progress: Callable,
+                         context: dict | None = None) -> LoadResult:
+    """load_and_verify in a child Python (console/ui/verify_child.py), so the decode's CPU never holds
+    this process's GIL.
+
+    The engine client's heartbeat thread lives in the UI process; a long verify in a thread here can
+    starve it on a busy machine, and the engine then stops the machine (client lost). Runs in a worker
+    thread. A plain subprocess with pipes (not multiprocessing, whose resource tracker needs a real
+    stderr, which Textual has replaced). If the child cannot start, verify here in the worker thread.
+    """
+    import subprocess
+    import sys
+
+    from console.ui import verify_child
+    try:
+        child = subprocess.Popen([sys.executable, "-m", "console.ui.verify_child"], stdin=subprocess.PIPE,
+                                 stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
+    except OSError:
+        return load_and_verify(path, profile, dialect, verifier, progress, context)
+    try:
+        verify_child.write_frame(child.stdin, sys.path)
+        verify_child.write_frame(child.stdin, (path, profile, dialect, verifier, context))
+        child.stdin.close()
+        while True:
+            message = verify_child.read_frame(child.stdout)
+            if message is None:
+                return LoadResult(path, [], failure=f"verify process died (exit code {child.wait()})")
+            if message[0] == "progress":
+                progress(*message[1:])
+            else:
+                return message[1]
+    except Exception as exc:  # a broken pipe or unpicklable report: a reason, not a traceback
+        return LoadResult(path, [], failure=f"verify process failed: {type(exc).__name__}: {exc}")
+    finally:
+        if child.poll() is None:
+            child.kill()
+        child.wait()

@@ -11,7 +11,7 @@ from console.gcode.canon import Kind
 
 # In-plane axes (a, b) of each arc plane, ordered so that +1 is counter-clockwise seen from +normal.
 _PLANE_AXES = {17: (0, 1, 2), 18: (2, 0, 1), 19: (1, 2, 0)}
-MAX_POINTS = 60_000          # points kept for the preview; beyond, every polyline is thinned
+MAX_POINTS = 60_000          # points kept for the preview; beyond, blocks are subsampled
 ARC_SEGMENTS_PER_TURN = 48
 
 
@@ -25,36 +25,42 @@ class Toolpath:
 
 
 def build_toolpath(blocks: np.ndarray, start=(0.0, 0.0, 0.0), max_points: int = MAX_POINTS) -> Toolpath:
-    """Walk the motion blocks from `start`; feeds and rapids as two NaN-separated polylines."""
-    pos = np.array(start, dtype=float)
-    feed: list[np.ndarray] = []
-    rapid: list[np.ndarray] = []
+    """Feeds and rapids as two NaN-separated polylines; lines vectorised, only arcs walked one by one."""
+    kinds = blocks["kind"] if len(blocks) else np.zeros(0, np.uint8)
+    motion = blocks[np.isin(kinds, (Kind.RAPID, Kind.LINE, Kind.ARC))]
+    decimated = len(motion) * 3 > max_points
+    if decimated:  # a coarser path through every k-th end point; arcs become chords
+        keep = np.unique(np.append(np.arange(0, len(motion), math.ceil(len(motion) * 3 / max_points)),
+                                   len(motion) - 1))
+        motion = motion[keep].copy()
+        motion["kind"][motion["kind"] == Kind.ARC] = Kind.LINE
+    ends = np.asarray(motion["end"], float).reshape(-1, 3)
+    starts = np.vstack([np.array(start, float)[None, :], ends[:-1]]) if len(ends) else ends
+    kind = np.asarray(motion["kind"]) if len(motion) else np.zeros(0, np.uint8)
+    rapid_pts = _segments(starts[kind == Kind.RAPID], ends[kind == Kind.RAPID])
+    pieces = [_segments(starts[kind == Kind.LINE], ends[kind == Kind.LINE])]
     gap = np.full((1, 3), np.nan)
-    for rec in blocks:
-        kind = int(rec["kind"])
-        end = np.array(rec["end"], dtype=float)
-        if kind == Kind.RAPID:
-            rapid += [np.vstack([pos, end]), gap]
-        elif kind == Kind.LINE:
-            feed += [np.vstack([pos, end]), gap]
-        elif kind == Kind.ARC:
-            feed += [arc_points(pos, end, np.array(rec["center"], float), int(rec["plane"]),
-                                int(rec["direction"]), int(rec["turns"])), gap]
-        else:
-            continue
-        pos = end
-    feed_pts = np.vstack(feed) if feed else np.zeros((0, 3))
-    rapid_pts = np.vstack(rapid) if rapid else np.zeros((0, 3))
-    total = len(feed_pts) + len(rapid_pts)
-    decimated = total > max_points
-    if decimated:
-        feed_pts = _thin(feed_pts, max_points * max(len(feed_pts), 1) // max(total, 1))
-        rapid_pts = _thin(rapid_pts, max_points * max(len(rapid_pts), 1) // max(total, 1))
-    both = np.vstack([feed_pts, rapid_pts, np.array([start], float)])
-    finite = both[np.isfinite(both).all(axis=1)]
-    lo = tuple(float(v) for v in finite.min(axis=0))
-    hi = tuple(float(v) for v in finite.max(axis=0))
+    for i in np.flatnonzero(kind == Kind.ARC):
+        rec = motion[i]
+        pieces += [arc_points(starts[i], ends[i], np.array(rec["center"], float), int(rec["plane"]),
+                              int(rec["direction"]), int(rec["turns"])), gap]
+    feed_pts = np.vstack(pieces)
+    both = np.vstack([ends, np.array([start], float)])
+    lo = tuple(float(v) for v in both.min(axis=0))
+    hi = tuple(float(v) for v in both.max(axis=0))
+    for pts in (feed_pts, rapid_pts):   # arcs bulge past their end points
+        finite = pts[np.isfinite(pts).all(axis=1)]
+        if len(finite):
+            lo = tuple(min(a, float(b)) for a, b in zip(lo, finite.min(axis=0)))
+            hi = tuple(max(a, float(b)) for a, b in zip(hi, finite.max(axis=0)))
     return Toolpath(feed_pts, rapid_pts, lo, hi, decimated)
+
+
+def _segments(starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
+    """Rows start, end, NaN for every segment."""
+    out = np.full((len(starts) * 3, 3), np.nan)
+    out[0::3], out[1::3] = starts, ends
+    return out
 
 
 def arc_points(start: np.ndarray, end: np.ndarray, center: np.ndarray, plane: int, direction: int,
@@ -81,18 +87,6 @@ def arc_points(start: np.ndarray, end: np.ndarray, center: np.ndarray, plane: in
     pts[:, n] = start[n] + (end[n] - start[n]) * t
     pts[-1] = end
     return pts
-
-
-def _thin(points: np.ndarray, keep: int) -> np.ndarray:
-    if len(points) <= keep or keep < 2:
-        return points if keep >= 2 else points[:0]
-    stride = math.ceil(len(points) / keep)
-    idx = np.arange(0, len(points), stride)
-    # NaN separators must survive thinning or distant pieces get joined by false lines
-    seps = np.flatnonzero(~np.isfinite(points[:, 0]))
-    near = np.concatenate([seps - 1, seps, seps + 1])
-    idx = np.union1d(idx, near[(near >= 0) & (near < len(points))])
-    return points[idx]
 
 
 VIEWS = {"XY": (0, 1), "XZ": (0, 2), "YZ": (1, 2)}

@@ -20,6 +20,7 @@ def lc30a():
 
 
 def make_app(client, profile, **kwargs) -> MillApp:
+    kwargs.setdefault("verify_in_process", False)
     return MillApp(SyncLink(client), profile, poll=False, **kwargs)
 
 

@@ -16,7 +16,7 @@ FIG_3_10 = Path(__file__).resolve().parents[1] / "data" / "fig3_10_logo.nc"
 @pytest.fixture
 def engine(lc30a):
     client = connect(lc30a, "sim", virtual=True)
-    yield client, make_app(client, lc30a)
+    yield client, make_app(client, lc30a, verify_in_process=True)   # as `mill-console ui` verifies
     client.close()
 
 
@@ -134,3 +134,25 @@ async def test_f1_zeroes_motion_and_a_fault_shows_its_reason(engine):
         status = client.status()
         assert status.state == TaskState.FAULT and status.fault
         assert status.fault[:30] in widget_text(app, "#status")
+
+
+async def test_mdi_moves_and_keeps_history(engine):
+    client, app = engine
+    async with app.run_test(size=(80, 24)) as pilot:
+        await power_up_and_home(pilot, app, client)
+        await pilot.press("f5")
+        for line in ("G1 X0.2 F12", "G1 Y0.1"):
+            await pilot.press(*line, "enter")
+            await app.workers.wait_for_complete()
+            await pilot.pause()
+            await until(pilot, app, client, lambda s: s.state == TaskState.IDLE and s.motion == "", 60)
+        pos = client.status().commanded_pos
+        assert pos[0] == pytest.approx(0.2, abs=1e-9) and pos[1] == pytest.approx(0.1, abs=1e-9)
+        assert app.main.mdi_history == ["G1 X0.2 F12", "G1 Y0.1"]
+        await pilot.press("up")                       # recall the last line
+        assert app.screen.query_one("Input").value == "G1 Y0.1"
+        assert "G1 G17 G90 G20 G54 F12" in widget_text(app, "#dro")   # the session's modal codes
+        await pilot.press("ctrl+u", "G", "1", " ", "Q", "enter")       # a bad line: the reason, no motion
+        await app.workers.wait_for_complete()
+        await pilot.pause()
+        assert str(app.screen.query_one("#problem").render()).strip() != ""

@@ -14,10 +14,9 @@ from textual.widgets import Footer, RichLog
 from console.engine.api import TaskState
 from console.ui.jog_settings import JogSettings
 from console.ui.keys import main_bindings
-from console.ui.loader import LoadResult, load_and_verify
+from console.ui.loader import LoadResult, load_and_verify, verify_in_subprocess
 from console.ui.rules import LoadedProgram
 from console.ui.screens.main_actions import MainActions
-from console.ui.toolpath_geometry import build_toolpath
 from console.ui.widgets.dro import Dro
 from console.ui.widgets.ferror_plot import FerrorPlot
 from console.ui.widgets.listing import ProgramListing
@@ -167,7 +166,8 @@ class MainScreen(MainActions, Screen):
 
         status = self.link.snapshot.status
         context = {"work_offset": status.work_offset, "start": status.machine_pos}
-        result = load_and_verify(path, self.profile, self.dialect, self.verifier, progress, context)
+        run = verify_in_subprocess if self.app.verify_in_process else load_and_verify
+        result = run(path, self.profile, self.dialect, self.verifier, progress, context)
         self.post_message(self.Loaded(result))
 
     def on_main_screen_loaded(self, message: "MainScreen.Loaded") -> None:
@@ -189,7 +189,7 @@ class MainScreen(MainActions, Screen):
         listing.set_program(result.lines, errors)
         report_pane.show_report(report, result.problem, self.profile.unit_name)
         preview = self.query_one("#preview")
-        preview.set_toolpath(build_toolpath(report.program.blocks) if len(report.program.blocks) else None)
+        preview.set_toolpath(result.toolpath)
         name = os.path.basename(result.path)
         if result.problem:
             self.say(f"{name}: {result.problem}", "error")

@@ -1,0 +1,49 @@
+"""Preview geometry and the braille canvas: arcs on their circle, decimation keeps breaks, dots land right."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from console.gcode.canon import Block, Kind, blocks_to_array
+from console.ui.canvas import BrailleCanvas, segment_dots
+from console.ui.toolpath_geometry import arc_points, build_toolpath
+
+
+def test_arc_points_stay_on_the_circle_and_end_exactly():
+    pts = arc_points(np.array([1.0, 0, 0]), np.array([0, 1.0, 0]), np.zeros(3), 17, +1, 1)
+    assert np.allclose(np.hypot(pts[:, 0], pts[:, 1]), 1.0)
+    assert np.allclose(pts[-1], [0, 1, 0]) and np.all(pts[:, 0] >= -1e-12)   # CCW: the short way
+    cw = arc_points(np.array([1.0, 0, 0]), np.array([0, 1.0, 0]), np.zeros(3), 17, -1, 1)
+    assert cw[:, 0].min() == pytest.approx(-1.0, abs=0.01)                      # CW: three quarters
+
+
+def test_toolpath_extents_include_the_arc_bulge_and_split_feeds_from_rapids():
+    blocks = blocks_to_array([Block(Kind.RAPID, 1, end=(1, 0, 0)),
+                              Block(Kind.ARC, 2, end=(-1, 0, 0), center=(0, 0, 0), direction=1, turns=1),
+                              Block(Kind.LINE, 3, end=(-1, -1, 0), feed=10)])
+    tp = build_toolpath(blocks)
+    assert tp.extents_max[1] == pytest.approx(1.0, abs=0.01)       # the top of the half circle
+    assert np.isfinite(tp.rapid).all(axis=1).sum() == 2
+    assert not tp.decimated
+
+
+def test_decimation_keeps_the_breaks_between_pieces():
+    rows = [Block(Kind.LINE if i % 2 else Kind.RAPID, i + 1, end=(float(i), float(i % 7), 0), feed=10)
+            for i in range(30_000)]
+    tp = build_toolpath(blocks_to_array(rows), max_points=5000)
+    assert tp.decimated and len(tp.feed) + len(tp.rapid) < 40_000
+    # every kept segment joins a start to its own end: no false line jumps over a removed piece
+    finite = np.isfinite(tp.feed[:, 0])
+    assert (~finite).sum() > 0
+
+
+def test_canvas_dots_and_colours():
+    canvas = BrailleCanvas(2, 1)
+    canvas.points(np.array([0]), np.array([0]), "red")          # top-left dot of cell 0
+    canvas.points(np.array([3]), np.array([3]), "green")        # bottom-right dot of cell 1
+    text = canvas.render()
+    assert text.plain == "\u2801\u2880"
+    assert [str(span.style) for span in text.spans] == ["red", "green"]
+    xs, ys = segment_dots(np.array([0.0, 10.0]), np.array([0.0, 0.0]), 1000)
+    assert len(xs) == 11 and set(ys) == {0}

@@ -3,12 +3,13 @@
 A plain line holds only the words N G X Y Z I J K R F (each at most once, N first), each letter directly
 followed by its number ([+-]digits[.digits]), spaces between words. Character classes, word starts and
 the runs of number characters are whole-array operations; the numbers are then read in one C call
-(bytes.translate, split, numpy's string-to-float cast, which gives exactly what float() gives: the
-tests compare both). Every other line is marked for the full interpreter.
+(bytes.translate, then numpy's text parser, which rounds exactly as float() does: the tests compare
+both), run by run only when some run is not a number. Every other line is marked for the full interpreter.
 """
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -62,8 +63,8 @@ def lex_columns(data: bytes, n_lines: int) -> Columns:
     _check_words(plain, tok_line, tok_col, n_lines)
     good = np.flatnonzero(has_run)
     run_of = np.searchsorted(run_starts, a[good]) if len(stray) else np.arange(len(good))
-    runs = data.translate(_ONLY_NUMBERS).split()
-    values, parsed = _parse(runs, run_of)
+    numbers = data.translate(_ONLY_NUMBERS)
+    values, parsed = _parse_all(numbers, len(run_starts), run_of)
     plain[tok_line[good[~parsed]]] = False
     keep = good[parsed]
     return Columns(plain[:n_lines], _scatter(values[parsed], tok_line[keep], tok_col[keep], n_lines))
@@ -76,6 +77,20 @@ def _check_words(plain, tok_line, tok_col, n_lines) -> None:
     first_of_line = np.ones(len(tok_line), dtype=bool)
     first_of_line[1:] = tok_line[1:] != tok_line[:-1]
     plain[tok_line[(tok_col == 0) & ~first_of_line]] = False
+
+
+def _parse_all(numbers: bytes, n_runs: int, run_of: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """All runs in one numpy text parse when every run is a good number; else run by run."""
+    if n_runs:
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("error")
+                every = np.fromstring(numbers, dtype=np.float64, sep=" ")
+            if len(every) == n_runs:
+                return every[run_of], np.ones(len(run_of), dtype=bool)
+        except (ValueError, DeprecationWarning):
+            pass
+    return _parse(numbers.split(), run_of)
 
 
 def _parse(runs: list[bytes], run_of: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -97,10 +112,6 @@ def _parse(runs: list[bytes], run_of: np.ndarray) -> tuple[np.ndarray, np.ndarra
 
 
 def _scatter(values, tok_line, tok_col, n_lines) -> dict[str, np.ndarray]:
-    out = {}
-    for k, letter in enumerate(LETTERS):
-        column = np.full(n_lines + 1, np.nan)
-        sel = tok_col == k
-        column[tok_line[sel]] = values[sel]
-        out[letter] = column[:n_lines]
-    return out
+    table = np.full((n_lines + 1, len(LETTERS)), np.nan)
+    table[tok_line, tok_col] = values
+    return {letter: table[:n_lines, k] for k, letter in enumerate(LETTERS)}

@@ -100,7 +100,8 @@ async def test_bad_program_shows_errors_and_r_refuses(engine, tmp_path):
     bad = tmp_path / "bad.ngc"
     bad.write_text("G0 X1 Y1\nG1 X2 Q\nG1 X2 Y2 F10\nG7.5 X1\n")
     async with app.run_test(size=(80, 24)) as pilot:
-        await power_up_and_home(pilot, app, client)
+        await pilot.press("f1", "f2")                     # no homing: the program's errors refuse R first
+        await advance(pilot, app, client)
         app.main.dialect = "ngc"
         await load(pilot, app, bad)
         assert "REFUSED" in widget_text(app, "#report-summary")

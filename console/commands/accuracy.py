@@ -1,4 +1,4 @@
-"""`mill-console accuracy [--profile P] [--ff] [--json]`: the seed's chapter 4 tests on the simulated mill."""
+"""`mill-console accuracy [--profile P] [--ff] [--plain-dac] [--json]`: the seed's chapter 4 tests on the simulated mill."""
 
 from __future__ import annotations
 
@@ -13,6 +13,8 @@ def add_arguments(parser) -> None:
     add_json_option(parser)
     parser.add_argument("--ff", action="store_true",
                         help="model-based feedforward: FF1 = 1/Kt, FF2 = tau_m/Kt from the profile")
+    parser.add_argument("--plain-dac", action="store_true",
+                        help="round each DAC sample on its own (default: carry the rounding error forward)")
 
 
 @guarded
@@ -24,7 +26,8 @@ def run(args) -> int:
         from console.offline.accuracy_table import format_report
     except ImportError as exc:
         raise CliError(f"cannot run the accuracy tests yet: {exc}", EXIT_USAGE) from None
-    report = run_accuracy(profile, ff=args.ff, progress=lambda what: print(f"  {what}", file=sys.stderr))
+    report = run_accuracy(profile, ff=args.ff, dac_error_feedback=not args.plain_dac,
+                          progress=lambda what: print(f"  {what}", file=sys.stderr))
     if args.json:
         emit_json(report.to_json())
     else:

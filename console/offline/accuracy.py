@@ -37,6 +37,7 @@ SETTLE_S = 0.4
 @dataclass
 class AccuracyReport:
     ff: bool
+    dac_error_feedback: bool = True
     following_error: list[dict] = field(default_factory=list)   # + per-axis "axes" for the text table
     overshoot: list[dict] = field(default_factory=list)
     linear: dict = field(default_factory=dict)
@@ -55,9 +56,10 @@ class AccuracyReport:
 class Bench:
     """Runs one test program on a fresh mill and returns its trace, in 1e-4 in where it matters."""
 
-    def __init__(self, profile, ff: bool, planner_factory=None):
+    def __init__(self, profile, ff: bool, planner_factory=None, dac_error_feedback=True):
         self.profile = dataclasses.replace(profile, backlash_mode="none")
         self.ff = ff
+        self.dac_error_feedback = dac_error_feedback
         self.planner_factory = planner_factory or make_planner
         self.units_per_in = 25.4 if profile.units == "mm" else 1.0
         self.to_e4 = 1e4 / self.units_per_in
@@ -66,7 +68,8 @@ class Bench:
     def run(self, blocks, start):
         planner = self.planner_factory(self.profile, blocks, tuple(start))
         res = simulate(self.profile, blocks, start=tuple(start), ff=self.ff, trace=True, planner=planner,
-                       settle_s=SETTLE_S, contour_source="motor", estimate=False)
+                       settle_s=SETTLE_S, contour_source="motor", estimate=False,
+                       dac_error_feedback=self.dac_error_feedback)
         return res.trace
 
     def feed(self, speed_ipm: float) -> float:
@@ -74,9 +77,9 @@ class Bench:
 
 
 def run_accuracy(profile, *, ff=False, speeds=seed.SPEEDS_IPM, angles=seed.ANGLES_DEG, radii=seed.RADII_IN,
-                 planes=seed.PLANES, planner_factory=None, progress=None) -> AccuracyReport:
-    bench = Bench(profile, ff, planner_factory)
-    report = AccuracyReport(ff)
+                 planes=seed.PLANES, planner_factory=None, progress=None, dac_error_feedback=True) -> AccuracyReport:
+    bench = Bench(profile, ff, planner_factory, dac_error_feedback)
+    report = AccuracyReport(ff, dac_error_feedback)
     for speed in speeds:
         fe, over = following_and_overshoot(bench, speed)
         report.following_error.append(fe)

@@ -10,8 +10,9 @@ NUMBERS = {"linear": ("4.3", "4.4", "4.5"), "circular": ("4.6", "4.7", "4.8")}
 
 def format_report(report: AccuracyReport, profile) -> str:
     ff = "on (FF1 = 1/Kt, FF2 = tau_m/Kt)" if report.ff else "off"
+    dac = "error feedback" if report.dac_error_feedback else "plain rounding"
     out = [f"Accuracy tests of seed chapter 4 on the simulated {profile.name} "
-           f"({profile.sample_hz:g} Hz), feedforward {ff}. All figures in 1e-4 in.", ""]
+           f"({profile.sample_hz:g} Hz), feedforward {ff}, DAC {dac}. All figures in 1e-4 in.", ""]
     out += _following(report) + [""] + _overshoot(report) + [""]
     for kind, nums in NUMBERS.items():
         ours = getattr(report, kind)

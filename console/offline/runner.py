@@ -44,7 +44,8 @@ def make_planner(profile, blocks, start, dialect=None):
 
 
 def simulate(profile, blocks, *, start=None, ff=False, trace=False, dialect=None, planner=None,
-             settle_s=SETTLE_S, contour_source="table", card=None, estimate=True) -> SimResult:
+             settle_s=SETTLE_S, contour_source="table", card=None, estimate=True,
+             dac_error_feedback=True) -> SimResult:
     """Run `blocks` on the simulated mill; figures as the `simulate --json` object.
 
     contour_source "table" measures the true table position (what the cut
@@ -55,7 +56,7 @@ def simulate(profile, blocks, *, start=None, ff=False, trace=False, dialect=None
     start = default_start(profile) if start is None else tuple(float(v) for v in start)
     card = card if card is not None else SimCard(profile, start=start)
     planner = planner if planner is not None else make_planner(profile, blocks, start, dialect)
-    clu = Clu(profile)
+    clu = Clu(profile, dac_error_feedback=dac_error_feedback)
     if ff:
         model_feedforward(profile, clu)
     clu.reset(card.read().counters, card.power_on_counts())

@@ -20,9 +20,15 @@ class Clu:
     (ref[k] - ref[k-1])/Ts, the speed of the period just gone, so the CLU
     feeds forward vel + acc*ff_lead_s with ff_lead_s = Ts by default: the
     reference speed one period ahead. (Without it FF1 lags by a whole sample.)
+
+    DAC quantising: with `dac_error_feedback` (default) the rounding error of
+    each sample is carried into the next (first-order error feedback, as a
+    sigma-delta DAC does), so the mean output equals the controller's command
+    and a fractional command does not leave a standing bias of up to half a
+    count. False gives plain rounding.
     """
 
-    def __init__(self, profile, *, ff_lead_s: float | None = None):
+    def __init__(self, profile, *, ff_lead_s: float | None = None, dac_error_feedback: bool = True):
         self.profile = profile
         self.period_s = profile.period_s
         self.ff_lead_s = self.period_s if ff_lead_s is None else float(ff_lead_s)
@@ -34,6 +40,8 @@ class Clu:
         self._actual = [0.0, 0.0, 0.0]
         self._ferror = [0.0, 0.0, 0.0]
         self._dac = [0, 0, 0]
+        self.dac_error_feedback = bool(dac_error_feedback)
+        self._residual = [0.0, 0.0, 0.0]          # DAC rounding error carried to the next sample
 
     # --- the per-sample path ---
     def update(self, raw_counters, ref_counts, vel_counts_per_s=None, acc_counts_per_s2=None) -> np.ndarray:
@@ -46,6 +54,8 @@ class Clu:
         dac = self._dac
         dmax = self.dac_max_counts
         lead = self._lead_s
+        carry = self.dac_error_feedback
+        residual = self._residual
         for i in range(3):
             actual = self._unwrap[i].update(int(raw_counters[i]))
             err = float(ref_counts[i]) - actual
@@ -54,9 +64,15 @@ class Clu:
             vel = float(vel_counts_per_s[i]) if vel_counts_per_s is not None else 0.0
             acc = float(acc_counts_per_s2[i]) if acc_counts_per_s2 is not None else 0.0
             q = self._pids[i].update(err, vel + acc * lead, acc)
+            if carry:
+                q += residual[i]
             # quantise: nearest count, halves away from zero, clipped (servo.dac.quantise_dac inlined)
             n = math.floor(q + 0.5) if q >= 0.0 else -math.floor(0.5 - q)
-            dac[i] = dmax if n > dmax else (-dmax if n < -dmax else int(n))
+            n = dmax if n > dmax else (-dmax if n < -dmax else int(n))
+            dac[i] = n
+            if carry:
+                r = q - n                          # at the clip the carry is held to one count
+                residual[i] = 1.0 if r > 1.0 else (-1.0 if r < -1.0 else r)
         return list(dac)
 
     # --- status ---
@@ -90,4 +106,5 @@ class Clu:
             self._actual[i] = float(target)
             self._ferror[i] = 0.0
             self._dac[i] = 0
+            self._residual[i] = 0.0
             self._pids[i].reset()

@@ -51,3 +51,18 @@ def test_reset_clears_derivative_memory(lc30a):
     clu.update([0, 0, 0], [50, 0, 0])
     clu.reset([0, 0, 0], [0, 0, 0])
     assert clu.update([0, 0, 0], [0, 0, 0]).tolist() == [0, 0, 0]
+
+
+def test_dac_error_feedback_makes_the_mean_output_the_command(lc30a):
+    plain = Clu(lc30a, dac_error_feedback=False)
+    carry = Clu(lc30a)
+    for clu in (plain, carry):
+        clu.set_axis(0, kd=0.0)
+        clu.reset([0, 0, 0], [0, 0, 0])
+    outs = {id(c): [] for c in (plain, carry)}
+    for _ in range(100):
+        for clu in (plain, carry):
+            outs[id(clu)].append(int(clu.update([0, 0, 0], [10.3, 0, 0])[0]))
+    assert set(outs[id(plain)]) == {10}
+    assert sum(outs[id(carry)]) / 100 == pytest.approx(10.3, abs=0.011)
+    assert set(outs[id(carry)]) == {10, 11}

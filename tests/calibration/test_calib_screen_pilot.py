@@ -134,3 +134,22 @@ async def test_leaving_the_screen_mid_step_cancels_the_wizard(setup):
     assert path.read_bytes() == original
     assert client.engine.profile.backlash_mode == "takeup"
     assert client.status().state == "IDLE"              # the jog was stopped
+
+
+async def test_estop_during_a_step_fails_the_wizard_and_changes_nothing(setup):
+    path, profile, client = setup
+    original = path.read_bytes()
+    app = Host(client, profile)
+    async with app.run_test() as pilot:
+        screen = app.screen
+        await pilot.press("x", "enter", "enter")
+        w = screen.wizard
+        assert w.state == "running"
+        client.command("estop")
+        await _until(pilot, lambda: w.state == "failed")
+        await pilot.pause()
+        assert "E-stop" in w.error
+        assert screen.outcome.startswith("failed")
+        assert "unchanged" in str(screen.query_one("#cal-step").render())
+    assert path.read_bytes() == original
+    assert client.engine.profile.backlash_mode == "takeup"   # put back although the machine is in E-stop

@@ -40,10 +40,21 @@ def generate(n_lines: int, seed: int = 1) -> str:
     return "\n".join(out) + "\n"
 
 
+_PYCACHE = tempfile.mkdtemp(prefix="bench-gcode-pycache-")
+
+
+def _env() -> dict:
+    """Children cache their bytecode (in a temp dir, not the tree), as an installed package would."""
+    env = dict(os.environ, PYTHONPATH=str(ROOT), PYTHONPYCACHEPREFIX=_PYCACHE)
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    return env
+
+
 def _timed(cmd: list[str], repeats: int) -> tuple[float, float, subprocess.CompletedProcess]:
-    """Best wall time and its child CPU time over `repeats` whole-process runs."""
+    """Best wall time and its child CPU time over `repeats` whole-process runs (after one warm-up)."""
     best_wall, best_cpu, result = math.inf, math.inf, None
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    env = _env()
+    subprocess.run(cmd, capture_output=True, cwd=ROOT, env=env)
     for _ in range(repeats):
         before = resource.getrusage(resource.RUSAGE_CHILDREN)
         start = time.perf_counter()
@@ -68,7 +79,8 @@ def run(quick: bool = False) -> None:
         path = Path(tmp) / "bench.ngc"
         path.write_text(generate(n_lines))
         print(f"program: {n_lines} lines of G1/G2/G3 ({path.stat().st_size / 1e6:.1f} MB), "
-              f"best of {repeats} whole-process runs (start-up included), load avg {os.getloadavg()[0]:.1f}")
+              f"best of {repeats} whole-process runs (start-up included, bytecode cached), "
+              f"load avg {os.getloadavg()[0]:.1f}")
         ours_wall, ours_cpu, res = _timed(_verify_cmd(path, "--no-estimate"), repeats)
         if res.returncode != 0:
             print(f"verify failed (exit {res.returncode}): {res.stderr[-500:]}{res.stdout[:500]}")

@@ -72,11 +72,16 @@ def lex_columns(data: bytes, n_lines: int) -> Columns:
 
 def _check_words(plain, tok_line, tok_col, n_lines) -> None:
     """Duplicate words, and N anywhere but first, are for the interpreter to report."""
-    dupes = np.bincount(tok_line * 16 + tok_col, minlength=(n_lines + 1) * 16)
-    plain[np.flatnonzero(dupes > 1) // 16] = False
+    if not len(tok_line):
+        return
     first_of_line = np.ones(len(tok_line), dtype=bool)
     first_of_line[1:] = tok_line[1:] != tok_line[:-1]
     plain[tok_line[(tok_col == 0) & ~first_of_line]] = False
+    # a letter twice on a line: the sum of the letters' bits differs from their OR
+    bits = np.left_shift(1, tok_col)
+    heads = np.flatnonzero(first_of_line)
+    twice = np.add.reduceat(bits, heads) != np.bitwise_or.reduceat(bits, heads)
+    plain[tok_line[heads[twice]]] = False
 
 
 def _parse_all(numbers: bytes, n_runs: int, run_of: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

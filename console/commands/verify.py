@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import sys
 
 from console.commands.common import (EXIT_OK, EXIT_REFUSED, EXIT_USAGE, CliError, add_dialect_option,
@@ -22,11 +23,14 @@ def add_arguments(parser) -> None:
 @guarded
 def run(args) -> int:
     profile = profile_or_exit(args.profile)
-    from console.gcode.verify import verify_program
+    from console.gcode import decode_file
+    from console.gcode.verify import report_for
     bar = _ProgressBar()
     try:
-        report = verify_program(args.file, profile, args.dialect, progress=bar.update,
-                                estimate=not args.no_estimate)
+        program = decode_file(args.file, profile, args.dialect, progress=bar.update)
+        bar.close()
+        with bar.status("estimating the run time with the motion planner"):
+            report = report_for(str(args.file), program, profile, estimate=not args.no_estimate)
     except IsADirectoryError:
         raise CliError(f"{args.file} is a directory, not a program file", EXIT_USAGE) from None
     except FileNotFoundError:
@@ -63,6 +67,15 @@ class _ProgressBar:
     def close(self) -> None:
         if self.progress is not None:
             self.progress.stop()
+            self.progress = None
+            self.shown = True
+
+    def status(self, text: str):
+        """A spinner for the slow part after decoding, only where the bar was shown."""
+        if not getattr(self, "shown", False):
+            return contextlib.nullcontext()
+        from rich.console import Console
+        return Console(file=sys.stderr).status(text)
 
 
 def _print_report(report) -> None:

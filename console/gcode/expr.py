@@ -73,7 +73,7 @@ class _Parser:
             if op == "-": return a - b
             if op == "*": return a * b
             if op == "/": return a / b
-            if op == "MOD": return math.fmod(a, b) if b else self.fail(pos, "MOD by zero")
+            if op == "MOD": return _mod(a, b) if b else self.fail(pos, "MOD by zero")
             if op == "**": return float(a ** b)
             if op in ("EQ", "NE", "GT", "GE", "LT", "LE"):
                 return float({"EQ": a == b, "NE": a != b, "GT": a > b, "GE": a >= b, "LT": a < b,
@@ -136,4 +136,10 @@ def _call(name: str, x: float) -> float:
     if name == "SQRT": return math.sqrt(x)
     if name == "FIX": return float(math.floor(x))
     if name == "FUP": return float(math.ceil(x))
-    return float(round(x))
+    return float(math.copysign(math.floor(abs(x) + 0.5), x))     # LinuxCNC: half away from zero
+
+
+def _mod(a: float, b: float) -> float:
+    """LinuxCNC's MOD: fmod, made non-negative."""
+    result = math.fmod(a, b)
+    return result + abs(b) if result < 0.0 else result

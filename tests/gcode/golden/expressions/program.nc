@@ -1,0 +1,14 @@
+G20
+G1 X[1+2*3] Y[2**3] Z[SQRT[4]] F[10/4]
+G1 X[ATAN[1]/[1]] Y[COS[60]] Z-[2]
+G1 X[7 MOD 4] Y[FIX[2.7] + FUP[2.1]] Z[ROUND[2.5]]
+G1 X[-7 MOD 4] Y[ROUND[-2.5]] Z[7 MOD -4]
+G1 X[1 LT 2] Y[[1 EQ 1] AND [2 GT 3]] Z[ABS[-3]]
+G1 X[1/0]
+G1 X[SQRT[-1]]
+G1 X[1+
+G1 X[#1]
+G1 X[EXISTS[#<a>]]
+G1 X[ln[0]]
+G1 X[10**400]
+M2

@@ -13,7 +13,7 @@ from console.profile import load_profile
 def test_a_late_mark_costs_no_accuracy(late_by):
     profile = load_profile("lc30a")
     client = connect(profile, "sim", virtual=True)
-    w = BacklashWizard(client, profile, "y", repeats=2, auto=False, save=False)
+    w = BacklashWizard(client, profile, "z", repeats=2, auto=False, save=False)
     assert "press M" in w.step.moves
     w.confirm()
     marks = 0
@@ -26,8 +26,8 @@ def test_a_late_mark_costs_no_accuracy(late_by):
             marks += 1
     assert w.state == "waiting" and w.index == 1, w.error
     assert marks >= 2
-    assert all(abs(v - 0.0360) <= 1e-4 for v in w.samples)
-    assert abs(w.stats.proposal - 0.0360) <= 1e-4 + 1e-12       # one reading each: +-1 count
+    assert all(abs(v - 0.0010) <= 1e-4 + 1e-12 for v in w.samples)   # one reading each: +-1 count
+    assert abs(w.stats.proposal - 0.0010) <= 1e-4 + 1e-12
     client.close()
 
 
@@ -59,7 +59,7 @@ def test_manual_mode_without_a_readable_gauge_counts_to_the_mark():
     profile = load_profile("lc30a")
     real = connect(profile, "sim", virtual=True)
     client = NoSensor(real)
-    w = BacklashWizard(client, profile, "y", repeats=1, auto=False, save=False)
+    w = BacklashWizard(client, profile, "z", repeats=1, auto=False, save=False)
     w.confirm()
     top = -1e9
     while w.state == "running" and w.index == 0:
@@ -67,13 +67,22 @@ def test_manual_mode_without_a_readable_gauge_counts_to_the_mark():
         if wait:
             real.sleep(wait)
         # the operator sees the needle move (the test peeks at the simulated table)
-        dial, vel = real.card.dial_gauge(1), real.engine.vel[1]
+        dial, vel = real.card.dial_gauge(2), real.engine.vel[2]
         if vel > 0:
             top = max(top, dial)
         elif vel < 0 and dial < top - 0.0001 and not w._marked:
             w.mark()
     assert w.state == "waiting" and not w.has_sensor, w.error
-    assert abs(w.samples[0] - 0.0360) <= 2e-4                  # a plain count: a little late
+    assert abs(w.samples[0] - 0.0010) <= 2e-4                  # a plain count: a little late
     assert w.run_to_end() == "done"
     assert w.result()["residual"] is None
+    real.close()
+
+
+def test_auto_mode_needs_a_table_side_sensor():
+    profile = load_profile("lc30a")
+    real = connect(profile, "sim", virtual=True)
+    w = BacklashWizard(NoSensor(real), profile, "y", repeats=1, auto=True, save=False)
+    assert w.run_to_end(sleep=real.sleep) == "failed"
+    assert "no table-side sensor" in w.error
     real.close()

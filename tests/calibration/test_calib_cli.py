@@ -103,14 +103,6 @@ def test_missing_profile_is_a_clean_error(capsys):
     assert code == 2 and "file not found" in err
 
 
-def test_pitch_without_a_table_sensor_is_refused(capsys, lc30a_copy):
-    path = lc30a_copy({"sim.axes.x.linear_encoder_resolution": 0.0})
-    code = main(["calibrate", "pitch", "--axis", "y", "--profile", str(path), "--start", "1", "--end", "1.5"])
-    _, err = capsys.readouterr()
-    # the simulated card gives a dial-gauge reading on every axis, so Y works on the sim
-    assert code == 0, err
-
-
 def test_help_lists_every_wizard(capsys):
     with pytest.raises(SystemExit) as exc:
         main(["calibrate", "--help"])

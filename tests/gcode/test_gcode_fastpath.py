@@ -75,3 +75,12 @@ def test_vector_lexer_reads_numbers_exactly_as_float(number):
         assert cols.plain[0]
         value = cols.values["X"][0]
         assert value == float(number) and np.signbit(value) == np.signbit(float(number))
+
+
+def test_start_point_and_work_offsets_agree(lc30a):
+    text = random_program(1500, 11)
+    kwargs = dict(start=(1.0, 2.0, -0.5), work_offsets=[(0.5, -1.0, 0.25), (3.0, 3.0, 0.0)], max_errors=10**6)
+    fast = decode_text(text.replace("G0 X0 Y0", "G55 G0 X0 Y0"), lc30a, "ngc", fast=True, **kwargs)
+    slow = decode_text(text.replace("G0 X0 Y0", "G55 G0 X0 Y0"), lc30a, "ngc", fast=False, **kwargs)
+    assert fast.blocks.tobytes() == slow.blocks.tobytes() and fast.errors == slow.errors == []
+    assert fast.blocks["center"][0].tolist() == [3.0, 3.0, 0.0]          # the OFFSETS block of G55

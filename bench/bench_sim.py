@@ -22,11 +22,12 @@ from console.profile import load_profile
 from console.servo import Clu
 
 PROGRAM = Path(__file__).resolve().parents[1] / "tests" / "data" / "fig3_10_logo.nc"
-QUICK_BLOCKS = 25
+QUICK_S = 20.0              # --quick: simulate at most this long per profile
+DIALECT = "rs274d"          # the SmartCAM post of Fig. 3.10, on both profiles
 
 
 def run(quick: bool = False) -> None:
-    print(f"program: {PROGRAM.name} (seed Fig. 3.10){'  [quick: first %d blocks]' % QUICK_BLOCKS if quick else ''}")
+    print(f"program: {PROGRAM.name} (seed Fig. 3.10){'  [quick: first %g s]' % QUICK_S if quick else ''}")
     print(f"{'profile':<15}{'rate':>8}{'samples':>10}{'sim s':>9}{'cpu s':>8}{'wall s':>8}"
           f"{'x real (cpu)':>14}{'x real (wall)':>15}{'us/sample':>11}")
     for name in ("lc30a", "bench-mill-mm"):
@@ -39,18 +40,17 @@ def run(quick: bool = False) -> None:
     print("\ngoal: >= 50x real time at 1 kHz with three axes (bench-mill-mm row, cpu)")
 
 
-def _blocks(profile, quick):
+def _blocks(profile):
     start = default_start(profile)
-    program = decode_file(PROGRAM, profile, "rs274d", start=start)
-    blocks = program.blocks[:QUICK_BLOCKS] if quick else program.blocks
-    return blocks, start
+    return decode_file(PROGRAM, profile, DIALECT, start=start).blocks, start
 
 
 def _program_speed(name: str, quick: bool) -> None:
     profile = load_profile(name)
-    blocks, start = _blocks(profile, quick)
+    blocks, start = _blocks(profile)
     cpu0, wall0 = time.process_time(), time.perf_counter()
-    res = simulate(profile, blocks, start=start, estimate=False)
+    res = simulate(profile, blocks, start=start, estimate=False, dialect=DIALECT,
+                   max_sim_s=QUICK_S if quick else 24 * 3600.0)
     cpu, wall = time.process_time() - cpu0, time.perf_counter() - wall0
     print(f"{name:<15}{profile.sample_hz:>6.0f}Hz{res.samples:>10}{res.sim_time_s:>9.1f}{cpu:>8.2f}{wall:>8.2f}"
           f"{res.sim_time_s / cpu:>13.0f}x{res.sim_time_s / wall:>14.0f}x{cpu / res.samples * 1e6:>11.1f}")
@@ -77,8 +77,8 @@ def _per_call(fn, n: int) -> float:
 
 
 def _planner_tick(profile, n: int) -> float:
-    blocks, start = _blocks(profile, False)
-    planner = Planner(profile, blocks, start)
+    blocks, start = _blocks(profile)
+    planner = Planner(profile, blocks, start, dialect=DIALECT)
     done = 0
     t0 = time.process_time()
     while done < n and planner.tick():

@@ -45,7 +45,7 @@ def make_planner(profile, blocks, start, dialect=None):
 
 def simulate(profile, blocks, *, start=None, ff=False, trace=False, dialect=None, planner=None,
              settle_s=SETTLE_S, contour_source="table", card=None, estimate=True,
-             dac_error_feedback=True) -> SimResult:
+             dac_error_feedback=True, max_sim_s=MAX_SIM_S) -> SimResult:
     """Run `blocks` on the simulated mill; figures as the `simulate --json` object.
 
     contour_source "table" measures the true table position (what the cut
@@ -62,15 +62,17 @@ def simulate(profile, blocks, *, start=None, ff=False, trace=False, dialect=None
     clu.reset(card.read().counters, card.power_on_counts())
     wall0 = time.perf_counter()
     extended = contour_source != "table"
-    rec, planned = _loop(profile, planner, card, clu, ff, settle_s, extended)
+    rec, planned = _loop(profile, planner, card, clu, ff, settle_s, extended, max_sim_s)
     path_end = _final_path(planner)
     wall = time.perf_counter() - wall0
-    result = _result(profile, blocks, start, rec, planned, wall, trace, contour_source, card, path_end)
-    result.estimated_time_s = _estimate(profile, blocks, start, planned, dialect) if estimate else planned * profile.period_s
+    result = _result(profile, blocks, start, rec, planned, wall, trace, contour_source, card, path_end,
+                     planned_cut=planned is None)
+    planned_s = (len(rec) if planned is None else planned) * profile.period_s
+    result.estimated_time_s = _estimate(profile, blocks, start, planned_s, dialect) if estimate else planned_s
     return result
 
 
-def _loop(profile, planner, card, clu, ff, settle_s, extended):
+def _loop(profile, planner, card, clu, ff, settle_s, extended, max_sim_s):
     """The sample loop; returns per-sample rows and the number of planner samples.
 
     An M0/M1 stop is resumed at once (no operator offline). The planner's
@@ -80,7 +82,7 @@ def _loop(profile, planner, card, clu, ff, settle_s, extended):
     """
     c0, c1, c2 = clu.counts_per_unit.tolist()
     settle = int(math.ceil(settle_s * profile.sample_hz))
-    limit = int(MAX_SIM_S * profile.sample_hz)
+    limit = int(max_sim_s * profile.sample_hz)
     p0, p1, p2 = card.plants
     rows = []
     append = rows.append
@@ -121,7 +123,7 @@ def _loop(profile, planner, card, clu, ff, settle_s, extended):
             break
         if not k & 1023:
             planner.pop_events()
-    return rows, (k if planned is None else planned)
+    return rows, planned
 
 
 def _stopped_state():
@@ -136,7 +138,8 @@ def _final_path(planner) -> np.ndarray:
     return np.asarray(planner.path_ref, dtype=float)
 
 
-def _result(profile, blocks, start, rows, planned, wall, want_trace, contour_source, card, path_end) -> SimResult:
+def _result(profile, blocks, start, rows, planned, wall, want_trace, contour_source, card, path_end,
+            planned_cut=False) -> SimResult:
     n = len(rows)
     width = 19 if contour_source != "table" else 13
     arr = np.array(rows, dtype=float).reshape(n, width)
@@ -152,7 +155,7 @@ def _result(profile, blocks, start, rows, planned, wall, want_trace, contour_sou
     cutting = contour[~np.isnan(contour)]
     ferr = np.abs(ref - actual).max(axis=0) if n else np.zeros(3)
     final_table = np.array(card.true_table_pos())
-    problems = _problems(profile, _limit_made(profile, table), ferr)
+    problems = _problems(profile, _limit_made(profile, table), ferr, planned_cut)
     trace = None
     if want_trace:
         trace = Trace(np.arange(n) * profile.period_s, ref, path_ref, actual, table,
@@ -178,19 +181,21 @@ def _limit_made(profile, table: np.ndarray) -> np.ndarray:
     return made
 
 
-def _problems(profile, limit_made, ferr) -> list[str]:
+def _problems(profile, limit_made, ferr, planned_cut=False) -> list[str]:
     out = []
     if len(limit_made) and limit_made.any():
         out.append("a limit switch was made (the engine would have stopped)")
+    if planned_cut:
+        out.append("the run was cut at the time limit before the program ended")
     for a, e in zip(AXES, ferr):
         if e > profile.ferror:
             out.append(f"{a} following error {e:.6g} exceeded the trip level {profile.ferror:g}")
     return out
 
 
-def _estimate(profile, blocks, start, planned, dialect) -> float:
+def _estimate(profile, blocks, start, planned_s, dialect) -> float:
     try:
         from console.motion import estimate_time_s
         return float(estimate_time_s(profile, blocks, start, dialect))
     except ImportError:
-        return planned * profile.period_s
+        return planned_s

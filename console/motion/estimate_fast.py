@@ -24,7 +24,7 @@ def plan_counts(delta, rate, acl: float, dcl: float) -> np.ndarray:
     """trapezoid.plan(...).samples for arrays of DELTA and RATE (0 where there is no move)."""
     delta = np.asarray(delta, dtype=np.float64)
     rate = np.array(rate, dtype=np.float64)
-    ok = (delta >= T.MIN_DELTA_BLU) & (rate > 0.0)
+    ok = (delta >= T.MIN_DELTA_BLU) & (rate >= T.MIN_RATE_BLU)
     rate = np.where(ok, rate, 1.0)
     red = np.zeros(len(delta), dtype=np.int64)
     while True:

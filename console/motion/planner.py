@@ -17,6 +17,7 @@ from console.motion import ops as O
 from console.motion.backlash import OffsetRamp, ramp_samples
 from console.motion.speed import next_speed_blu
 from console.motion.stream import MotionParams, OpStream
+from console.motion.trapezoid import MIN_RATE_BLU
 
 
 class PlannerState(str, Enum):
@@ -370,7 +371,7 @@ class Planner:
         self._len = op.length_blu
         self._s = self._v = 0.0
         self._k = 0
-        if scale <= 0.0:
+        if op.rate_blu * scale < MIN_RATE_BLU:          # override ~0: stand, follow it online
             self._nominal = False
             return True
         trap = op.trap(self._acl, self._dcl, scale)

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 FEED_REDUCTION = 0.9        # §3.3.2: "reduces the feedrate to 90% of the present feedrate"
 MAX_REDUCTIONS = 400        # 0.9^400 ~ 5e-19: any DELTA > 0 fits long before this
 MIN_DELTA_BLU = 1e-9        # shorter moves are treated as no move at all
+MIN_RATE_BLU = 1e-9         # slower than this is standing still (the planner crawls online)
 
 
 @dataclass(frozen=True)
@@ -87,7 +88,7 @@ def _phases(delta: float, rate: float, acl: float, dcl: float):
 
 def plan(delta_blu: float, rate_blu: float, acl_blu: float, dcl_blu: float) -> Trapezoid | None:
     """Plan one move of DELTA BLU at RATE; None when the move is too short to be a move."""
-    if delta_blu < MIN_DELTA_BLU or rate_blu <= 0.0:
+    if delta_blu < MIN_DELTA_BLU or rate_blu < MIN_RATE_BLU:
         return None
     rate = rate_blu
     reductions = 0

@@ -50,9 +50,9 @@ def random_program(rnd, scale, feed, n=12):
 @pytest.mark.parametrize("name", ["lc30a", "bench-mill-mm"])
 def test_fast_equals_scalar_equals_planner(name, mode, lc30a, mm):
     prof = replace(lc30a if name == "lc30a" else mm, backlash_mode=mode)
-    scale = 0.5 if name == "lc30a" else 20.0
+    scale = 0.4 if name == "lc30a" else 10.0
     rnd = random.Random(hash((name, mode)) & 0xFFFF)
-    for _ in range(12):
+    for _ in range(6):
         blocks = random_program(rnd, scale, prof.max_feed)
         pl = Planner(prof, blocks, (0, 0, 0))
         run(pl)

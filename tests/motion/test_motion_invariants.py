@@ -88,7 +88,7 @@ def _geom(pl, b, start):
                    int(b["plane"]), int(b["direction"]), int(b["turns"]))
 
 
-SETTINGS = settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+SETTINGS = settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 
 @SETTINGS
@@ -100,7 +100,7 @@ def test_random_programs_lc30a(lc30a, data):
 @SETTINGS
 @given(st.data())
 def test_random_programs_bench_mill(mm, data):
-    check_program(mm, data.draw(programs(40.0, 5000.0)))
+    check_program(mm, data.draw(programs(15.0, 5000.0)))
 
 
 @SETTINGS

@@ -69,7 +69,7 @@ class MainActions:
         from console.ui.modal_text import modal_codes
         session = self.mdi_session
         dro.modal_text = modal_codes(getattr(getattr(session, "interp", None), "state", None), self.profile)
-        dro.refresh()
+        dro.refresh_text()
 
     # --- homing ---
 
@@ -161,9 +161,9 @@ class MainActions:
     def action_toggle_coords(self) -> None:
         dro = self.query_one("#dro")
         dro.work_first = not dro.work_first
-        dro.refresh()
+        dro.refresh_text()
 
     def action_toggle_commanded(self) -> None:
         dro = self.query_one("#dro")
         dro.commanded = not dro.commanded
-        dro.refresh()
+        dro.refresh_text()

@@ -23,13 +23,27 @@ class Dro(Widget):
         self.modal_text = ""
         self.renders = 0
         self._status = Status()
+        self._text: Text | None = None
 
     def show(self, status: Status) -> None:
+        """Repaint only when what the DRO shows changed (an idle machine costs nothing)."""
         self._status = status
-        self.refresh()
+        text = self._build_text()
+        if text != self._text:
+            self._text = text
+            self.refresh()
+
+    def refresh_text(self) -> None:
+        self._text = None
+        self.show(self._status)
 
     def render(self) -> Text:
         self.renders += 1
+        if self._text is None:
+            self._text = self._build_text()
+        return self._text
+
+    def _build_text(self) -> Text:
         s = self._status
         pos = s.commanded_pos if self.commanded else s.machine_pos
         work = tuple(p - o for p, o in zip(pos, s.work_offset))

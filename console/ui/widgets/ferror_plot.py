@@ -34,13 +34,24 @@ class FerrorPlot(Widget):
         self.window_s = window_s
         self._trace = np.zeros(0)
         self.redraws = 0
+        self._text: Text | None = None
+        self._text_size = None
 
     def show(self, trace: np.ndarray) -> None:
+        """Repaint only when the picture changed: a machine at rest scrolls zeros, which look the same."""
         self._trace = trace
-        self.refresh()
+        text = self._build_text()
+        if text != self._text:
+            self._text, self._text_size = text, self.size
+            self.refresh()
 
     def render(self) -> Text:
         self.redraws += 1
+        if self._text is None or self._text_size != self.size:
+            self._text, self._text_size = self._build_text(), self.size
+        return self._text
+
+    def _build_text(self) -> Text:
         width, height = self.size.width, max(self.size.height - 1, 1)
         canvas = BrailleCanvas(width, height)
         tr = self._trace

@@ -32,12 +32,21 @@ class StatusLine(Widget):
         super().__init__(**kwargs)
         self._status = Status()
         self._program = ""
+        self._text: Text | None = None
 
     def show(self, status: Status, program_name: str) -> None:
         self._status, self._program = status, program_name
-        self.refresh()
+        text = self._build_text()
+        if text != self._text:
+            self._text = text
+            self.refresh()
 
     def render(self) -> Text:
+        if self._text is None:
+            self._text = self._build_text()
+        return self._text
+
+    def _build_text(self) -> Text:
         s = self._status
         badge, style = state_badge(s)
         line = Text(no_wrap=True, overflow="ellipsis")

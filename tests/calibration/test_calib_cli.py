@@ -3,6 +3,7 @@
 import json
 
 import pytest
+from calib_helpers import NEAR_HOME
 
 from console.cli import main
 from console.profile import load_profile
@@ -71,7 +72,7 @@ def test_pid_matches_the_seed(capsys):
 
 
 def test_pitch_map_cuts_the_peak_error_tenfold(capsys, lc30a_copy):
-    path = lc30a_copy({"sim.axes.x.pitch_error_amplitude": 0.003, "sim.axes.x.pitch_error_period": 2.0})
+    path = lc30a_copy({"sim.axes.x.pitch_error_amplitude": 0.003, "sim.axes.x.pitch_error_period": 2.0, **NEAR_HOME})
     out = run_json(capsys, "pitch", "--axis", "x", "--profile", str(path), "--start", "1", "--end", "2.5")
     assert out["peak_error_before"] > 0.002
     assert out["peak_error_after"] * 10 <= out["peak_error_before"]
@@ -123,7 +124,8 @@ def test_pitch_range_checked_before_anything_moves(capsys):
     assert "at least one spacing" in capsys.readouterr().err
 
 
-def test_pitch_beyond_the_soft_limits_is_refused_by_the_engine(capsys):
-    assert main(["calibrate", "pitch", "--start", "11", "--end", "13"]) == 1
+def test_pitch_beyond_the_soft_limits_is_refused_by_the_engine(capsys, lc30a_copy):
+    path = lc30a_copy(NEAR_HOME)
+    assert main(["calibrate", "pitch", "--profile", str(path), "--start", "11", "--end", "13"]) == 1
     err = capsys.readouterr().err
     assert "soft limits" in err and "Traceback" not in err

@@ -3,6 +3,7 @@
 import shutil
 
 import pytest
+from calib_helpers import NEAR_HOME
 from textual.app import App
 
 from console.engine import connect
@@ -23,7 +24,7 @@ class Host(App):
 def setup(tmp_path):
     path = tmp_path / "mill.toml"
     shutil.copy(PROFILE_DIR / "lc30a.toml", path)
-    save_profile_values(path, {"axes.z.backlash": 0.003})     # a wrong value the wizard must fix
+    save_profile_values(path, {"axes.z.backlash": 0.003, **NEAR_HOME})   # a wrong backlash the wizard must fix
     (tmp_path / "mill.toml.bak").unlink()
     profile = load_profile(path)
     client = connect(profile, "sim", virtual=True)

@@ -35,7 +35,7 @@ G_REFUSED: dict[int, str] = {
     880: "boring cycle", 890: "boring cycle", 921: "G92.1 offset reset", 922: "G92.2 offset reset",
     923: "G92.3 offset restore", 930: "inverse-time feed mode", 950: "feed per revolution mode",
     960: "constant surface speed", 970: "spindle RPM mode", 150: "polar coordinates", 160: "polar coordinates",
-    171: "UVW plane", 181: "UVW plane", 191: "UVW plane", 201: "units", 801: "canned cycle",
+    53: "NURBS end", 62: "NURBS (G6.2)", 171: "UVW plane", 181: "UVW plane", 191: "UVW plane", 201: "units", 801: "canned cycle",
 }
 
 MOTION = 1

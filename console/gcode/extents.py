@@ -23,20 +23,26 @@ class Geometry:
 
 
 def geometry(blocks: np.ndarray, start=(0.0, 0.0, 0.0)) -> Geometry:
-    moves = blocks[np.isin(blocks["kind"], (Kind.RAPID, Kind.LINE, Kind.ARC))]
-    n = len(moves)
-    end = moves["end"].astype(np.float64)
+    kind = blocks["kind"]
+    idx = np.flatnonzero(kind <= Kind.ARC)          # RAPID, LINE, ARC are 0, 1, 2
+    n = len(idx)
+    end = blocks["end"][idx]
+    move_kind = kind[idx]
     begin = np.empty_like(end)
     begin[:1] = np.asarray(start, dtype=np.float64)
     begin[1:] = end[:-1]
     lo = np.minimum(begin, end)
     hi = np.maximum(begin, end)
     length = np.linalg.norm(end - begin, axis=1) if n else np.zeros(0)
-    for plane, (i1, i2, k) in _AXES.items():
-        sel = np.nonzero((moves["kind"] == Kind.ARC) & (moves["plane"] == plane))[0]
-        if len(sel):
-            _arcs(moves[sel], begin[sel], end[sel], sel, (i1, i2, k), lo, hi, length)
-    return Geometry(lo, hi, length, moves["kind"].copy(), moves["line"].copy())
+    arc_rows = np.flatnonzero(move_kind == Kind.ARC)
+    if len(arc_rows):
+        arcs = blocks[idx[arc_rows]]
+        for plane, axes in _AXES.items():
+            in_plane = arcs["plane"] == plane
+            if in_plane.any():
+                sel = arc_rows[in_plane]
+                _arcs(arcs[in_plane], begin[sel], end[sel], sel, axes, lo, hi, length)
+    return Geometry(lo, hi, length, move_kind, blocks["line"][idx])
 
 
 def _arcs(arcs, begin, end, sel, axes, lo, hi, length) -> None:

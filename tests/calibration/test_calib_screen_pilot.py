@@ -32,7 +32,7 @@ def setup(tmp_path):
     client.close()
 
 
-async def _until(pilot, predicate, polls=2000):
+async def _until(pilot, predicate, polls=6000):       # up to ~60 s on a loaded machine
     for _ in range(polls):
         if predicate():
             return

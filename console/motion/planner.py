@@ -9,31 +9,19 @@ BLU/sample; outputs are machine units. Pure: no clocks, no I/O.
 
 from __future__ import annotations
 
-from enum import Enum
-
 import numpy as np
 
 from console.motion import ops as O
 from console.motion.backlash import OffsetRamp, ramp_samples
+from console.motion.controls import _SETTLE, PlannerControls, PlannerState
 from console.motion.speed import next_speed_blu
 from console.motion.stream import MotionParams, OpStream
 from console.motion.trapezoid import MIN_RATE_BLU
 
-
-class PlannerState(str, Enum):
-    RUNNING = "RUNNING"
-    HOLDING = "HOLDING"        # decelerating for hold or abort
-    HELD = "HELD"              # stopped on the path; resume() continues
-    STEP_WAIT = "STEP_WAIT"    # single block: waiting for step()
-    STOPPED = "STOPPED"        # M0/M1: waiting for resume()
-    DONE = "DONE"
+__all__ = ["Planner", "PlannerState"]
 
 
-_WAITING = (PlannerState.HELD, PlannerState.STEP_WAIT, PlannerState.STOPPED)
-_SETTLE = -1                   # pseudo op: offset ramps finishing after the last move
-
-
-class Planner:
+class Planner(PlannerControls):
     """Per-sample reference generator; see docs/INTERFACES.md (motion/)."""
 
     def __init__(self, profile, blocks: np.ndarray, start=(0.0, 0.0, 0.0), *, dialect=None):
@@ -109,85 +97,6 @@ class Planner:
     def speed_blu(self) -> float:
         """Speed of the last sample along its op, BLU/sample (0 when standing still)."""
         return self._vs
-
-    # ---- operator controls ----
-    def set_feed_override(self, f: float) -> None:
-        f = min(max(float(f), 0.0), 1.5)
-        if f != self._fo:
-            self._fo = f
-            if self._op is not None and self._op.kind == O.MOVE and not self._op.is_rapid:
-                self._nominal = False
-
-    def set_rapid_override(self, f: float) -> None:
-        f = min(max(float(f), 0.0), 1.0)
-        if f != self._ro:
-            self._ro = f
-            if self._op is not None and self._op.kind == O.MOVE and self._op.is_rapid:
-                self._nominal = False
-
-    def set_single_block(self, on: bool) -> None:
-        self._single = bool(on)
-
-    def set_optional_stop(self, on: bool) -> None:
-        """M1 stops only while this switch is on (default on)."""
-        self._optional_stop = bool(on)
-
-    def step(self) -> None:
-        if self.state is PlannerState.STEP_WAIT:
-            self.state = PlannerState.RUNNING
-
-    def hold(self) -> None:
-        if self.state is not PlannerState.RUNNING:
-            return
-        self._hold = True
-        self._stop_motion()
-
-    def resume(self) -> None:
-        st = self.state
-        if st in (PlannerState.HELD, PlannerState.HOLDING) and not self._abort:
-            self._hold = False
-            self._nominal = False if self._op is not None and self._op.kind != O.DWELL else self._nominal
-            self.state = PlannerState.RUNNING
-        elif st is PlannerState.STOPPED:
-            self.state = PlannerState.RUNNING
-        elif st is PlannerState.STEP_WAIT:
-            self.step()
-
-    def abort(self) -> None:
-        if self.state is PlannerState.DONE:
-            return
-        self._abort = True
-        if self.state in _WAITING:
-            self._finish()
-        else:
-            self._stop_motion()
-
-    def pop_events(self) -> list[tuple[str, int, float]]:
-        ev, self._events = self._events, []
-        return ev
-
-    def _stop_motion(self) -> None:
-        op = self._op
-        if op is not None and op.kind in (O.MOVE, O.TAKEUP) and self._v > 0.0:
-            self._nominal = False
-            self.state = PlannerState.HOLDING
-        elif op is not None and op.kind == _SETTLE:
-            self.state = PlannerState.HOLDING
-        else:
-            self._rest_now()
-
-    def _rest_now(self) -> None:
-        """Hold/abort with the path already at rest."""
-        if self._abort:
-            self._finish()
-        else:
-            self.state = PlannerState.HELD
-
-    def _finish(self) -> None:
-        self.state = PlannerState.DONE
-        self._op = None
-        self.feed_per_min = 0.0
-        self._events.append(("end", self.line, -1.0 if self._abort else 0.0))
 
     # ---- the sample ----
     def tick(self) -> bool:

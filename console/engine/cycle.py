@@ -61,6 +61,7 @@ class Engine:
         self.ref = np.zeros(3)
         self.path_ref = np.zeros(3)
         self.comp = np.zeros(3)              # backlash offset (motor - path) the last program left in place
+        self.mech_dir = [1, 1, 1]            # direction of each axis's last move: which side the nut bears on
         self.vel = np.zeros(3)
         self.acc = np.zeros(3)
         self.actual = np.zeros(3)
@@ -84,12 +85,27 @@ class Engine:
         self.block_dtype = BLOCK_DTYPE
 
     # ------------------------------------------------------------------ helpers for the sources
-    def make_planner(self, blocks):
-        # from the motor position: the planner knows no backlash state to start with (see decisions)
+    def make_planner(self, blocks, start=None):
+        start = self.ref + self.backlash_release() if start is None else start
         if self.planner_factory is not None:
-            return self.planner_factory(self.profile, blocks, tuple(self.ref))
+            return self.planner_factory(self.profile, blocks, tuple(start))
         from console.engine.program import make_planner
-        return make_planner(self.profile, blocks, self.ref)
+        return make_planner(self.profile, blocks, start)
+
+    def backlash_release(self) -> np.ndarray:
+        """Motor move that brings every axis to the planner's starting contact (taken up in +).
+
+        The planner assumes each nut starts against the screw as after a + move
+        (motion/backlash.py); an axis whose last move was - is first moved + by
+        its backlash, the table standing still (see decisions).
+        """
+        out = np.zeros(3)
+        if self.profile.backlash_mode == "none":
+            return out
+        for i, name in enumerate(AXES):
+            if self.mech_dir[i] < 0:
+                out[i] = self.profile.axes[name].backlash
+        return out
 
     def apply_overrides(self, src=None) -> None:
         src = src if src is not None else self.source
@@ -232,8 +248,16 @@ class Engine:
         except Exception as exc:             # a broken source must fault, never kill the loop
             self.enter_fault(f"{src.name} failed: {type(exc).__name__}: {exc}")
             return
-        if not still and src.name in ("program", "mdi"):
-            self.comp[:] = self.ref - self.path_ref   # the takeup stays in the mechanics after the program
+        if src.name in ("program", "mdi"):
+            if not still:                    # the takeup stays in the mechanics after the program
+                self.comp[:] = self.ref - self.path_ref
+                for i in range(3):
+                    self.mech_dir[i] = -1 if self.comp[i] < -0.5 * self.profile.axes[AXES[i]].backlash else 1
+        else:
+            vel, mech = self.vel, self.mech_dir
+            for i in range(3):
+                if vel[i] != 0.0:
+                    mech[i] = 1 if vel[i] > 0.0 else -1
         if not still:
             self.source = None
             self.vel[:] = 0.0

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from console.engine.api import AutoState, TaskState
+from console.engine.mover import AxisMover
 from console.gcode.canon import BLOCK_DTYPE
 
 PLANNER_TO_AUTO = {"RUNNING": AutoState.RUNNING, "HOLDING": AutoState.RUNNING, "HELD": AutoState.HELD,
@@ -42,8 +43,16 @@ class ProgramSource:
         self.mdi = mdi
         self.blocks = blocks
         self.first_block = first_block
-        self.planner = planner if planner is not None else make_planner(eng.profile, blocks, eng.ref)
-        eng.comp[:] = 0.0         # the planner starts from the motor position with no takeup of its own
+        release = eng.backlash_release()
+        self.planner = planner if planner is not None else make_planner(eng.profile, blocks, eng.ref + release)
+        self.release = None
+        if release.any():         # first bring the nuts to the planner's starting contact
+            speed = eng.profile.backlash_takeup_feed / 60.0
+            self.release = [AxisMover(eng.ref[i], eng.profile.accel, eng.profile.decel, eng.period_s)
+                            for i in range(3)]
+            for i, m in enumerate(self.release):
+                m.go(eng.ref[i] + release[i], speed)
+
         self.aborted = False
         self.last_block = -1
         self.auto_state = AutoState.RUNNING
@@ -61,7 +70,24 @@ class ProgramSource:
     def shift(self, axis: int, delta: float) -> None:
         pass
 
+    def _release_tick(self, eng) -> None:
+        """The motor crosses the backlash gap; the table (and the DRO's path) stands still."""
+        moving = False
+        for i, m in enumerate(self.release):
+            eng.ref[i] = m.tick()
+            eng.vel[i] = m.vel
+            eng.acc[i] = m.acc
+            moving = moving or m.moving
+        if not moving:
+            self.release = None
+            eng.comp[:] = 0.0
+            eng.mech_dir[:] = [1, 1, 1]
+
     def tick(self, eng) -> bool:
+        if self.release is not None:
+            self._release_tick(eng)
+            return True
+        eng.comp[:] = 0.0
         p = self.planner
         more = p.tick()
         eng.ref[:] = p.ref

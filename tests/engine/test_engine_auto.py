@@ -133,3 +133,41 @@ def test_chunked_load_of_a_long_program(homed):
     assert homed.load_program(blocks_to_array(blocks), "long").ok
     assert homed.status().blocks_total == 1000
     assert homed.engine.program.blocks["line"][-1] == 1000
+
+
+def test_backlash_state_left_by_a_jog_is_known_to_the_next_program(homed, profile):
+    # After a jog in - the x nut bears on the - side: the table is one backlash above the motor
+    # (machine coordinates are the + contact). The planner starts as if taken up in +, so the engine
+    # first moves the motor across the gap; the program's path then starts where the table is.
+    assert homed.jog_increment("x", 0.6).ok
+    _run_to(homed, lambda s: s.state == S.IDLE)
+    homed.sleep(0.5)
+    table_minus_machine = homed.card.dial_gauge(0) - homed.status().machine_pos[0]   # in + contact
+    assert homed.jog_increment("x", -0.2).ok
+    _run_to(homed, lambda s: s.state == S.IDLE)
+    homed.sleep(0.5)
+    assert homed.engine.mech_dir[0] == -1
+    table = homed.card.dial_gauge(0) - table_minus_machine
+    assert table == pytest.approx(0.4 + profile.axes["x"].backlash, abs=3e-4)
+    prog = blocks_to_array([Block(Kind.LINE, 1, end=(1.0, 0.3, -0.1), feed=12.0), Block(Kind.END, 2)])
+    assert homed.load_program(prog, "p").ok and homed.run().ok
+    while homed.engine.source.release is not None:        # the motor crosses the gap, the table stays
+        homed.cycles(1)
+        assert homed.card.dial_gauge(0) - table_minus_machine == pytest.approx(table, abs=2e-4)
+    homed.cycles(1)                                       # the planner's first sample
+    assert homed.engine.path_ref[0] == pytest.approx(table, abs=3e-4)    # the path starts at the table
+    _run_to(homed, lambda s: s.state == S.IDLE)
+
+
+def test_dro_does_not_jump_between_two_programs(homed):
+    down = blocks_to_array([Block(Kind.LINE, 1, end=(0.5, 0.3, -0.3), feed=12.0), Block(Kind.END, 2)])
+    assert homed.load_program(down, "down").ok and homed.run().ok
+    _run_to(homed, lambda s: s.state == S.IDLE)
+    homed.sleep(0.3)
+    before = homed.status().commanded_pos
+    assert before == pytest.approx((0.5, 0.3, -0.3))
+    assert homed.load_program(down, "again").ok and homed.run().ok
+    for _ in range(50):
+        homed.sleep(0.02)
+        assert homed.status().commanded_pos == pytest.approx(before, abs=1e-9)   # release: the path stands
+    _run_to(homed, lambda s: s.state == S.IDLE)

@@ -19,7 +19,7 @@ class Trace:
 
     t_s: np.ndarray             # (n,)
     ref: np.ndarray             # (n, 3) motor-side reference (with backlash compensation)
-    path_ref: np.ndarray        # (n, 3) point on the programmed path
+    path_ref: np.ndarray | None  # (n, 3) point on the programmed path (recorded for encoder/motor runs)
     actual: np.ndarray          # (n, 3) encoder position
     table: np.ndarray           # (n, 3) true table position
     dac: np.ndarray             # (n, 3) int DAC counts

@@ -146,7 +146,7 @@ def _result(profile, blocks, start, rows, planned, wall, want_trace, contour_sou
     cpu = np.array([profile.axes[a].counts_per_unit for a in AXES])
     ref, actual, table = arr[:, 0:3], arr[:, 3:6] / cpu, arr[:, 6:9]
     motor = arr[:, 13:16] if width == 19 else None
-    path_ref = arr[:, 16:19] if width == 19 else ref
+    path_ref = arr[:, 16:19] if width == 19 else None
     block_index = arr[:, 12].astype(np.int64)
     points = {"table": table, "encoder": actual, "motor": motor}[contour_source]
     if contour_source != "table":

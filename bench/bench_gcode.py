@@ -40,12 +40,12 @@ def generate(n_lines: int, seed: int = 1) -> str:
     return "\n".join(out) + "\n"
 
 
-_PYCACHE = tempfile.mkdtemp(prefix="bench-gcode-pycache-")
+_PYCACHE = [""]
 
 
 def _env() -> dict:
     """Children cache their bytecode (in a temp dir, not the tree), as an installed package would."""
-    env = dict(os.environ, PYTHONPATH=str(ROOT), PYTHONPYCACHEPREFIX=_PYCACHE)
+    env = dict(os.environ, PYTHONPATH=str(ROOT), PYTHONPYCACHEPREFIX=_PYCACHE[0])
     env.pop("PYTHONDONTWRITEBYTECODE", None)
     return env
 
@@ -76,31 +76,39 @@ def run(quick: bool = False) -> None:
     n_lines = 20_000 if quick else 100_000
     repeats = 1 if quick else 3
     with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / "bench.ngc"
-        path.write_text(generate(n_lines))
-        print(f"program: {n_lines} lines of G1/G2/G3 ({path.stat().st_size / 1e6:.1f} MB), "
-              f"best of {repeats} whole-process runs (start-up included, bytecode cached), "
-              f"load avg {os.getloadavg()[0]:.1f}")
-        ours_wall, ours_cpu, res = _timed(_verify_cmd(path, "--no-estimate"), repeats)
-        if res.returncode != 0:
-            print(f"verify failed (exit {res.returncode}): {res.stderr[-500:]}{res.stdout[:500]}")
-            return
-        peer_wall, peer_cpu, peer = _timed([sys.executable, "-c", GCODEPARSER, str(path)], repeats)
-        _row("mill-console verify (decode, arcs, extents)", n_lines, ours_wall, ours_cpu)
-        _row("gcodeparser parse only", n_lines, peer_wall, peer_cpu)
-        print(f"  ratio verify / gcodeparser: {peer_wall / ours_wall:.2f}x wall, {peer_cpu / ours_cpu:.2f}x cpu")
-        if not quick:
-            full_wall, full_cpu, _ = _timed(_verify_cmd(path), 1)
-            _row("mill-console verify with the planner time estimate", n_lines, full_wall, full_cpu)
-    if STELLABEE.exists():
-        wall, cpu, res = _timed(_verify_cmd(STELLABEE, "--no-estimate"), repeats)
-        print(f"stellabee1.ngc (169,220 lines, 3.2 MB): verify {wall:.2f} s wall, {cpu:.2f} s cpu, "
-              f"exit {res.returncode} (goal < 3 s)")
-        if not quick:
-            wall, cpu, res = _timed(_verify_cmd(STELLABEE), 1)
-            print(f"stellabee1.ngc with the planner time estimate: {wall:.2f} s wall, {cpu:.2f} s cpu")
-    else:
+        _PYCACHE[0] = str(Path(tmp) / "pycache")
+        _generated(Path(tmp) / "bench.ngc", n_lines, repeats, quick)
+        _stellabee(repeats, quick)
+
+
+def _generated(path: Path, n_lines: int, repeats: int, quick: bool) -> None:
+    path.write_text(generate(n_lines))
+    print(f"program: {n_lines} lines of G1/G2/G3 ({path.stat().st_size / 1e6:.1f} MB), "
+          f"best of {repeats} whole-process runs (start-up included, bytecode cached), "
+          f"load avg {os.getloadavg()[0]:.1f}")
+    ours_wall, ours_cpu, res = _timed(_verify_cmd(path, "--no-estimate"), repeats)
+    if res.returncode != 0:
+        print(f"verify failed (exit {res.returncode}): {res.stderr[-500:]}{res.stdout[:500]}")
+        return
+    peer_wall, peer_cpu, _ = _timed([sys.executable, "-c", GCODEPARSER, str(path)], repeats)
+    _row("mill-console verify (decode, arcs, extents)", n_lines, ours_wall, ours_cpu)
+    _row("gcodeparser parse only", n_lines, peer_wall, peer_cpu)
+    print(f"  ratio verify / gcodeparser: {peer_wall / ours_wall:.2f}x wall, {peer_cpu / ours_cpu:.2f}x cpu")
+    if not quick:
+        full_wall, full_cpu, _ = _timed(_verify_cmd(path), 1)
+        _row("mill-console verify with the planner time estimate", n_lines, full_wall, full_cpu)
+
+
+def _stellabee(repeats: int, quick: bool) -> None:
+    if not STELLABEE.exists():
         print("stellabee1.ngc: corpus not present, skipped")
+        return
+    wall, cpu, res = _timed(_verify_cmd(STELLABEE, "--no-estimate"), repeats)
+    print(f"stellabee1.ngc (169,220 lines, 3.2 MB): verify {wall:.2f} s wall, {cpu:.2f} s cpu, "
+          f"exit {res.returncode} (goal < 3 s)")
+    if not quick:
+        wall, cpu, res = _timed(_verify_cmd(STELLABEE), 1)
+        print(f"stellabee1.ngc with the planner time estimate: {wall:.2f} s wall, {cpu:.2f} s cpu")
 
 
 def _row(name: str, n_lines: int, wall: float, cpu: float) -> None:

@@ -89,6 +89,16 @@ class PidWizard(Wizard):
                 out[f"axes.{axis}.pid.ff1"] = round(d.ff1_dac_per_count_per_s, 6)
         return out
 
+    def after_save(self) -> None:
+        """The engine runs the new gains from now on, as the file will on the next start."""
+        for axis, d in self.designs.items():
+            gains = {"kp": d.kp, "ki": 0.0, "kd": round(d.kd_s, 5)}
+            if self.use_ff1:
+                gains["ff1"] = round(d.ff1_dac_per_count_per_s, 6)
+            ack = self.client.command("set_axis", axis=axis, **gains)
+            if not ack.ok:
+                self.note(f"saved, but the engine kept its {axis} gains: {ack.reason}")
+
     def result(self) -> dict[str, Any]:
         out: dict[str, Any] = {}
         for axis, d in self.designs.items():

@@ -60,6 +60,9 @@ class Wizard:
     def result(self) -> dict[str, Any]:
         return {}
 
+    def after_save(self) -> None:
+        """Bring the engine's run-time values in line with what was just saved (when they differ)."""
+
     # --- driving ---
     @property
     def step(self) -> Step | None:
@@ -178,6 +181,7 @@ class Wizard:
             raise WizardError("nothing to save")
         self.saved_path = save_profile_values(self.profile_path, values)
         self._undo.clear()      # saved: the runtime values now match the file
+        self.after_save()
         self.note(f"saved {', '.join(values)} to {self.saved_path} (previous kept as .bak)")
         return
         yield 0.0  # a generator, like every step body

@@ -129,3 +129,16 @@ def test_pitch_beyond_the_soft_limits_is_refused_by_the_engine(capsys, lc30a_cop
     assert main(["calibrate", "pitch", "--profile", str(path), "--start", "11", "--end", "13"]) == 1
     err = capsys.readouterr().err
     assert "soft limits" in err and "Traceback" not in err
+
+
+def test_saved_pid_gains_also_run_in_the_engine(lc30a_copy):
+    from console.calibration.pid import PidWizard
+    from console.engine import connect
+    path = lc30a_copy({"axes.x.pid.kd": 0.01})
+    profile = load_profile(path)
+    client = connect(profile, "sim", virtual=True)
+    w = PidWizard(client, profile, ("x",), measure=False, save=True)
+    assert w.run_to_end() == "done"
+    assert load_profile(path).axes["x"].pid.kd == 0.03
+    assert client.engine.clu.gains(0).kd == pytest.approx(0.03)
+    client.close()

@@ -7,6 +7,7 @@ from pathlib import Path
 from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical, VerticalScroll
+from textual.message import Message
 from textual.screen import Screen
 from textual.widgets import DataTable, Footer, Label, OptionList, Static
 from textual.widgets.option_list import Option
@@ -22,6 +23,14 @@ SINGLE_AXIS = ("backlash", "pitch")
 
 class CalibrateScreen(Screen):
     """The wizards of console/calibration with a step-by-step guide; the profile changes only on Save."""
+
+    class ProfileSaved(Message):
+        """Posted to the app after a wizard saved the profile: reload it from `path`."""
+
+        def __init__(self, path: Path, updates: dict) -> None:
+            super().__init__()
+            self.path = path
+            self.updates = updates
 
     CSS_PATH = "calibrate.tcss"
     BINDINGS = [
@@ -176,6 +185,8 @@ class CalibrateScreen(Screen):
                 self._show_options()
             if w.state == "done":
                 self.outcome = "saved" if w.saved_path else "done"
+                if w.saved_path:
+                    self.app.post_message(self.ProfileSaved(w.saved_path, w.updates()))
             elif w.state == "failed":
                 self.outcome = f"failed: {w.error}"
             elif w.state == "cancelled":

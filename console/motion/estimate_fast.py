@@ -99,6 +99,7 @@ def fast_count(params, blocks, start):
             continue
         rate[k] = params.rate_blu(params.feed_for(int(Kind.ARC), float(feed[midx[k]]), path))
         pieces = arc_pieces(path, params.backlash) if takeup else [path]
+        arcs[k] = pieces
         per[k] = sum(_plan_samples(params, pc.length / blu, rate[k]) for pc in pieces)
         end_dirs[k] = end_dirs_of(path)
         sdir[k] = path.axis_dirs()[0]
@@ -170,11 +171,11 @@ def _takeup_samples(params, blocks, kind, midx, real, sdir, arcs, rate) -> np.nd
                 continue
             if km in stop_kinds:
                 break
-        path = arcs.get(k)
-        if path is None:
+        pieces = arcs.get(k)                       # an arc's pieces (fast_count cut them)
+        if pieces is None:
             dirs = ((sdir_l[k], sdir_l[k]),)
         else:
-            dirs = [pc.axis_dirs() for pc in arc_pieces(path, params.backlash)]
+            dirs = [pc.axis_dirs() for pc in pieces]
         total = 0
         for i, (d0, d1) in enumerate(dirs):
             t = tracker.before_move(d0, after if i == 0 else None)

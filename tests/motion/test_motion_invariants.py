@@ -6,7 +6,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from conftest import arc, line, program, rapid, run
-from console.gcode.canon import Kind, Plane
+from console.gcode.canon import Plane
 from console.motion import Planner, estimate_time_s
 from console.motion.estimate import count_samples
 from console.motion.path import PLANE_AXES, distance_to_path

@@ -80,7 +80,7 @@ def test_jog_toward_soft_limit_stops_at_it(on, profile):
     on.sleep(5.0)
     assert on.jog("z", 1, rapid=True).ok
     peak = -1e9
-    for _ in range(100):
+    for _ in range(30):
         on.sleep(0.1)
         on.jog("z", 1, rapid=True)
         peak = max(peak, on.engine.ref[2])

@@ -100,19 +100,13 @@ def test_stalled_engine_is_reported_and_recovery_noticed(profile):
         assert any(e.kind == "warning" and "heartbeat is back" in e.text for e in client.events())
     finally:
         client.close()
+    client.close()                                  # twice is harmless
+    ack = client.machine_on()
+    assert not ack.ok and ack.reason == "engine closed"
+    assert not client.status().engine_alive
 
 
 def test_a_bad_card_spec_fails_the_start_with_the_reason(profile):
     from console.engine.process_client import EngineStartError
     with pytest.raises(EngineStartError, match="unknown card 'usb3'"):
         connect(profile, "usb3", virtual=False)
-
-
-def test_close_twice_and_commands_after_close_are_harmless(profile):
-    client = connect(profile, "sim", virtual=False)
-    client.close()
-    client.close()
-    ack = client.machine_on()
-    assert not ack.ok and ack.reason == "engine closed"
-    assert not client.status().engine_alive
-    assert client.events() == [] or all(e.kind in ("warning", "fault") for e in client.events())

@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import Any, Iterator
 
 from console.calibration.contour_model import predict_contours
-from console.calibration.gain_match import GainSample, constant_speed_gain, matching_factors, mismatch_pct
+from console.calibration.gain_match import constant_speed_gain, matching_factors, mismatch_pct
 from console.calibration.machine import axis_index, command, home, move_by, power_on
 from console.calibration.wizard import Step, Wizard, WizardError
 from console.profile import AXES

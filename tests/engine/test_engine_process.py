@@ -110,3 +110,30 @@ def test_a_bad_card_spec_fails_the_start_with_the_reason(profile):
     from console.engine.process_client import EngineStartError
     with pytest.raises(EngineStartError, match="unknown card 'usb3'"):
         connect(profile, "usb3", virtual=False)
+
+
+def test_engine_stops_and_exits_when_its_client_is_killed(tmp_path):
+    import os
+    import time
+    code = ("import os, time\n"
+            "from console.profile import load_profile\n"
+            "from console.engine import connect\n"
+            "c = connect(load_profile('lc30a'), 'sim', virtual=False)\n"
+            "c.estop_reset(); c.machine_on(); c.jog_increment('x', 1.0)\n"
+            "print(c.proc.pid, flush=True)\n"
+            "time.sleep(0.3)\n"
+            "os.kill(os.getpid(), 9)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    engine_pid = int(out.stdout.strip())
+
+    def gone() -> bool:
+        try:
+            with open(f"/proc/{engine_pid}/status") as f:
+                return any(line.startswith("State:") and "Z" in line for line in f)
+        except FileNotFoundError:
+            return True
+
+    deadline = time.monotonic() + 20.0
+    while not gone() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert gone(), "the engine outlived its killed client"

@@ -146,6 +146,9 @@ class EngineClient(Protocol):
       open_loop(axis, dac_counts, duration_s)  calibration: DAC step on one axis, others held
       set_axis(axis, **params)     runtime change: backlash, gain_factor, pitch_map, ff1, ff2, kp, kd
       set_backlash_comp(enabled)
+      set_single_block(on)         (added) single block on/off, also while running
+    The engine's own extras: load_program travels as program_begin/chunk/end; stops (estop,
+    abort, jog_stop) are always accepted; refusals also appear as "ack" events.
     """
 
     def start(self) -> None: ...

@@ -73,8 +73,8 @@ def _measure(name: str, n_lines: int, size: float, feed: float) -> None:
 def run(quick: bool = False) -> None:
     n = 5_000 if quick else 100_000
     print(f"planner throughput on a generated {n}-line program (lines + arcs, 20% arcs)")
-    _measure("lc30a", n, 4.0, 18.0)
-    _measure("bench-mill-mm", n, 100.0, 3000.0)
+    _measure("lc30a", n, 2.0, 18.0)              # moves of ~0.04 in: ~100 samples each at 150 Hz
+    _measure("bench-mill-mm", n, 50.0, 3000.0)   # moves of ~1 mm: ~50 samples each at 1 kHz
 
 
 if __name__ == "__main__":

@@ -68,7 +68,15 @@ def test_empty_program_and_only_events(lc30a):
 
 def test_seed_one_inch_at_24_ipm(lc30a):
     prof = replace(lc30a, backlash_mode="none")
-    assert estimate_time_s(prof, program(line(1, (1, 0, 0), 24))) == pytest.approx(437 / 150)
+    blocks = program(line(1, (1, 0, 0), 24))
+    assert estimate_time_s(prof, blocks) == pytest.approx(437 / 150)
+    recs = run(Planner(prof, blocks, (0, 0, 0)))
+    assert len(recs) == 437                            # PT1 + PT2 + PT3MOD = 60 + 315 + 62
+    acl = 1.0 / 150 ** 2 / 1e-4
+    assert [r[2] for r in recs[:3]] == pytest.approx([0.0, acl, 2 * acl])       # staircase under the ramp
+    assert max(r[6] for r in recs) == pytest.approx(24.0)
+    assert recs[59][6] == pytest.approx(24.0 * 59 / 60) and recs[60][6] == pytest.approx(24.0)
+    assert recs[-1][1] == (1.0, 0.0, 0.0)
 
 
 def test_fig3_10_logo_estimate_matches_the_planner(lc30a):

@@ -46,6 +46,7 @@ def geometry(blocks: np.ndarray, start=(0.0, 0.0, 0.0)) -> Geometry:
 
 
 def _arcs(arcs, begin, end, sel, axes, lo, hi, length) -> None:
+    """Widen each arc's box to the quadrant points (0, 90, 180, 270 degrees) its sweep passes."""
     i1, i2, k = axes
     c1, c2 = arcs["center"][:, i1], arcs["center"][:, i2]
     s1, s2 = begin[:, i1] - c1, begin[:, i2] - c2
@@ -57,16 +58,18 @@ def _arcs(arcs, begin, end, sel, axes, lo, hi, length) -> None:
     sweep = np.where(sweep <= 1e-12, TWO_PI, sweep)
     turns = np.maximum(arcs["turns"], 1)
     total = sweep + TWO_PI * (turns - 1)
-    for q, (axis, sign) in enumerate(((i1, 1.0), (i2, 1.0), (i1, -1.0), (i2, -1.0))):
-        theta = q * np.pi / 2.0
-        delta = np.mod(np.where(cw, a0 - theta, theta - a0), TWO_PI)
-        crossed = (delta <= total) | (turns > 1)
-        centre = c1 if axis == i1 else c2
+    # seen counter-clockwise, the arc runs from `first` through `total` radians
+    first = np.where(cw, a1, a0)
+    delta = np.mod(-first, TWO_PI)              # from `first` ccw to the 0-degree point
+    whole = (turns > 1) | (sweep >= TWO_PI)
+    for q, (axis, sign, centre) in enumerate(((i1, 1.0, c1), (i2, 1.0, c2), (i1, -1.0, c1), (i2, -1.0, c2))):
+        d = delta + q * (np.pi / 2.0)
+        d = np.where(d >= TWO_PI, d - TWO_PI, d)
+        crossed = (d <= total) | whole
         extreme = centre + sign * radius
-        rows = sel[crossed]
         if sign > 0:
-            hi[rows, axis] = np.maximum(hi[rows, axis], extreme[crossed])
+            hi[sel, axis] = np.where(crossed, np.maximum(hi[sel, axis], extreme), hi[sel, axis])
         else:
-            lo[rows, axis] = np.minimum(lo[rows, axis], extreme[crossed])
+            lo[sel, axis] = np.where(crossed, np.minimum(lo[sel, axis], extreme), lo[sel, axis])
     rise = end[:, k] - begin[:, k]
     length[sel] = np.hypot(radius * total, rise)

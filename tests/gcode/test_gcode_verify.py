@@ -102,3 +102,36 @@ def test_mdi_keeps_modal_state_and_a_bad_line_changes_nothing(lc30a):
     program = mdi.execute("G1 X1", (2.0, 0.0, 0.0))
     assert program.blocks["end"][0].tolist() == [3.0, 0.0, 0.0]     # still G91, still G17
     assert program.blocks["plane"][0] == 17
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_arc_boxes_match_dense_sampling_in_every_plane(lc30a, seed):
+    import random
+
+    import numpy as np
+
+    from console.gcode.extents import geometry
+    rnd = random.Random(seed)
+    for _ in range(60):
+        plane = rnd.choice(["G17", "G18", "G19"])
+        r, a0 = rnd.uniform(0.1, 2), rnd.uniform(0, 2 * math.pi)
+        a1 = a0 + rnd.uniform(-6, 6)
+        cx, cy = rnd.uniform(-1, 1), rnd.uniform(-1, 1)
+        sx, sy = cx + r * math.cos(a0), cy + r * math.sin(a0)
+        ex, ey = cx + r * math.cos(a1), cy + r * math.sin(a1)
+        ax, off = {"G17": ("XY", "IJ"), "G18": ("ZX", "KI"), "G19": ("YZ", "JK")}[plane]
+        text = (f"G20 F10 {plane}\nG0 {ax[0]}{sx:.6f} {ax[1]}{sy:.6f}\n{'G3' if a1 > a0 else 'G2'} "
+                f"{ax[0]}{ex:.6f} {ax[1]}{ey:.6f} {off[0]}{cx - sx:.6f} {off[1]}{cy - sy:.6f}\nM2\n")
+        program = decode_text(text, lc30a, "ngc")
+        geo = geometry(program.blocks)
+        i1, i2, _ = {"G17": (0, 1, 2), "G18": (2, 0, 1), "G19": (1, 2, 0)}[plane]
+        start, arc = program.blocks["end"][0], program.blocks[1]
+        c, ccw = arc["center"], arc["direction"] > 0
+        t0 = math.atan2(start[i2] - c[i2], start[i1] - c[i1])
+        t1 = math.atan2(arc["end"][i2] - c[i2], arc["end"][i1] - c[i1])
+        sweep = ((t1 - t0) if ccw else (t0 - t1)) % (2 * math.pi)
+        t = t0 + np.linspace(0, sweep, 20001) * (1 if ccw else -1)
+        radius = math.hypot(start[i1] - c[i1], start[i2] - c[i2])
+        p1, p2 = c[i1] + radius * np.cos(t), c[i2] + radius * np.sin(t)
+        lo, hi = geo.lo[-1], geo.hi[-1]
+        assert [lo[i1], hi[i1], lo[i2], hi[i2]] == pytest.approx([p1.min(), p1.max(), p2.min(), p2.max()], abs=1e-5)

@@ -3,9 +3,8 @@
 Needs linuxcnc-uspace (apt) for rs274. Usage: python tests/gcode/rs274_compare.py [profile]. Prints files whose
 moves differ (end points, centres, direction and turns within 2e-4 in / 5e-3 mm) and the totals.
 """
-import sys, subprocess, re, math
+import sys, subprocess, re
 from pathlib import Path
-import numpy as np
 from console.profile import load_profile
 from console.gcode import decode_file
 C = Path('/work/shared/corpus/linuxcnc')

@@ -221,7 +221,7 @@ class Planner(PlannerControls):
         if self._hold:
             self.state = PlannerState.HELD
             return
-        if op.block_end and self._single:
+        if op.block_end and self._single and self._more_to_run():
             self.state = PlannerState.STEP_WAIT
             return
         self._start_next()
@@ -239,6 +239,24 @@ class Planner(PlannerControls):
         op = self._queue[self._qi]
         self._qi += 1
         return op
+
+    def _more_to_run(self) -> bool:
+        """Does anything that takes samples or waits come after this? (single block at the end)."""
+        i = self._qi
+        while True:
+            while i >= len(self._queue):
+                ops = self._stream.next_ops()
+                if ops is None:
+                    return False
+                self._queue = self._queue[self._qi:] + ops     # keep what is not run yet
+                i -= self._qi
+                self._qi = 0
+            op = self._queue[i]
+            if op.kind in (O.MOVE, O.TAKEUP, O.STOP) or (op.kind == O.DWELL and op.samples > 0):
+                return True
+            if op.kind == O.END:
+                return False
+            i += 1
 
     def _start_next(self) -> None:
         """Run instantaneous ops until one that takes samples starts (or we wait or end)."""

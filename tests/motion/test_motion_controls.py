@@ -119,7 +119,9 @@ def test_single_block_stops_at_every_block_end(flat):
                 pl.tick()
                 assert pl.state is PlannerState.STEP_WAIT and tuple(pl.path_ref) == stops[-1]
             pl.step()
-    assert stops == [tuple(float(c) for c in e) for e in ends]
+    # every block end but the last, where the program simply ends
+    assert stops == [tuple(float(c) for c in e) for e in ends[:-1]]
+    assert pl.state is PlannerState.DONE and tuple(pl.path_ref) == ends[-1]
 
 
 def test_program_stop_and_optional_stop(flat):

@@ -38,7 +38,9 @@ class BacklashWizard(Wizard):
         self.blu = ax.units_per_count
         # Travel far enough to cross the gap and then carry the table a while.
         self.travel = max(3.0 * ax.backlash, 0.02 * self.unit)
-        self.slow_feed = (1.0 if auto else 0.2) * self.unit       # units/min
+        self.run_feed = 1.0 * self.unit                           # units/min, the sensor's runs
+        self.slow_feed = self.run_feed if auto else 0.2 * self.unit  # the reversal a person watches
+        self.watching = False                 # a person is watching this run: keep it to wall-clock pace
         self.threshold = SENSE_UNITS_INCH * self.unit
         self.samples: list[float] = []
         self.counted: list[float] = []        # the seed's raw count: screw travel until the table moved
@@ -55,7 +57,7 @@ class BacklashWizard(Wizard):
         return [
             Step("Measure backlash",
                  f"{a} moves +{self.travel:.4f} {u} and back -{self.travel:.4f} {u} slowly "
-                 f"({self.slow_feed:g} {u}/min), {self.repeats} times; {watch}", self._measure),
+                 f"({self.slow_feed:g} {u}/min back), {self.repeats} times; {watch}", self._measure),
             Step("Check with compensation on",
                  f"all axes home if not homed; then {a} runs a program of {2 * self.repeats + 1} slow moves of "
                  f"{self.travel:.4f} {u} back and forth with the proposed backlash compensated", self._residual),
@@ -70,8 +72,8 @@ class BacklashWizard(Wizard):
         yield from power_on(self.client)
         self._set_comp(False, self.profile.axes[self.axis].backlash)
         for n in range(self.repeats):
-            plus = yield from self._slow_run(+self.travel)
-            minus = yield from self._slow_run(-self.travel)
+            plus = yield from self._slow_run(+self.travel, self.run_feed)
+            minus = yield from self._slow_run(-self.travel, self.slow_feed)
             if self.auto:
                 value = self._value(plus, minus)
             else:
@@ -80,13 +82,19 @@ class BacklashWizard(Wizard):
             self.note(f"reversal {n + 1}: {value:.5f}")
         self.stats = backlash_stats(self.samples, self.blu)
 
-    def _slow_run(self, distance: float) -> Iterator[float]:
-        """Jog slowly by `distance`, recording screw (encoder) and table every sample."""
+    def _slow_run(self, distance: float, feed: float) -> Iterator[float]:
+        """Jog slowly by `distance`, recording screw (encoder) and table every sample.
+
+        A run the operator watches (manual mode, the reversal) goes at wall-clock
+        pace and stops soon after the mark: the rest of it would teach nothing.
+        """
         motor, table, marks = [], [], []
         self._marked = False
-        command(self.client, "set_jog_feed", feed=self.slow_feed)
+        self.watching = not self.auto and distance < 0
+        command(self.client, "set_jog_feed", feed=feed)
         command(self.client, "jog_increment", axis=self.axis, step=distance)
-        limit = abs(distance) / (self.slow_feed / 60.0) + 5.0
+        limit = abs(distance) / (feed / 60.0) + 5.0
+        stopped = False
         waited, period = 0.0, self.profile.period_s
         rest_left = SETTLE_S
         while True:
@@ -97,6 +105,9 @@ class BacklashWizard(Wizard):
             table.append(self._table(status))
             marks.append(self._marked)
             self.gauge = table[-1] - table[0] if self.has_sensor else 0.0
+            if self.watching and self._marked and not stopped:
+                command(self.client, "jog_stop", axis=self.axis)
+                stopped = True
             if at_rest(status) and waited > 0.0:
                 rest_left -= period           # the screw still closes its following error: keep recording
                 if rest_left <= 0.0:
@@ -105,6 +116,7 @@ class BacklashWizard(Wizard):
                 raise WizardError(f"{self.axis} did not finish its move")
             yield period
             waited += period
+        self.watching = False
         return np.array(motor), np.array(table), np.array(marks)
 
     def _value(self, plus, minus) -> float:

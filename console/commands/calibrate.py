@@ -83,6 +83,7 @@ def _announce(step) -> bool:
 def _drive_manual(wizard) -> str:
     """Interactive backlash: Enter confirms a step; during a reversal Enter marks the needle moving."""
     import select
+    import termios
     import time
     while wizard.state == "waiting":
         step = wizard.step
@@ -92,18 +93,25 @@ def _drive_manual(wizard) -> str:
             wizard.cancel()
             break
         wizard.confirm()
-        while wizard.state == "running":
+        watched = False
+        while wizard.state in ("running", "cancelling"):
             wait = wizard.pump()
             if not wait:
                 continue
             wizard.client.sleep(wait)
-            if getattr(wizard, "auto", True) or wizard.index > 0:
+            if not wizard.watching:
+                if watched:
+                    print(file=sys.stderr)
+                watched = False
                 continue
+            if not watched:                       # a new reversal: keystrokes typed before it do not count
+                termios.tcflush(sys.stdin, termios.TCIFLUSH)
+                print("watch the dial gauge; press Enter when the needle moves", file=sys.stderr)
+                watched = True
             time.sleep(wait)                      # real time: a person is watching the needle
             print(f"\rdial gauge {wizard.gauge:+.4f}   ", end="", file=sys.stderr)
             ready, _, _ = select.select([sys.stdin], [], [], 0)
             if ready:
                 sys.stdin.readline()
                 wizard.mark()
-        print(file=sys.stderr)
     return wizard.state

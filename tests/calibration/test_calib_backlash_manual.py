@@ -68,8 +68,8 @@ def test_manual_mode_without_a_readable_gauge_counts_to_the_mark():
             real.sleep(wait)
         # the operator sees the needle move (the test peeks at the simulated table)
         dial, vel = real.card.dial_gauge(2), real.engine.vel[2]
-        if vel > 0:
-            top = max(top, dial)
+        if vel >= 0:
+            top = max(top, dial)      # where the table came to rest after the + run
         elif vel < 0 and dial < top - 0.0001 and not w._marked:
             w.mark()
     assert w.state == "waiting" and not w.has_sensor, w.error

@@ -150,8 +150,7 @@ class CalibrateScreen(Screen):
         except (ValueError, KeyError) as exc:
             self.query_one("#cal-step", Label).update(f"cannot start {name}: {exc}")
             return
-        manual = name == "backlash" and not self.auto
-        self.driver = Driver(self.wizard, paced=lambda: manual and self.wizard.index == 0)
+        self.driver = Driver(self.wizard, paced=lambda: getattr(self.wizard, "watching", False))
         self.outcome = ""
         self.query_one("#cal-list", OptionList).disabled = True
         self._show_step()

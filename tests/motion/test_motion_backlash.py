@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import arc, line, program, rapid, run
+from motion_helpers import arc, line, program, rapid, run
 from console.motion import Planner
 from console.motion.backlash import ramp_samples
 from console.motion.estimate import count_samples

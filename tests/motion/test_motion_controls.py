@@ -5,7 +5,7 @@ from dataclasses import replace
 
 import pytest
 
-from conftest import arc, line, program, rapid, run
+from motion_helpers import arc, line, program, rapid, run
 from console.gcode.canon import Block, Kind
 from console.motion import Planner, PlannerState
 from console.motion.path import distance_to_path

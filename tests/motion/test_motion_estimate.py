@@ -6,7 +6,7 @@ from dataclasses import replace
 
 import pytest
 
-from conftest import arc, line, program, rapid, run
+from motion_helpers import arc, line, program, rapid, run
 from console.gcode.canon import Block, Kind, Plane
 from console.motion import Planner, estimate_time_s
 from console.motion.estimate import count_samples

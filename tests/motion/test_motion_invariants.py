@@ -5,7 +5,7 @@ import math
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from conftest import arc, line, program, rapid, run
+from motion_helpers import arc, line, program, rapid, run
 from console.gcode.canon import Plane
 from console.motion import Planner, estimate_time_s
 from console.motion.estimate import count_samples

@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from conftest import arc, line
+from motion_helpers import arc, line
 from console.gcode.canon import Plane
 from console.motion.chord import chord_bound, chord_error, segment_length, tangent_step_error
 from console.motion.path import ArcPath, LinePath, distance_to_path

@@ -33,12 +33,20 @@ def add_arguments(parser) -> None:
 def _realtime() -> str:
     """SCHED_FIFO above the engine's priority, so the card answers within the period even on a busy host.
 
-    Safe: the emulator never spins, it blocks in select() between frames."""
+    Only while serving: the emulator never spins there, it blocks in select() between frames.
+    Start-up and interpreter shutdown are long CPU bursts that must not pre-empt an engine."""
     try:
         os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(EMULATOR_FIFO_PRIORITY))
         return f"SCHED_FIFO {EMULATOR_FIFO_PRIORITY}"
     except (AttributeError, OSError) as exc:
         return f"normal priority (SCHED_FIFO not permitted: {exc})"
+
+
+def _normal() -> None:
+    try:
+        os.sched_setscheduler(0, os.SCHED_OTHER, os.sched_param(0))
+    except (AttributeError, OSError):
+        pass
 
 
 @guarded
@@ -66,12 +74,15 @@ def run(args) -> int:
                             name=f"emulator:{profile.name}")
     for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):
         signal.signal(sig, lambda *_: emulator.stop())
-    policy = "normal priority" if args.no_realtime else _realtime()
     gc.collect()
     gc.freeze()          # keep the startup objects out of collections: fewer pauses while serving
+    policy = "normal priority" if args.no_realtime else _realtime()
     print(link.path, flush=True)
     print(f"card-emulator: {profile.name} at {profile.sample_hz:g} Hz on {link.path}; "
           f"{policy}; Ctrl-C or SIGTERM to stop", file=sys.stderr, flush=True)
-    emulator.serve()
+    try:
+        emulator.serve()
+    finally:
+        _normal()
     print(f"card-emulator: stopped; {json.dumps(emulator.counts())}", file=sys.stderr, flush=True)
     return EXIT_OK

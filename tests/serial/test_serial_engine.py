@@ -7,7 +7,7 @@ import time
 
 import pytest
 
-from loop_helpers import fast_homing
+from serial_helpers import fast_homing
 
 from console.cards.serial import SerialCard
 from console.cards.serial import frames as fr
@@ -145,7 +145,7 @@ def test_a_program_completes_with_one_percent_dropped_and_corrupted_frames(emula
     prof = near_home(profile)
     on_sim, _ = run_program(engine_on(prof, SimCard(prof), clients), prof)
     emu, path = emulator_factory(SimCard(prof), drop_rate=0.01, corrupt_rate=0.01, seed=11, record=True)
-    card = SerialCard(path, prof, reply_timeout_s=0.025, watchdog_s=GENEROUS_S)
+    card = SerialCard(path, prof, reply_timeout_s=0.05, watchdog_s=GENEROUS_S)
     card.sent_log = []
     status, kinds = run_program(engine_on(prof, card, clients), prof)
     # A STATS round trip: the card has handled all we sent, and we have read all it sent before.

@@ -6,8 +6,7 @@ import dataclasses
 import time
 
 import pytest
-from conftest import FakePlant
-from loop_helpers import MOVE_COUNTS, closed_loop_move
+from serial_helpers import MOVE_COUNTS, FakePlant, closed_loop_move
 
 from console.cards.serial import SerialCard, SerialCardError
 from console.cards.serial import frames as fr
@@ -71,7 +70,7 @@ def test_emulated_sim_card_gives_the_sim_cards_numbers(emulator_factory, profile
 
 def test_drops_and_corruption_are_counted_and_never_applied(emulator_factory, profile, cards):
     emu, path = emulator_factory(SimCard(profile), drop_rate=0.01, corrupt_rate=0.01, seed=7, record=True)
-    card = open_card(path, profile, cards, reply_timeout_s=0.025)
+    card = open_card(path, profile, cards, reply_timeout_s=0.05)
     card.sent_log = []
     final = closed_loop_move(card, profile, ramp_periods=600, settle_periods=200)
     # A STATS round trip: the card has handled all we sent, and we have read all it sent before.

@@ -8,7 +8,7 @@ import sys
 
 import pytest
 
-from loop_helpers import fast_homing
+from serial_helpers import fast_homing
 
 from console.engine import TaskState as S
 from console.engine import connect
@@ -17,7 +17,11 @@ from console.profile import load_profile, resolve_profile_path
 
 pytestmark = pytest.mark.realtime
 
-LINK = "--pty"
+# TCP loopback, not a pty: a pty hands bytes over in a normal-priority kernel worker, which a
+# loaded test machine can delay for several periods (a true link loss for the engine). Over
+# loopback both ends run SCHED_FIFO and nothing else sits between them. The pty is covered on
+# the virtual clock (test_serial_engine.py) and by the CLI tests.
+LINK = ("--tcp", "0")
 NEAR_HOME = {"x": -0.15, "y": -0.15, "z": 0.15}      # just off each home switch: homing is short
 
 
@@ -35,7 +39,7 @@ def near_home_profile(tmp_path):
 @pytest.fixture
 def emulator(near_home_profile):
     proc = subprocess.Popen([sys.executable, "-m", "console", "card-emulator", "--profile", near_home_profile,
-                             LINK], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+                             *LINK], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
     path = proc.stdout.readline().strip()
     yield proc, path
     if proc.poll() is None:
@@ -52,13 +56,16 @@ def test_engine_process_runs_a_program_on_the_emulator_and_faults_when_it_dies(e
     proc, path = emulator
     profile = fast_homing(load_profile(near_home_profile))
     assert profile.sim.axes["x"].start == NEAR_HOME["x"]
-    client = connect(profile, f"serial:{path}", virtual=False)
+    # CPU 0: the engine's default is the last CPU, where other engine processes (other tests on
+    # this machine) spin at the same SCHED_FIFO priority and could hold ours off for periods.
+    client = connect(profile, f"serial:{path}", virtual=False, cpu=0)
     try:
         assert client.status().engine_alive, client.status().fault
         assert client.estop_reset().ok and client.machine_on().ok
         assert client.home().ok
         assert client.wait_until(lambda s: s.state != S.HOMING, 60.0, 0.05)
-        assert client.status().homed == (True, True, True), client.status().fault
+        st = client.status()
+        assert st.homed == (True, True, True), (st.state, st.fault, [(e.kind, e.text) for e in client.events()])
         program = blocks_to_array([Block(Kind.LINE, 1, end=(0.1, 0.05, -0.02), feed=18.0), Block(Kind.END, 2)])
         assert client.load_program(program, "serial-smoke").ok and client.run().ok
         assert client.wait_until(lambda s: s.state != S.AUTO, 60.0, 0.05)

@@ -51,7 +51,7 @@ class CardEmulator:
         self.started = False
         self.stalled = False
         self._start_time = 0.0
-        self._last_host_time = 0.0
+        self._last_host_time: float | None = None   # None: watchdog not armed (no cyclic frame yet)
         self._last_tick: int | None = None
         self._echo = fr.NO_ECHO
         self._next_free = 0.0
@@ -116,12 +116,14 @@ class CardEmulator:
         if not self.started or self.stalled or self.link.closed:
             return IDLE_WAIT_S
         now = time.monotonic()
+        if self._last_host_time is None:
+            return IDLE_WAIT_S
         if self._silent(now):
             return max(0.0, min(IDLE_WAIT_S, self._next_free - now))
         return max(0.0, min(IDLE_WAIT_S, self._last_host_time + self.watchdog_s - now))
 
     def _silent(self, now: float) -> bool:
-        return now - self._last_host_time > self.watchdog_s
+        return self._last_host_time is not None and now - self._last_host_time > self.watchdog_s
 
     def _clock(self, now: float) -> None:
         """Card-clock duties: stall, watchdog, and free-running periods while the host is silent."""
@@ -226,7 +228,9 @@ class CardEmulator:
         if not self.started:
             self._start_time = now
         self.started = True
-        self._last_host_time = now       # the watchdog runs from here
+        # The watchdog arms at the first cyclic frame: until then the DAC is zero and the amps
+        # off anyway, and a host may take a while between START and its first sample.
+        self._last_host_time = None
         self._last_tick = None
         self._echo = fr.NO_ECHO
         if self.fault == fr.FAULT_NONE:  # a latched fault keeps its counter until RESET
@@ -236,7 +240,7 @@ class CardEmulator:
     def _on_reset(self, payload: bytes) -> bytes:
         self.fault = fr.FAULT_NONE
         self.errors.reset()
-        self._last_host_time = time.monotonic()
+        self._last_host_time = None      # re-armed by the next cyclic frame
         self._last_tick = None
         return fr.RESULT_ONLY.pack(fr.OK)
 

@@ -8,6 +8,7 @@ import time
 import serial
 
 DEFAULT_BAUD = 921600
+READ_CHUNK = 4096
 
 
 class LinkLost(ConnectionError):
@@ -73,7 +74,8 @@ class Port:
 
     def _read_now(self) -> bytes:
         try:
-            waiting = self._serial.in_waiting
-            return self._serial.read(max(1, waiting))
+            # Not read(in_waiting): socket:// reports 1 for "some"; with timeout=0 read() returns
+            # what is there now, up to the size asked for.
+            return self._serial.read(max(READ_CHUNK, self._serial.in_waiting))
         except (serial.SerialException, OSError, AttributeError, TypeError) as exc:
             raise LinkLost(f"read failed: {exc}") from None

@@ -1,7 +1,8 @@
-"""A small host loop (CLU on a ramped reference) run against any Card, for the serial-card tests."""
+"""Helpers of the serial-card tests: a tiny fake plant, a CLU host loop on a ramp, fast homing."""
 
 from __future__ import annotations
 
+from console.cards.base import CardReading, CardStatus
 from console.servo.clu import Clu
 
 MOVE_COUNTS = (2400, -1800, 600)      # x, y, z; with 12-bit counters x and y wrap
@@ -38,3 +39,39 @@ def fast_homing(profile):
         a.homing, latch_vel=12.0, search_vel=24.0 if a.homing.search_vel > 0 else -24.0))
         for n, a in profile.axes.items()}
     return dataclasses.replace(profile, axes=axes)
+
+
+class FakePlant:
+    """A Card whose axes integrate the DAC (counts per period = dac / 4); raw counters wrap at counter_bits."""
+
+    name = "fake"
+
+    def __init__(self, profile):
+        self.mask = (1 << profile.counter_bits) - 1
+        self.pos = [1000.0, 2000.0, 3000.0]
+        self.armed = [False] * 3
+        self.latched = [False] * 3
+        self.writes = 0
+
+    def open(self) -> None:
+        pass
+
+    def read(self) -> CardReading:
+        return CardReading(counters=[int(p) & self.mask for p in self.pos],
+                           index_latched=list(self.latched),
+                           index_counts=[int(p) & self.mask if l else 0 for p, l in zip(self.pos, self.latched)],
+                           table_pos=[p * 1e-4 for p in self.pos], status=CardStatus())
+
+    def write(self, dac_counts, enable) -> None:
+        self.writes += 1
+        for a in range(3):
+            if enable:
+                self.pos[a] += dac_counts[a] / 4.0
+            if self.armed[a] and int(self.pos[a]) % 100 == 0:
+                self.latched[a], self.armed[a] = True, False
+
+    def arm_index(self, axis: int) -> None:
+        self.armed[axis], self.latched[axis] = True, False
+
+    def close(self) -> None:
+        pass

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any, Iterator
 
 import numpy as np
@@ -25,9 +26,11 @@ class PitchWizard(Wizard):
         unit = 25.4 if profile.units == "mm" else 1.0
         ax = profile.axes[axis]
         self.margin = max(0.1 * unit, 3.0 * ax.backlash)        # approach run before the first point
-        self.start = ax.soft_min + self.margin if start is None else start
-        self.end = ax.soft_max - self.margin if end is None else end
         self.spacing = 0.1 * unit if spacing is None else spacing
+        # default span: the soft range less the approach margin, on whole multiples of the spacing
+        grid = self.spacing
+        self.start = math.ceil((ax.soft_min + self.margin) / grid - 1e-9) * grid if start is None else start
+        self.end = math.floor((ax.soft_max - self.margin) / grid + 1e-9) * grid if end is None else end
         self.feed = profile.jog_feed
         if not self.end - self.start >= self.spacing > 0:
             raise ValueError(f"pitch map from {self.start:g} to {self.end:g} every {self.spacing:g}: "

@@ -8,7 +8,7 @@ from console.motion import ops as O
 from console.motion.backlash import ramp_samples
 from console.motion.estimate_fast import fast_count
 from console.motion.path import end_dirs_of, path_of
-from console.motion.stream import MotionParams, OpStream
+from console.motion.stream import MotionParams, OpStream, as_block_array
 
 
 def estimate_time_s(profile, blocks, start=(0, 0, 0), dialect=None) -> float:
@@ -19,6 +19,7 @@ def estimate_time_s(profile, blocks, start=(0, 0, 0), dialect=None) -> float:
 def count_samples(profile, blocks, start=(0.0, 0.0, 0.0), dialect=None, *, fast: bool = True) -> int:
     """Samples an uninterrupted run produces (M0/M1 waits excluded), without stepping them."""
     p = MotionParams(profile, dialect)
+    blocks = as_block_array(blocks)
     start = tuple(float(v) for v in start)
     got = fast_count(p, blocks, start) if fast and len(blocks) else None
     if got is None:

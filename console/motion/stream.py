@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import math
 
-from console.gcode.canon import Kind
+import numpy as np
+
+from console.gcode.canon import BLOCK_DTYPE, Kind, blocks_to_array
 from console.motion import ops as O
 from console.motion.backlash import TakeupTracker
 from console.motion.path import ArcPath, LinePath, path_of
@@ -47,12 +49,19 @@ class MotionParams:
         return rate
 
 
+def as_block_array(blocks) -> np.ndarray:
+    """BLOCK_DTYPE records as they are; a list of canon.Block objects converted."""
+    if isinstance(blocks, np.ndarray):
+        return blocks
+    return blocks_to_array(list(blocks)) if len(blocks) else np.zeros(0, dtype=BLOCK_DTYPE)
+
+
 class OpStream:
     """Yields the ops of each block in order; keeps the position and the takeup state."""
 
     def __init__(self, params: MotionParams, blocks, start):
         self.p = params
-        self.blocks = blocks
+        self.blocks = blocks = as_block_array(blocks)
         self.n = len(blocks)
         self.i = 0
         self.pos = tuple(float(v) for v in start)

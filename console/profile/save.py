@@ -8,8 +8,6 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-import tomlkit
-
 from console.profile.errors import ProfileError
 from console.profile.loader import parse_profile, resolve_profile_path
 
@@ -26,6 +24,8 @@ def save_profile_values(path: str | Path, updates: dict[str, Any]) -> Path:
         original = target.read_text(encoding="utf-8")
     except OSError as exc:
         raise ProfileError(str(target), [f"cannot read: {exc}"]) from None
+    import tomlkit  # only saving needs it: keep it out of every CLI start-up
+
     document = tomlkit.parse(original)
     for dotted, value in updates.items():
         _set_dotted(document, dotted, value, str(target))

@@ -85,12 +85,12 @@ class CalibrateScreen(Screen):
         if w is None or w.state not in ("waiting", "running", "cancelling"):
             return
         w.cancel()
-        for _ in range(1000):             # bounded: at most a few seconds of engine time
-            if w.state != "cancelling":
-                break
-            wait = w.pump()
+        waited = 0.0
+        while w.state == "cancelling" and waited < 5.0:     # bounded: the axes stop within a second or two
+            wait = w.pump() or 0.0
             if wait:
                 self.client.sleep(wait)
+                waited += wait
 
     # --- actions ---
     def action_confirm(self) -> None:

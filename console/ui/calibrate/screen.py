@@ -85,8 +85,9 @@ class CalibrateScreen(Screen):
         if w is None or w.state not in ("waiting", "running", "cancelling"):
             return
         w.cancel()
-        waited = 0.0
-        while w.state == "cancelling" and waited < 5.0:     # bounded: the axes stop within a second or two
+        waited, pumps = 0.0, 0
+        while w.state == "cancelling" and waited < 5.0 and pumps < 10_000:   # the axes stop in a second or two
+            pumps += 1
             wait = w.pump() or 0.0
             if wait:
                 self.client.sleep(wait)

@@ -57,3 +57,19 @@ def quick_profile(profile):
             for n, a in quick.axes.items()}
     return dataclasses.replace(quick, axes=axes)
 
+
+
+def seqlock_writer(name, sample_hz, stop):
+    """A process that publishes generation n in every field, as fast as it can, until stop is set."""
+    import numpy as np
+
+    from console.engine.ipc import EngineShm
+    from console.engine.status_layout import VECTOR_LEN
+    shm = EngineShm.attach(name, sample_hz)
+    vec = np.zeros(VECTOR_LEN)
+    n = 0
+    while not stop.is_set():
+        n += 1
+        vec[:] = n
+        shm.publish(vec, str(n).encode())
+    shm.close()

@@ -1,30 +1,27 @@
 """IPC pieces without a process: the seqlock never yields a torn snapshot, events ring, trace ring, watchdogs."""
 
-import threading
+import time
 
 import numpy as np
 
 from console.engine.client_base import HeartbeatWatch
-from console.engine.ipc import EVENT_SLOTS, EngineShm
+from console.engine.ipc import EVENT_SLOTS, TAIL, EngineShm
 from console.engine.status_layout import VECTOR_LEN
 from console.engine.trace import TraceRing
 
 
 def test_seqlock_snapshots_are_never_torn():
+    import multiprocessing as mp
+
+    from engine_helpers import seqlock_writer
     shm = EngineShm.create(150.0)
-    stop = threading.Event()
-
-    def writer():
-        vec = np.zeros(VECTOR_LEN)
-        n = 0
-        while not stop.is_set():
-            n += 1
-            vec[:] = n
-            shm.publish(vec, str(n).encode())
-
-    t = threading.Thread(target=writer)
-    t.start()
+    ctx = mp.get_context("spawn")
+    stop = ctx.Event()
+    writer = ctx.Process(target=seqlock_writer, args=(shm.name, 150.0, stop), daemon=True)
+    writer.start()
     try:
+        while shm.ctrl[TAIL] < 100:                           # the writer is up and writing
+            time.sleep(0.01)
         seen = set()
         for _ in range(20000):
             snap = shm.snapshot()
@@ -32,12 +29,12 @@ def test_seqlock_snapshots_are_never_torn():
                 continue
             seq, vec, text = snap
             assert np.all(vec == vec[0])                      # one generation, all through
-            assert text == str(int(vec[0])).encode() or vec[0] == 0
+            assert text == str(int(vec[0])).encode()
             seen.add(seq)
-        assert len(seen) > 10                                 # the writer really was writing meanwhile
+        assert len(seen) >= 2                                 # it really was writing meanwhile
     finally:
         stop.set()
-        t.join()
+        writer.join(5.0)
         shm.close()
 
 

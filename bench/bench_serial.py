@@ -1,7 +1,8 @@
-"""Serial card link: round-trip time over a pty (and TCP, side by side) and the highest 3-axis rate a pty sustains."""
+"""Serial card link: round-trip time over a pty and the highest 3-axis rate it sustains (TCP and SimCard as peers)."""
 
 from __future__ import annotations
 
+import os
 import re
 import statistics
 import subprocess
@@ -60,11 +61,14 @@ def round_trips_us(card, n: int) -> list[float]:
 
 
 def paced(card, rate_hz: float, seconds: float) -> tuple[int, int, bool]:
-    """Run read/write on the wall clock at rate_hz; (periods, missing replies, link still ok)."""
+    """Run read/write on the wall clock at rate_hz; (periods, missing replies, link ok and rate kept).
+
+    A host that cannot keep the rate falls behind its grid and would run back to back (still in
+    lockstep, so no reply would be missing): that counts as not sustained too."""
     period = 1.0 / rate_hz
     n = max(50, int(seconds * rate_hz))
     missing0 = card.stats()["missing"]
-    next_t = time.perf_counter()
+    start = next_t = time.perf_counter()
     ok = True
     for _ in range(n):
         next_t += period
@@ -77,13 +81,14 @@ def paced(card, rate_hz: float, seconds: float) -> tuple[int, int, bool]:
                 break
             if left > 0.0003:
                 time.sleep(left - 0.0002)
+    kept = time.perf_counter() - start <= n * period * 1.01 + period
     card.read()
-    return n, card.stats()["missing"] - missing0, ok
+    return n, card.stats()["missing"] - missing0, ok and kept
 
 
-def trial(path: str, rate_hz: float, seconds: float) -> tuple[int, int, bool]:
+def trial(path: str, rate_hz: float, seconds: float, link_args=("--pty",)) -> tuple[int, int, bool]:
     """One paced run against a fresh emulator process."""
-    emu = Emulator(path, "--pty")
+    emu = Emulator(path, *link_args)
     try:
         card = SerialCard(emu.path, load_profile(path), watchdog_s=max(0.05, 20 / rate_hz))
         card.open()
@@ -101,6 +106,26 @@ def pstats(values: list[float]) -> str:
             f"max {v[-1]:7.0f} us")
 
 
+def host_priority() -> tuple[str, object]:
+    """Run the paced host like the engine: SCHED_FIFO 50 on CPU 0 when permitted (restored afterwards)."""
+    saved = (os.sched_getscheduler(0), os.sched_getparam(0), os.sched_getaffinity(0))
+    try:
+        os.sched_setaffinity(0, {0})
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(50))
+        return "SCHED_FIFO 50, cpu 0", saved
+    except (AttributeError, OSError) as exc:
+        return f"normal priority ({exc})", saved
+
+
+def restore_priority(saved) -> None:
+    policy, param, cpus = saved
+    try:
+        os.sched_setscheduler(0, policy, param)
+        os.sched_setaffinity(0, cpus)
+    except (AttributeError, OSError):
+        pass
+
+
 def run(quick: bool = False) -> None:
     n_rtt = 300 if quick else 3000
     seconds = 0.3 if quick else 2.0
@@ -108,12 +133,7 @@ def run(quick: bool = False) -> None:
         work = Path(tmp)
         base = profile_at(150, work)
         profile = load_profile(base)
-        direct = SimCard(profile)
-        t0 = time.perf_counter()
-        for _ in range(n_rtt):
-            direct.read()
-            direct.write([10, -10, 5], True)
-        print(f"SimCard direct (peer, no link)   : {(time.perf_counter() - t0) / n_rtt * 1e6:7.1f} us per read+write")
+        print(f"link round trip: write a HOST_CYCLIC, read its CARD_CYCLIC back ({n_rtt} frames, lockstep):")
         for label, args in (("pty", ("--pty",)), ("tcp", ("--tcp", "0"))):
             emu = Emulator(base, *args)
             try:
@@ -121,25 +141,43 @@ def run(quick: bool = False) -> None:
                 card.open()
                 rtt = round_trips_us(card, n_rtt)
                 card.close()
-                print(f"round trip over {label:3s} ({n_rtt} frames): {pstats(rtt)}")
+                print(f"  {label:4s} {pstats(rtt)}")
             finally:
                 emu.close()
-        print(f"highest rate sustained, 3 axes, pty, paced on the wall clock ({seconds:g} s each, "
-              f"<= {SUSTAINED_MISSING:.1%} replies missing, link never lost):")
-        best = 0
-        for rate in RATES_HZ:
-            path = profile_at(rate, work)
-            results = [trial(path, rate, seconds) for _ in range(TRIALS)]
-            passed = sum(1 for n, missing, ok in results if ok and missing <= SUSTAINED_MISSING * n)
-            text = ", ".join(f"{m} missing{'' if ok else ' LOST'}" for n, m, ok in results)
-            print(f"  {rate:6d} Hz: {results[0][0]:6d} periods x {TRIALS}: {text} -> sustained in {passed}/{TRIALS}",
-                  flush=True)
-            if passed * 2 > TRIALS:
-                best = rate
-            elif passed == 0:
-                break
-        print(f"highest sustained rate over the pty (most trials pass): {best} Hz" + (" (the profile maximum)" if best == RATES_HZ[-1]
-                                                                    else ""))
+        direct = SimCard(profile)
+        t0 = time.perf_counter()
+        for _ in range(n_rtt):
+            direct.read()
+            direct.write([10, -10, 5], True)
+        print(f"  peer: SimCard in-process, no link: {(time.perf_counter() - t0) / n_rtt * 1e6:.1f} us per read+write")
+        policy, saved = host_priority()
+        print(f"highest rate sustained with 3 axes (host paced on the wall clock, {policy}; {seconds:g} s x "
+              f"{TRIALS} trials per rate; sustained = most trials with <= {SUSTAINED_MISSING:.1%} replies "
+              f"missing, the link never lost and the rate kept within 1 %):")
+        best = {"pty": 0, "tcp": 0}
+        live = {"pty": True, "tcp": True}
+        try:
+            for rate in RATES_HZ:
+                path = profile_at(rate, work)
+                cells = []
+                for label, args in (("pty", ("--pty",)), ("tcp", ("--tcp", "0"))):
+                    if not live[label]:
+                        cells.append(f"{label} -")
+                        continue
+                    results = [trial(path, rate, seconds, args) for _ in range(TRIALS)]
+                    passed = sum(1 for n, missing, ok in results if ok and missing <= SUSTAINED_MISSING * n)
+                    missing = sum(m for _, m, _ in results)
+                    cells.append(f"{label} {passed}/{TRIALS} ({missing} missing)")
+                    if passed * 2 > TRIALS:
+                        best[label] = rate
+                    if passed == 0:
+                        live[label] = False
+                print(f"  {rate:6d} Hz: " + "   ".join(f"{c:26s}" for c in cells), flush=True)
+                if not any(live.values()):
+                    break
+        finally:
+            restore_priority(saved)
+        print(f"highest sustained rate, 3 axes: pty {best['pty']} Hz, tcp (peer) {best['tcp']} Hz")
 
 
 if __name__ == "__main__":

@@ -154,3 +154,9 @@ async def test_estop_during_a_step_fails_the_wizard_and_changes_nothing(setup):
         assert "unchanged" in str(screen.query_one("#cal-step").render())
     assert path.read_bytes() == original
     assert client.engine.profile.backlash_mode == "takeup"   # put back although the machine is in E-stop
+
+
+def test_result_rows_flatten_nested_results():
+    from console.ui.calibrate.results import rows
+    out = dict(rows({"x": {"tau_s": 0.0295812, "steps": [{"dac": 8, "ok": True}]}, "map": [[0.0, 1.0, 2.0]] * 9}))
+    assert out == {"x.tau_s": "0.0295812", "x.steps[0]": "dac 8, ok True", "map": "9 rows"}

@@ -21,15 +21,17 @@ def rows(result: dict[str, Any], prefix: str = "") -> list[tuple[str, str]]:
                 for i, item in enumerate(value):
                     out.append((f"{name}[{i}]", ", ".join(f"{k} {_fmt(v)}" for k, v in item.items())))
             else:
-                out.append((name, f"{len(value)} rows" if len(value) > 6 else _fmt(value)))
+                out.append((name, f"{len(value)} rows" if len(value) > 6 else ", ".join(_fmt(v) for v in value)))
         else:
             out.append((name, _fmt(value)))
     return out
 
 
 def _fmt(value) -> str:
-    if isinstance(value, float):
-        return f"{value:.6g}"
+    if isinstance(value, (float, np.floating)):
+        return f"{float(value):.6g}"
+    if isinstance(value, list):
+        return "[" + ", ".join(_fmt(v) for v in value) + "]"
     return str(value)
 
 

@@ -233,7 +233,8 @@ class CalibrateScreen(Screen):
         w = self.wizard
         table = self.query_one("#cal-results", DataTable)
         table.clear()
-        for key, value in rows(w.result()):
+        extra = w.details() if hasattr(w, "details") else {}
+        for key, value in rows(w.result()) + rows(extra, "more."):
             table.add_row(key, value)
         self.query_one("#cal-plot", Static).update("\n".join(plots(w)))
         self.query_one("#cal-log", Static).update("\n".join(w.log[-12:]))

@@ -93,17 +93,28 @@ def fast_count(params, blocks, start):
         dcos = np.where(length[:, None] > 0, d / np.where(length > 0, length, 1.0)[:, None], 0.0)
     sdir = np.where(dcos > 1e-12, 1, np.where(dcos < -1e-12, -1, 0))
     end_dirs = sdir.copy()
-    takeup = params.mode == "takeup"
+    takeup = params.mode == "takeup" and any(b > 0 for b in params.backlash)
+    offset = params.mode == "offset"
+    owner, lengths, rates = [], [], []          # every arc piece, planned together below
+    arc_kind = int(Kind.ARC)
     for k, path in arcs.items():
         if not real[k]:
             continue
-        rate[k] = params.rate_blu(params.feed_for(int(Kind.ARC), float(feed[midx[k]]), path))
+        r = params.rate_blu(params.feed_for(arc_kind, float(feed[midx[k]]), path))
         pieces = arc_pieces(path, params.backlash) if takeup else [path]
         arcs[k] = pieces
-        per[k] = sum(_plan_samples(params, pc.length / blu, rate[k]) for pc in pieces)
-        end_dirs[k] = end_dirs_of(path)
-        sdir[k] = path.axis_dirs()[0]
-    if takeup and any(b > 0 for b in params.backlash):
+        for pc in pieces:
+            owner.append(k), lengths.append(pc.length / blu), rates.append(r)
+        if offset:                              # only the offset tail needs where arcs end
+            end_dirs[k] = end_dirs_of(path)
+        if takeup:                              # only the look-ahead needs where arcs start
+            sdir[k] = path.axis_dirs()[0]
+    if owner:
+        counts = plan_counts(lengths, rates, params.acl_blu, params.dcl_blu)
+        arc_rows = np.asarray(owner, dtype=np.int64)
+        per[np.unique(arc_rows)] = 0
+        np.add.at(per, arc_rows, counts)
+    if takeup:
         per = per + _takeup_samples(params, blocks, kind, midx, real, sdir, arcs, rate)
     per = np.where(real, per, 0)
     dwell = kind == int(Kind.DWELL)

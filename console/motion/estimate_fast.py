@@ -15,7 +15,6 @@ import numpy as np
 
 from console.gcode.canon import Kind
 from console.motion import trapezoid as T
-from console.motion.backlash import TakeupTracker
 from console.motion.path import LinePath, end_dirs_of, path_of
 from console.motion.stream import arc_pieces
 
@@ -155,46 +154,59 @@ def _plan_samples(params, delta_blu: float, rate_blu: float) -> int:
 
 
 def _takeup_samples(params, blocks, kind, midx, real, sdir, arcs, rate) -> np.ndarray:
-    """Samples of the takeup moves before each motion block: OpStream's rules, replayed."""
-    tracker = TakeupTracker(params.backlash)
-    out = np.zeros(len(midx), dtype=np.int64)
-    takeup_rate = params.rate_blu(params.profile.backlash_takeup_feed)
-    cache = {}
-    midx_l = midx.tolist()
-    pos_of = {j: k for k, j in enumerate(midx_l)}
-    kinds = kind.tolist()
-    real_l = real.tolist()
-    sdir_l = [tuple(r) for r in sdir.tolist()]
+    """Samples of the takeup moves before each motion block: TakeupTracker's rules as arrays.
+
+    Per axis the tracker's last direction is the latest non-zero value of the
+    sequence (effective start direction, end direction) over the pieces, so a
+    forward fill finds it; a takeup happens where the effective start direction
+    differs from it. The effective start direction is the piece's own, or, for
+    an axis idle in a block's first piece, the look-ahead block's (Fig. 3.8).
+    """
+    kinds = kind
     n = len(kinds)
-    stop_kinds = (int(Kind.END), int(Kind.STOP))
-    arc_kind = int(Kind.ARC)
-    for k, j in enumerate(midx_l):
-        if not real_l[k]:
-            continue
-        after = None
-        for m in range(j + 1, min(n, j + 9)):
-            km = kinds[m]
-            if km <= arc_kind:
-                q = pos_of[m]
-                if real_l[q]:
-                    after = sdir_l[q]
-                    break
-                continue
-            if km in stop_kinds:
-                break
-        pieces = arcs.get(k)                       # an arc's pieces (fast_count cut them)
-        if pieces is None:
-            dirs = ((sdir_l[k], sdir_l[k]),)
-        else:
-            dirs = [pc.axis_dirs() for pc in pieces]
-        total = 0
-        for i, (d0, d1) in enumerate(dirs):
-            t = tracker.before_move(d0, after if i == 0 else None)
-            if t is not None:
-                if t not in cache:
-                    length = LinePath(t[0], t[1]).length / params.blu
-                    cache[t] = _plan_samples(params, length, takeup_rate)
-                total += cache[t]
-            tracker.after_move(d1)
-        out[k] = total
+    rows = np.nonzero(real)[0]                    # real motion blocks (rows of midx)
+    raw = midx[rows]
+    # look-ahead: the next real motion block within 8 raw blocks, no M0/M2 in between
+    nxt = np.searchsorted(raw, raw + 1)
+    has = nxt < len(raw)
+    m = np.where(has, raw[np.minimum(nxt, len(raw) - 1)], n)
+    stops = np.cumsum((kinds == int(Kind.END)) | (kinds == int(Kind.STOP)))
+    mm = np.minimum(m, n) - 1
+    blocked = stops[np.maximum(mm, 0)] - stops[raw] > 0
+    ok = has & (m <= raw + 8) & ~blocked
+    after = np.where(ok[:, None], sdir[rows[np.minimum(nxt, len(raw) - 1)]], 0)
+    # pieces: (owner row, first?, d0, d1); a line is one piece, an arc its cuts
+    sd = sdir[rows]
+    count = np.ones(len(rows), dtype=np.int64)
+    arc_rows = [(r_i, arcs[k]) for r_i, k in enumerate(rows.tolist()) if k in arcs]
+    for r_i, pieces in arc_rows:
+        count[r_i] = len(pieces)
+    owner = np.repeat(np.arange(len(rows)), count)
+    start_of = np.cumsum(count) - count
+    first = np.zeros(len(owner), dtype=bool)
+    first[start_of] = True
+    d0 = sd[owner].astype(np.int64)
+    d1 = d0.copy()
+    for r_i, pieces in arc_rows:
+        for i, pc in enumerate(pieces):
+            d0[start_of[r_i] + i], d1[start_of[r_i] + i] = pc.axis_dirs()
+    eff = np.where((d0 == 0) & first[:, None], after[owner], d0)
+    # interleave (eff, d1) per piece, forward-fill the non-zero values from the initial +1
+    seq = np.empty((2 * len(owner) + 1, 3), dtype=np.int64)
+    seq[0] = 1
+    seq[1::2] = eff
+    seq[2::2] = d1
+    idx = np.where(seq != 0, np.arange(len(seq))[:, None], 0)
+    last = np.take_along_axis(seq, np.maximum.accumulate(idx, axis=0), axis=0)
+    has_bl = np.asarray([b > 0 for b in params.backlash])
+    take = (eff != 0) & (eff != last[0:-1:2]) & has_bl
+    subset = take[:, 0] * 1 + take[:, 1] * 2 + take[:, 2] * 4
+    takeup_rate = params.rate_blu(params.profile.backlash_takeup_feed)
+    cost = np.zeros(8, dtype=np.int64)
+    for sub in range(1, 8):
+        d = [params.backlash[i] if sub >> i & 1 else 0.0 for i in range(3)]
+        length = LinePath((0.0, 0.0, 0.0), d).length / params.blu
+        cost[sub] = _plan_samples(params, length, takeup_rate)
+    out = np.zeros(len(midx), dtype=np.int64)
+    np.add.at(out, rows[owner], cost[subset])
     return out

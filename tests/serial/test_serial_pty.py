@@ -206,3 +206,10 @@ def test_clear_faults_reconnects_after_a_lost_link(emulator_factory, profile, ca
     assert card.clear_faults()
     card.write([5, 5, 5], True)
     assert card.read().status.ok and card.latest.dac_applied == [5, 5, 5]
+
+
+def test_a_profile_wider_than_the_protocol_is_refused(emulator_factory, profile):
+    wide = dataclasses.replace(profile, dac_bits=20)
+    _, path = emulator_factory(FakePlant(wide), )
+    with pytest.raises(SerialCardError, match="at most 16"):
+        SerialCard(path, wide).open()

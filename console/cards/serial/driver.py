@@ -164,6 +164,8 @@ class SerialCard:
         wrong = [f"{k} {got} (profile {want})" for k, got, want in
                  (("protocol version", version, fr.PROTOCOL_VERSION), ("axes", axes, AXIS_COUNT),
                   ("counter bits", cbits, p.counter_bits), ("DAC bits", dbits, p.dac_bits)) if got != want]
+        if p.dac_bits > 16:
+            wrong.append(f"profile DAC bits {p.dac_bits} (protocol {fr.PROTOCOL_VERSION} carries at most 16)")
         if result != fr.OK or wrong:
             raise SerialCardError(f"card on {self.path} does not match: {', '.join(wrong) or f'result {result}'}")
         self._codec = fr.CardCyclicCodec(cbits, bool(caps & fr.CAP_TABLE_POS))

@@ -106,8 +106,12 @@ class CardEmulator:
         if self._wake_r in ready:
             os.read(self._wake_r, 64)
         if fd is not None and not self.link.closed:
-            self.link.poll()
-            data = self.link.recv()
+            try:
+                self.link.poll()
+                data = self.link.recv()
+            except OSError:              # the link broke under us: as good as unplugged
+                self.link.close()
+                data = b""
             if data:
                 self._receive(data)
         self._clock(time.monotonic())

@@ -40,16 +40,20 @@ def test_z_homing_repeats_within_one_blu_from_random_starts(profile):
     assert max(motors) - min(motors) <= blu
 
 
+def _with_x_switch(profile, home_switch):
+    sim_x = dataclasses.replace(profile.sim.axes["x"], home_switch=home_switch)
+    return dataclasses.replace(profile, sim=dataclasses.replace(profile.sim, axes={**profile.sim.axes, "x": sim_x}))
+
+
 def test_x_homing_repeats_with_a_well_placed_switch(profile):
-    # lc30a's simulated x switch sits exactly on an index mark (the engine warns);
-    # moved by half a revolution, homing must repeat to the count.
-    sim_x = dataclasses.replace(profile.sim.axes["x"], home_switch=-0.255)
-    moved = dataclasses.replace(profile, sim=dataclasses.replace(profile.sim, axes={**profile.sim.axes, "x": sim_x}))
+    # lc30a's simulated x switch sits half a revolution from an index mark:
+    # homing must repeat to the count.
+    assert profile.sim.axes["x"].home_switch == pytest.approx(-0.255)
     rng = random.Random(7)
     blu = profile.axes["x"].units_per_count
     motors = []
     for _ in range(10):
-        st, motor, events = _home_once(moved, "x", x=rng.uniform(-0.2, 0.6))
+        st, motor, events = _home_once(profile, "x", x=rng.uniform(-0.2, 0.6))
         assert st.homed[0]
         assert not [e for e in events if e.kind == "homed"][0].data["ambiguous"]
         motors.append(motor)
@@ -57,7 +61,7 @@ def test_x_homing_repeats_with_a_well_placed_switch(profile):
 
 
 def test_switch_on_an_index_mark_is_warned(profile):
-    st, _, events = _home_once(profile, "x")
+    st, _, events = _home_once(_with_x_switch(profile, -0.25), "x")   # exactly on a mark
     assert st.homed[0]
     homed = [e for e in events if e.kind == "homed"][0]
     assert homed.data["ambiguous"]

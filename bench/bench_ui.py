@@ -35,21 +35,26 @@ async def _measure(profile, size, seconds: float) -> dict:
             dro, plot = app.main.query_one("#dro"), app.main.query_one("#plot")
             await asyncio.sleep(0.5)
             renders0, redraws0, polls0 = dro.renders, plot.redraws, app.main._polls
+            xs = [app.link.snapshot.status.machine_pos[0]]
             cpu0, wall0 = time.process_time(), time.perf_counter()
             direction, next_flip = 1, wall0 + 1.0
             while time.perf_counter() - wall0 < seconds:
                 if time.perf_counter() > next_flip:   # back and forth so the DRO keeps changing
                     direction, next_flip = -direction, next_flip + 1.0
-                await pilot.press("right" if direction > 0 else "left")  # a key repeat renews the jog
+                # a key repeat renews the jog; simulate_key posts it like a terminal would (pilot.press waits
+                # for the app to go idle, which a live DRO never does, and would pace the test itself)
+                app.simulate_key("right" if direction > 0 else "left")
                 await asyncio.sleep(0.1)
+                xs.append(app.link.snapshot.status.machine_pos[0])
             wall = time.perf_counter() - wall0
             cpu = time.process_time() - cpu0
             status = app.link.snapshot.status
             polls = app.main._polls
+            travel = max(xs) - min(xs)
             return {"size": f"{size[0]}x{size[1]}", "virtual": virtual, "wall_s": wall,
                     "dro_hz": (dro.renders - renders0) / wall, "plot_hz": (plot.redraws - redraws0) / wall,
                     "cpu_pct": 100.0 * cpu / wall, "poll_hz": (polls - polls0) / wall,
-                    "log": [s.text for s in app.main.query_one("#log").lines][-3:], "engine_hz": status.loop.rate_hz,
+                    "travel": travel, "engine_hz": status.loop.rate_hz,
                     "policy": status.loop.policy, "state": status.state.value}
     finally:
         client.close()
@@ -62,13 +67,15 @@ def run(quick: bool = False) -> None:
           f"per size (headless Textual, the full render pipeline runs)")
     rows = [asyncio.run(_measure(profile, size, seconds)) for size in ((80, 24), (160, 48))]
     print(f"{'size':>8} {'DRO refresh/s':>14} {'plot redraw/s':>14} {'UI CPU % core':>14} "
-          f"{'engine Hz':>10}  engine")
+          f"{'engine Hz':>10} {'X range':>8}  engine")
     for r in rows:
         where = "in UI process (virtual, CPU included)" if r["virtual"] else f"own process ({r['policy']})"
         print(f"{r['size']:>8} {r['dro_hz']:>14.1f} {r['plot_hz']:>14.1f} {r['cpu_pct']:>14.1f} "
-              f"{r['engine_hz']:>10.0f}  {where}; state {r['state']}")
+              f"{r['engine_hz']:>10.0f} {r['travel']:>8.2f}  {where}; state {r['state']}")
     worst_hz = min(r["dro_hz"] for r in rows)
     worst_cpu = max(r["cpu_pct"] for r in rows)
+    print("(DRO refresh = repaints of the DRO widget, which repaints only when a shown value changes; "
+          "UI CPU = time.process_time of the UI process: Textual, the engine thread, the client)")
     print(f"goal: >= {GOAL_REFRESH_HZ:.0f} refreshes/s -> {'met' if worst_hz >= GOAL_REFRESH_HZ else 'MISSED'}"
           f" ({worst_hz:.1f}); < {GOAL_CPU_PCT:.0f}% of one core -> "
           f"{'met' if worst_cpu < GOAL_CPU_PCT else 'MISSED'} ({worst_cpu:.1f}%)")

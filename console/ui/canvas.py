@@ -46,49 +46,68 @@ class BrailleCanvas:
 
     def polyline(self, dx: np.ndarray, dy: np.ndarray, style: str, max_dots: int = 200_000) -> None:
         """Add a layer with straight segments joining consecutive points (NaN breaks the line)."""
-        self.points(*segment_dots(np.asarray(dx, float), np.asarray(dy, float), max_dots), style)
+        self.points(*segment_dots(np.asarray(dx, float), np.asarray(dy, float), max_dots,
+                                  bounds=(self.dots_x, self.dots_y)), style)
 
     def label(self, row: int, col: int, text: str, style: str = "") -> None:
         self._labels.append((row, col, text, style))
 
     def render(self) -> Text:
+        out = Text(no_wrap=True, overflow="crop")
+        for r, runs in enumerate(self.rows()):
+            for text, style in runs:
+                out.append(text, style or None)
+            if r < self.height - 1:
+                out.append("\n")
+        return out
+
+    def rows(self) -> list[tuple[tuple[str, str], ...]]:
+        """Each row as runs of (text, style): cheap to compare, cheap to turn into strips."""
         bits = np.zeros((self.height, self.width), dtype=np.uint8)
         owner = np.full((self.height, self.width), -1, dtype=np.int16)
         for index, (mask, _style) in enumerate(self._layers):
             bits |= mask
             owner[mask != 0] = index
-        rows = [[chr(0x2800 + int(b)) if b else " " for b in row] for row in bits]
-        styles = [[self._layers[o][1] if o >= 0 else "" for o in row] for row in owner]
-        for row, col, text, style in self._labels:
+        codes = np.where(bits != 0, 0x2800 + bits.astype(np.int32), 32)
+        styles = [style for _mask, style in self._layers]
+        chars = [list(map(chr, row)) for row in codes.tolist()]
+        owners = owner.tolist()
+        for row, col, text, style in self._labels:   # labels overwrite dots
             if 0 <= row < self.height:
                 for i, ch in enumerate(text):
                     if 0 <= col + i < self.width:
-                        rows[row][col + i] = ch
-                        styles[row][col + i] = style
-        out = Text(no_wrap=True, overflow="crop")
+                        chars[row][col + i] = ch
+                        owners[row][col + i] = -2 - len(styles)
+                        styles.append(style)
+        out = []
         for r in range(self.height):
-            _append_runs(out, rows[r], styles[r])
-            if r < self.height - 1:
-                out.append("\n")
+            runs, start, row_owner = [], 0, owners[r]
+            for i in range(1, self.width + 1):
+                if i == self.width or row_owner[i] != row_owner[start]:
+                    o = row_owner[start]
+                    style = styles[o] if o >= 0 else (styles[-2 - o] if o <= -2 else "")
+                    runs.append(("".join(chars[r][start:i]), style))
+                    start = i
+            out.append(tuple(runs))
         return out
 
 
-def _append_runs(out: Text, chars: list[str], styles: list[str]) -> None:
-    start = 0
-    for i in range(1, len(chars) + 1):
-        if i == len(chars) or styles[i] != styles[start]:
-            out.append("".join(chars[start:i]), styles[start] or None)
-            start = i
+def segment_dots(dx: np.ndarray, dy: np.ndarray, max_dots: int,
+                 bounds: tuple[int, int] | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Dot coordinates along the segments of a polyline, about one dot apart (vectorised).
 
-
-def segment_dots(dx: np.ndarray, dy: np.ndarray, max_dots: int) -> tuple[np.ndarray, np.ndarray]:
-    """Dot coordinates along the segments of a polyline, about one dot apart (vectorised)."""
+    bounds: (width, height) in dots; segments wholly to one side of the canvas are dropped first.
+    """
     if dx.size == 0:
         return np.zeros(0, np.int64), np.zeros(0, np.int64)
     if dx.size == 1:
         return np.rint(dx).astype(np.int64), np.rint(dy).astype(np.int64)
     x0, y0, x1, y1 = dx[:-1], dy[:-1], dx[1:], dy[1:]
     ok = np.isfinite(x0) & np.isfinite(y0) & np.isfinite(x1) & np.isfinite(y1)
+    if bounds is not None:
+        w, h = bounds
+        ok &= ~((x0 < 0) & (x1 < 0)) & ~((x0 >= w) & (x1 >= w)) & ~((y0 < 0) & (y1 < 0)) & \
+            ~((y0 >= h) & (y1 >= h))
     x0, y0, x1, y1 = x0[ok], y0[ok], x1[ok], y1[ok]
     if x0.size == 0:
         return np.zeros(0, np.int64), np.zeros(0, np.int64)

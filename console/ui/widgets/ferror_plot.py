@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 from rich.text import Text
-from textual.widget import Widget
 
 from console.ui.canvas import BrailleCanvas
+from console.ui.widgets.canvas_widget import CanvasWidget
 
 AXIS_STYLES = ("red", "green", "dodger_blue1")
 CONTOUR_STYLE = "yellow"
@@ -25,7 +25,7 @@ def contour_error(trace: np.ndarray) -> np.ndarray:
     return np.linalg.norm(err - along * unit, axis=1)
 
 
-class FerrorPlot(Widget):
+class FerrorPlot(CanvasWidget):
     """Redrawn from the engine's trace buffer whenever a new trace arrives (>= 10 Hz)."""
 
     def __init__(self, ferror_limit: float, window_s: float = 5.0, **kwargs):
@@ -33,25 +33,13 @@ class FerrorPlot(Widget):
         self.limit = ferror_limit
         self.window_s = window_s
         self._trace = np.zeros(0)
-        self.redraws = 0
-        self._text: Text | None = None
-        self._text_size = None
 
     def show(self, trace: np.ndarray) -> None:
         """Repaint only when the picture changed: a machine at rest scrolls zeros, which look the same."""
         self._trace = trace
-        text = self._build_text()
-        if text != self._text:
-            self._text, self._text_size = text, self.size
-            self.refresh()
+        self.update_picture()
 
-    def render(self) -> Text:
-        self.redraws += 1
-        if self._text is None or self._text_size != self.size:
-            self._text, self._text_size = self._build_text(), self.size
-        return self._text
-
-    def _build_text(self) -> Text:
+    def build(self) -> tuple[Text, list]:
         width, height = self.size.width, max(self.size.height - 1, 1)
         canvas = BrailleCanvas(width, height)
         tr = self._trace
@@ -79,6 +67,5 @@ class FerrorPlot(Widget):
             out.append(axis, style)
         out.append(" contour", CONTOUR_STYLE)
         out.append(f" lim \u00b1{self.limit:g}", LIMIT_STYLE)
-        out.append(f" pk {peak:.4f}\n", "dim")
-        out.append_text(canvas.render())
-        return out
+        out.append(f" pk {peak:.4f}", "dim")
+        return out, canvas.rows()

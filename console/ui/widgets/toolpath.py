@@ -6,9 +6,9 @@ import time
 
 import numpy as np
 from rich.text import Text
-from textual.widget import Widget
 
 from console.ui.canvas import BrailleCanvas
+from console.ui.widgets.canvas_widget import CanvasWidget
 from console.ui.toolpath_geometry import VIEWS, Toolpath, project
 
 _FEED, _RAPID, _BACK, _TOOL, _LIMIT, _EXTENT = "green", "grey50", "cyan", "bold red", "magenta", "blue"
@@ -16,8 +16,8 @@ BACKPLOT_POINTS = 20_000
 PREVIEW_PERIOD_S = 0.1
 
 
-class ToolpathView(Widget):
-    """Scaled to the program (the tool alone without one); static layers cached; at most 10 redraws a second."""
+class ToolpathView(CanvasWidget):
+    """Scaled to the program (the machine travel without one); static layers cached; <= 10 redraws a second."""
 
     def __init__(self, soft_min, soft_max, **kwargs):
         super().__init__(**kwargs)
@@ -37,12 +37,12 @@ class ToolpathView(Widget):
 
     def clear_backplot(self) -> None:
         self._back = np.zeros((0, 3))
-        self.refresh()
+        self.update_picture(force=True)
 
     def cycle_view(self) -> str:
         names = list(VIEWS)
         self.view = names[(names.index(self.view) + 1) % len(names)]
-        self.refresh()
+        self.update_picture(force=True)
         return self.view
 
     def move_tool(self, pos, trail: bool, force: bool = False) -> None:
@@ -54,9 +54,9 @@ class ToolpathView(Widget):
             now = time.monotonic()
             if force or now - self._last_refresh_s >= PREVIEW_PERIOD_S:  # the preview need not follow at DRO rate
                 self._last_refresh_s = now
-                self.refresh()
+                self.update_picture()
 
-    def render(self) -> Text:
+    def build(self) -> tuple[Text, list]:
         width, height = self.size.width, max(self.size.height - 1, 1)
         canvas = BrailleCanvas(width, height)
         h, v = VIEWS[self.view]
@@ -82,17 +82,15 @@ class ToolpathView(Widget):
             out.append(" decimated", "dim")
         if not (0 <= tx < canvas.dots_x and 0 <= ty < canvas.dots_y):
             out.append(" tool off view", "bold red")
-        out.append("\n")
-        out.append_text(canvas.render())
-        return out
+        return out, canvas.rows()
 
     def _transform(self, canvas, h, v):
-        """Machine (h, v) -> dots, scaled to the toolpath (or the tool alone when no program)."""
+        """Machine (h, v) -> dots, scaled to the toolpath (the soft-limit box when no program)."""
         tp = self.toolpath
         if tp:
             lo, hi = np.array(tp.extents_min), np.array(tp.extents_max)
-        else:
-            lo = hi = self.tool
+        else:  # no program: the machine's travel, so the view (and its cache) stays put as the tool moves
+            lo, hi = self.soft_min, self.soft_max
         span = max(hi[h] - lo[h], hi[v] - lo[v], 1e-3) * 1.1
         scale = min((canvas.dots_x - 1) / span, (canvas.dots_y - 1) / span)
         cx, cy = (lo[h] + hi[h]) / 2, (lo[v] + hi[v]) / 2

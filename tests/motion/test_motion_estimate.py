@@ -90,3 +90,10 @@ def test_fig3_10_logo_estimate_matches_the_planner(lc30a):
     pl = Planner(lc30a, prog.blocks, (0, 0, 0), dialect=prog.dialect)
     run(pl)
     assert count_samples(lc30a, prog.blocks, (0, 0, 0), prog.dialect) == pl.samples
+
+
+def test_a_list_of_blocks_works_like_the_array(lc30a):
+    blocks = [line(1, (0.2, 0.1, 0), 12), arc(2, (0.4, 0.1, 0), (0.3, 0.1, 0), 12)]
+    pl = Planner(lc30a, blocks, (0, 0, 0))
+    run(pl)
+    assert pl.samples == count_samples(lc30a, blocks) == count_samples(lc30a, program(*blocks)) > 0

@@ -85,13 +85,18 @@ class CardEmulator:
             while not self._stop.is_set():
                 self.step()
         finally:
-            self.link.close()
-            self.card.close()
-            for fd in (self._wake_r, self._wake_w):
-                try:
-                    os.close(fd)
-                except OSError:
-                    pass
+            self.close()
+
+    def close(self) -> None:
+        """Release the link, the wrapped card and the wake-up pipe."""
+        self.link.close()
+        self.card.close()
+        for fd in (self._wake_r, self._wake_w):
+            try:
+                os.close(fd)
+            except OSError:
+                pass
+        self._wake_r = self._wake_w = -1
 
     def step(self) -> None:
         """Wait for bytes or the next clock event, then handle both."""

@@ -1,21 +1,10 @@
-"""Fixtures for the simulator tests: the lc30a profile and a helper that builds LINE blocks."""
+"""Fixtures for the simulator tests: the lc30a profile."""
 
 import pytest
 
-from console.gcode.canon import Block, Kind, blocks_to_array
 from console.profile import load_profile
 
 
 @pytest.fixture(scope="session")
 def lc30a():
     return load_profile("lc30a")
-
-
-def line_blocks(start, moves, feed_per_min):
-    """LINE blocks from start through each (dx, dy, dz) in turn."""
-    here = list(start)
-    out = []
-    for n, d in enumerate(moves, 1):
-        here = [h + v for h, v in zip(here, d)]
-        out.append(Block(Kind.LINE, n, end=tuple(here), feed=feed_per_min))
-    return blocks_to_array(out)

@@ -4,7 +4,7 @@ import dataclasses
 
 import numpy as np
 import pytest
-from conftest import line_blocks
+from sim_blocks import line_blocks
 
 from console.offline.runner import simulate
 

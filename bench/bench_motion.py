@@ -50,15 +50,18 @@ def _measure(name: str, n_lines: int, size: float, feed: float) -> None:
     # per-tick cost where blocks change (the next trapezoid is planned inside a tick)
     pl = Planner(prof, blocks[: min(2000, n_lines)], (0.0, 0.0, 0.0))
     times, change, clock = [], [], time.perf_counter
-    last, prev_dt = -1, 0.0
+    last, prev_dt, since, fetch = -1, 0.0, 0, {1: [], 2: []}
     while True:
         a = clock()
         more = pl.tick()
         dt_tick = clock() - a
         times.append(dt_tick)
-        if pl.block_index != last:          # the tick before finished a block and planned this one
+        since += 1
+        if pl.block_index != last:          # the tick before finished a block and started this one
             change.append(prev_dt)
-            last = pl.block_index
+            last, since = pl.block_index, 0
+        elif since in (1, 2):               # samples 2 and 3 of a move prepare the next block
+            fetch[since].append(dt_tick)
         prev_dt = dt_tick
         if not more:
             break
@@ -66,10 +69,12 @@ def _measure(name: str, n_lines: int, size: float, feed: float) -> None:
     change.sort()
     p99, p999 = times[int(0.99 * len(times))], times[int(0.999 * len(times))]
     chg = change[len(change) // 2]
+    pre = [sorted(f)[len(f) // 2] if f else 0.0 for f in fetch.values()]
     cb = profile_chord_bound(prof)
     print(f"{name:14s} {prof.sample_hz:6.0f} Hz  {n_lines:7d} lines  {n:9d} samples  "
           f"{n / dt:10.0f} samples/s  {dt / n * 1e6:6.2f} us/sample  tick p99 {p99 * 1e6:.1f} us "
-          f"p99.9 {p999 * 1e6:.1f} us max {times[-1] * 1e6:.0f} us, block-change tick median {chg * 1e6:.1f} us "
+          f"p99.9 {p999 * 1e6:.1f} us max {times[-1] * 1e6:.0f} us, block-change tick median {chg * 1e6:.1f} us, "
+          f"prefetch ticks median {pre[0] * 1e6:.1f} + {pre[1] * 1e6:.1f} us "
           f"(wall clock)  "
           f"backlash={prof.backlash_mode}")
     print(f"{'':14s} estimate_time_s {est:9.1f} s program time in {t_est:.2f} s CPU "

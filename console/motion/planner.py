@@ -179,6 +179,8 @@ class Planner(PlannerControls):
         if done:
             self._v = 0.0
             self._op_done(op)
+        elif self._nominal and (self._k == 2 or self._k == 3):
+            self._prefetch(self._k - 1)
         elif v == 0.0 and self.state is PlannerState.HOLDING:
             self.feed_per_min = 0.0
             self._rest_now()
@@ -230,27 +232,46 @@ class Planner(PlannerControls):
         """The last sample of a move is the end point itself (no rounding left in ref)."""
         self._rx, self._ry, self._rz = self._px + self._cx, self._py + self._cy, self._pz + self._cz
 
+    def _extend_queue(self) -> bool:
+        """Append the next block's ops to the queue (dropping the ones already run)."""
+        ops = self._stream.next_ops()
+        if ops is None:
+            return False
+        self._queue = self._queue[self._qi:] + ops
+        self._qi = 0
+        return True
+
     def _next_op(self):
         while self._qi >= len(self._queue):
-            ops = self._stream.next_ops()
-            if ops is None:
+            if not self._extend_queue():
                 return None
-            self._queue, self._qi = ops, 0
         op = self._queue[self._qi]
         self._qi += 1
         return op
+
+    def _prefetch(self, step: int) -> None:
+        """Spread the next block's preparation over the samples of this move.
+
+        Step 1 reads the next block into ops, step 2 plans their trapezoids, so
+        the sample that ends this move only has to start the next one.
+        """
+        if step == 1:
+            if self._qi >= len(self._queue):
+                self._extend_queue()
+        else:
+            for op in self._queue[self._qi:]:
+                if op.kind == O.MOVE or op.kind == O.TAKEUP:
+                    op.trap(self._acl, self._dcl)
 
     def _more_to_run(self) -> bool:
         """Does anything that takes samples or waits come after this? (single block at the end)."""
         i = self._qi
         while True:
             while i >= len(self._queue):
-                ops = self._stream.next_ops()
-                if ops is None:
+                before = self._qi
+                if not self._extend_queue():
                     return False
-                self._queue = self._queue[self._qi:] + ops     # keep what is not run yet
-                i -= self._qi
-                self._qi = 0
+                i -= before
             op = self._queue[i]
             if op.kind in (O.MOVE, O.TAKEUP, O.STOP) or (op.kind == O.DWELL and op.samples > 0):
                 return True

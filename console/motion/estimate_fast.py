@@ -114,7 +114,7 @@ def fast_count(params, blocks, start):
         per[np.unique(arc_rows)] = 0
         np.add.at(per, arc_rows, counts)
     if takeup:
-        per = per + _takeup_samples(params, blocks, kind, midx, real, sdir, arcs, rate)
+        per = per + _takeup_samples(params, kind, midx, real, sdir, arcs)
     per = np.where(real, per, 0)
     dwell = kind == int(Kind.DWELL)
     dw = np.zeros(n, dtype=np.int64)
@@ -153,7 +153,7 @@ def _plan_samples(params, delta_blu: float, rate_blu: float) -> int:
     return 0 if trap is None else trap.samples
 
 
-def _takeup_samples(params, blocks, kind, midx, real, sdir, arcs, rate) -> np.ndarray:
+def _takeup_samples(params, kinds, midx, real, sdir, arcs) -> np.ndarray:
     """Samples of the takeup moves before each motion block: TakeupTracker's rules as arrays.
 
     Per axis the tracker's last direction is the latest non-zero value of the
@@ -162,7 +162,6 @@ def _takeup_samples(params, blocks, kind, midx, real, sdir, arcs, rate) -> np.nd
     differs from it. The effective start direction is the piece's own, or, for
     an axis idle in a block's first piece, the look-ahead block's (Fig. 3.8).
     """
-    kinds = kind
     n = len(kinds)
     rows = np.nonzero(real)[0]                    # real motion blocks (rows of midx)
     raw = midx[rows]

@@ -55,21 +55,20 @@ class PitchWizard(Wizard):
                  f"{len(self.check)} points (nodes and midpoints)", self._verify),
         ]
 
-    def _traverse(self, where: np.ndarray, table: PitchTable | None) -> Iterator[float]:
+    def _traverse(self, where: np.ndarray) -> Iterator[float]:
         """Table-minus-command error at each point, approached in + and then in -, as one program.
 
         A program (not jogs) so the planner's backlash compensation acts, as it
-        will when parts are cut. The engine does not apply `pitch_map` yet, so
-        with a table the program's targets carry the trims themselves: exactly
-        the correction the engine should add to the reference.
+        will when parts are cut. The targets are the nominal points: whatever
+        pitch map the engine holds (none, or the new table) is applied by the
+        engine to the servo reference, as it will be when cutting.
         """
         letter = self.axis.upper()
         lines, stops = ["G90"], {}
         for direction, order in ((1, where), (-1, where[::-1])):
             lines.append(f"G1 {letter}{order[0] - direction * self.margin:.6f} F{self.feed:g}")
             for p in order:
-                trim = table.trim(p, direction) if table is not None else 0.0
-                lines.append(f"G1 {letter}{p + trim:.6f}")
+                lines.append(f"G1 {letter}{p:.6f}")
                 lines.append(f"G4 P{DWELL_S:g}")
                 stops[len(lines)] = (direction, p)
         lines.append("M2")
@@ -90,7 +89,7 @@ class PitchWizard(Wizard):
         command(self.client, "set_axis", axis=self.axis, pitch_map=[])
         original = [[p.pos, p.fwd, p.rev] for p in self.profile.axes[self.axis].pitch_map]
         self.on_cancel(lambda: self.client.command("set_axis", axis=self.axis, pitch_map=original))
-        fwd, rev = yield from self._traverse(self.nodes, None)
+        fwd, rev = yield from self._traverse(self.nodes)
         self.err_before = (fwd, rev)
         self.ref_error = float(fwd[0])
         self.table = build_table(self.nodes, fwd, rev)
@@ -100,7 +99,7 @@ class PitchWizard(Wizard):
         if self.table is None:
             raise WizardError("measure first")
         command(self.client, "set_axis", axis=self.axis, pitch_map=self.table.rows())
-        fwd, rev = yield from self._traverse(self.check, self.table)
+        fwd, rev = yield from self._traverse(self.check)
         self.err_after = (fwd, rev)
         self.note(f"peak error with the map {self.peak_after:.5f}")
 

@@ -7,13 +7,14 @@ from typing import Any, Iterator
 
 import numpy as np
 
-from console.calibration.machine import axis_index, command, power_on, settle
+from console.calibration.machine import at_rest, axis_index, command, power_on, settle, wait_until
 from console.calibration.tau_fit import DriveFit, StepFit, combine_steps, fit_step
 from console.calibration.wizard import Step, Wizard, WizardError
 
 STEP_DAC_COUNTS = (8, 16, 24, 32, 48, 64, 96, 127)   # increasing voltage steps, as Fig. 2.7, on an 8-bit DAC
 STEP_S = 0.4                                          # > 10 tau: the speed has settled
-REST_S = 0.5
+REST_S = 0.1             # after the engine reports the axis at rest (it coasts with DAC 0 to rest first)
+COAST_TIMEOUT_S = 15.0
 
 
 class TauWizard(Wizard):
@@ -57,9 +58,13 @@ class TauWizard(Wizard):
         self.traces[axis] = []
         for n, size in enumerate(self.dac_steps):
             dac = size if n % 2 == 0 else -size
+            t0 = self.client.status().time_s
             command(self.client, "open_loop", axis=axis, dac_counts=dac, duration_s=STEP_S)
-            yield from settle(self.client, STEP_S + REST_S)
-            t, pos = self._step_samples(i, dac, STEP_S + REST_S + 0.1, ax.counts_per_unit)
+            yield from settle(self.client, STEP_S)
+            yield from wait_until(self.client, at_rest, COAST_TIMEOUT_S, f"{axis} coasting to rest")
+            yield from settle(self.client, REST_S)
+            span_s = self.client.status().time_s - t0 + 0.1
+            t, pos = self._step_samples(i, dac, span_s, ax.counts_per_unit)
             tau, speed, res = fit_step(t, pos)
             speed = abs(speed)
             fits.append(StepFit(size, size * kdac, tau, speed, res, len(t), speed / tau))

@@ -5,11 +5,14 @@ from __future__ import annotations
 import dataclasses
 import math
 
+import numpy as np
+
 from console.engine.api import AutoState, TaskState
 from console.engine.faults import axis_max_feed
 from console.engine.homing import HomingSource
 from console.engine.jog import JogSource
 from console.engine.openloop import OpenLoopSource
+from console.engine.pitch import validate_pitch_map
 
 S = TaskState
 AXES = ("x", "y", "z")
@@ -80,7 +83,7 @@ def machine_on(eng):
     if eng.state in AMPS_ON:
         raise Refused("machine is already on")
     need(eng, S.OFF)
-    eng.ref[:] = eng.actual
+    eng.ref[:] = eng.actual - np.array(eng.pitch.trim)   # the servo reference starts where the axis is
     eng.path_ref[:] = eng.actual - eng.comp
     eng.clu.reset(eng.raw)
     eng.enabled = True
@@ -184,6 +187,7 @@ def set_axis(eng, axis, **params):
     unknown = set(params) - CLU_PARAMS - {"backlash", "pitch_map"}
     if unknown:
         raise Refused(f"unknown axis parameter(s): {', '.join(sorted(unknown))}")
+    # every value is checked before anything changes: a refusal leaves the axis as it was
     clu = {k: number(v, k, -1e6, 1e6) for k, v in params.items() if k in CLU_PARAMS}
     changes = {}
     if "backlash" in params:
@@ -191,9 +195,14 @@ def set_axis(eng, axis, **params):
     if "gain_factor" in params:
         changes["gain_factor"] = clu["gain_factor"]
     if "pitch_map" in params:
-        changes["pitch_map"] = tuple(params["pitch_map"])
+        try:
+            changes["pitch_map"] = validate_pitch_map(params["pitch_map"], eng.profile.axes[AXES[i]].pitch)
+        except ValueError as exc:
+            raise Refused(f"{AXES[i]} {exc}") from None
     if clu:
         eng.clu.set_axis(i, **clu)
+    if "pitch_map" in changes:
+        eng.pitch.set_map(i, changes["pitch_map"])
     if changes:
         name = AXES[i]
         axes = dict(eng.profile.axes)
@@ -211,7 +220,7 @@ def touch_off(eng, axis, value):
     need(eng, S.OFF, S.IDLE)
     i = axis_index(axis)
     value = number(value, "value", -1e6, 1e6)
-    machine = float(eng.actual[i] - (eng.ref[i] - eng.path_ref[i]))
+    machine = float(eng.actual[i] - eng.pitch.trim[i] - (eng.ref[i] - eng.path_ref[i]))
     eng.work_offset[i] = machine - value
     eng.emit("message", f"G54 {AXES[i]} offset set: {AXES[i]} now reads {value:g}",
              axis=AXES[i], offset=eng.work_offset[i])

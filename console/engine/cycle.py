@@ -9,6 +9,7 @@ import numpy as np
 
 from console.engine.api import AutoState, TaskState
 from console.engine.faults import FaultMonitor
+from console.engine.pitch import PitchComp
 from console.servo.counter import CounterUnwrapper
 
 AXES = ("x", "y", "z")
@@ -40,6 +41,7 @@ class Engine:
         self._cpu = self.cpu.tolist()
         self.unwrap = [CounterUnwrapper(profile.counter_bits) for _ in AXES]
         self.faults = FaultMonitor(profile)
+        self.pitch = PitchComp(profile)      # refuses a bad pitch_map in the profile (ValueError)
         self.seated = False
         # state
         self.state = TaskState.ESTOP
@@ -58,7 +60,8 @@ class Engine:
         self.program = None                  # ProgramBuffer once loaded
         self.client_lost = False
         # per-sample numbers (units, units/s, units/s^2)
-        self.ref = np.zeros(3)
+        self.ref = np.zeros(3)               # commanded motor position (backlash included, pitch trim not)
+        self.servo_ref = np.zeros(3)         # what the CLU follows: ref + pitch trim (traced as "ref")
         self.path_ref = np.zeros(3)
         self.comp = np.zeros(3)              # backlash offset (motor - path) the last program left in place
         self.mech_dir = [1, 1, 1]            # direction of each axis's last move: which side the nut bears on
@@ -166,14 +169,21 @@ class Engine:
         # 4. advance the motion source
         if self.enabled:
             self._advance()
+            self.pitch.follow(self.path_ref, self.homed)     # step 4 includes the pitch correction
         else:
-            self.ref[:] = self.actual        # amps off: the reference follows the axis
-            self.path_ref[:] = self.actual - self.comp
+            self.pitch.seat(self.actual - self.comp, self.homed)
+            trim = self.pitch.trim
+            self.ref[:] = (self.actual[0] - trim[0], self.actual[1] - trim[1], self.actual[2] - trim[2])
+            self.path_ref[:] = self.ref - self.comp          # amps off: the reference follows the axis
             self.vel[:] = 0.0
             self.acc[:] = 0.0
+        trim = self.pitch.trim
+        r = self.ref.tolist()
+        r = [r[0] + trim[0], r[1] + trim[1], r[2] + trim[2]]
+        self.servo_ref[:] = r
         # 5. CLU: PID per axis -> DAC counts
         c0, c1, c2 = self._cpu
-        r, v, a = self.ref.tolist(), self.vel.tolist(), self.acc.tolist()
+        v, a = self.vel.tolist(), self.acc.tolist()
         dac = self.clu.update_list(raw, (r[0] * c0, r[1] * c1, r[2] * c2), (v[0] * c0, v[1] * c1, v[2] * c2),
                                    (a[0] * c0, a[1] * c1, a[2] * c2))
         if self.enabled:
@@ -183,7 +193,7 @@ class Engine:
                 self.dac[src.axis] = src.dac_counts
         else:
             self.dac = [0, 0, 0]
-        self.ferr[:] = self.ref - self.actual
+        self.ferr[:] = self.servo_ref - self.actual
         # 6. write the card
         try:
             self.card.write(self.dac, self.enabled)
@@ -216,7 +226,7 @@ class Engine:
             if not reason:
                 skip = self.source.axis if self.source is not None and self.source.name == "open_loop" else -1
                 # LinuxCNC: the previous sample's command against this sample's feedback
-                r, act, vel = self.ref.tolist(), self.actual.tolist(), self.vel.tolist()
+                r, act, vel = self.servo_ref.tolist(), self.actual.tolist(), self.vel.tolist()
                 reason = monitor.check_ferror((r[0] - act[0], r[1] - act[1], r[2] - act[2]), vel, skip)
         else:
             monitor.check_limits(rd, (0.0, 0.0, 0.0))   # keep the edge memory current
@@ -324,6 +334,8 @@ class Engine:
         self.actual[axis] += delta
         self.actual_prev[axis] += delta
         self.ref[axis] += delta              # no jump in following error
+        self.servo_ref[axis] += delta
         self.path_ref[axis] += delta
+        self.pitch.shift(axis, delta)
         if self.source is not None and hasattr(self.source, "shift"):
             self.source.shift(axis, delta)

@@ -82,7 +82,7 @@ def _publish(eng, shm, vec, text_gen) -> int:
     if eng.text_gen != text_gen:
         text = json.dumps(texts(eng)).encode()
     shm.publish(vec, text)
-    shm.trace.append(eng.time_s, eng.ref, eng.actual, eng.ferr, eng.dac, eng.program_numbers()[0])
+    shm.trace.append(eng.time_s, eng.servo_ref, eng.actual, eng.ferr, eng.dac, eng.program_numbers()[0])
     events = eng.events
     while events:
         kind, t_s, msg, data = events.popleft()

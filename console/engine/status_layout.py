@@ -32,8 +32,10 @@ IDX = {k: v[0] for k, v in FIELDS.items()}
 def pack(eng, vec: np.ndarray) -> None:
     """Write the engine's numbers into vec (preallocated, VECTOR_LEN float64), in FIELDS order."""
     line, block, total, feed_cmd, to_go = eng.program_numbers()
-    # DRO: actual motor position less the backlash correction the planner is adding
+    # DRO: actual motor position less the pitch trim and the backlash correction the planner is adding
+    trim = eng.pitch.trim
     machine = (eng.actual - (eng.ref - eng.path_ref)).tolist()
+    machine = [machine[0] - trim[0], machine[1] - trim[1], machine[2] - trim[2]]
     table = [math.nan if t is None else t for t in eng.table_pos]
     vec[:] = [eng.sample, eng.time_s, STATE_INDEX[eng.state], AUTO_INDEX[eng.auto_state], eng.enabled,
               *eng.homed, *machine, *eng.path_ref.tolist(), *eng.work_offset, *eng.ferr.tolist(), *eng.dac,

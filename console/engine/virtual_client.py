@@ -59,7 +59,7 @@ class VirtualClient(ClientBase):
     def _cycle(self, overrun: bool = False) -> None:
         eng = self.engine
         eng.cycle((eng.sample + 1) * eng.period_s, overrun)
-        self.trace_ring.append(eng.time_s, eng.ref, eng.actual, eng.ferr, eng.dac, eng.program_numbers()[0])
+        self.trace_ring.append(eng.time_s, eng.servo_ref, eng.actual, eng.ferr, eng.dac, eng.program_numbers()[0])
         if self._client_beats:
             self._beat += 1
         if self._client_watch.see(self._beat, eng.time_s):

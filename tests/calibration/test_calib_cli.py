@@ -40,13 +40,22 @@ def test_tau_within_five_percent_on_every_axis(capsys):
 
 
 def test_tau_flags_current_limited_steps(capsys, lc30a_copy):
-    # a strong current limit; the engine closes the loop at once when an open-loop step ends, so the
-    # axis braking at 3 in/s^2 would trip the standstill following-error limit: widen it for this test
-    path = lc30a_copy({"sim.axes.x.accel_limit_per_s2": 3.0, "safety.min_ferror": 0.1, "safety.ferror": 0.2})
+    # a strong current limit (3 in/s^2): the axis coasts to rest after each step before the loop closes,
+    # so the profile's own following-error limits hold
+    path = lc30a_copy({"sim.axes.x.accel_limit_per_s2": 3.0})
     out = run_json(capsys, "tau", "--axis", "x", "--profile", str(path))["x"]
     limited = [s["dac_counts"] for s in out["steps"] if s["current_limited"]]
     assert limited and min(limited) > 32 and 127 in limited
     assert abs(out["tau_s"] - 0.030) <= 0.05 * 0.030
+
+
+def test_tau_on_bench_mill_mm_whose_drive_cannot_brake_inside_min_ferror(capsys):
+    # 250 mm/s at full scale against a 0.2 mm standstill limit: closing the loop on the moving axis faulted
+    bench = load_profile("bench-mill-mm")
+    out = run_json(capsys, "tau", "--axis", "x", "--profile", "bench-mill-mm")["x"]
+    truth = bench.sim.axes["x"].tau_s
+    assert out["sim_tau_s"] == truth
+    assert abs(out["tau_s"] - truth) <= 0.05 * truth
 
 
 def test_gains_matched_within_half_a_percent(capsys):

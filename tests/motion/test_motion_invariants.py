@@ -2,6 +2,8 @@
 
 import math
 
+import pytest
+
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -112,5 +114,10 @@ def test_random_programs_rs274d_rapids(lc30a, data):
 def test_full_circle_and_multi_turn(lc30a):
     blocks = program(arc(1, (0, 0, 0), (0.3, 0, 0), 24, -1), arc(2, (0, 0, 0.1), (0.3, 0, 0), 24, 1, turns=3))
     pl, recs = check_program(lc30a, blocks)
-    # three turns travel three circumferences (helix): the arc samples cover 3x the distance
-    assert abs(pl.params.blu * 0 + len(recs)) > 0
+    first = [r for r in recs if r[4] == 0 and not r[7]]
+    assert max(r[1][0] for r in first) == pytest.approx(0.6, abs=1e-6)      # a whole circle
+    # three turns of a helix: three circumferences at the feed, and Z rises all the way
+    helix = [r for r in recs if r[4] == 1 and not r[7]]
+    travel = math.hypot(3 * 2 * math.pi * 0.3, 0.1)
+    assert len(helix) >= travel / (24 / 60 / 150)
+    assert helix[-1][1] == (0.0, 0.0, 0.1)

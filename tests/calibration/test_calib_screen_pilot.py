@@ -128,7 +128,7 @@ async def test_leaving_the_screen_mid_step_cancels_the_wizard(setup):
         screen = app.screen
         await pilot.press("x", "enter", "enter")       # X: the measuring step takes ~30 s of engine time
         w = screen.wizard
-        assert w.state == "running"
+        assert w.state == "running", (w.state, w.error)
         app.pop_screen()
         await pilot.pause()
         assert w.state == "cancelled"
@@ -145,7 +145,7 @@ async def test_estop_during_a_step_fails_the_wizard_and_changes_nothing(setup):
         screen = app.screen
         await pilot.press("x", "enter", "enter")
         w = screen.wizard
-        assert w.state == "running"
+        assert w.state == "running", (w.state, w.error)
         client.command("estop")
         await _until(pilot, lambda: w.state == "failed")
         await pilot.pause()

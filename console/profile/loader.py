@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import tomllib
 from pathlib import Path
 
@@ -144,8 +145,9 @@ def _pitch_map(sec: Section) -> tuple[PitchPoint, ...]:
     points = []
     for i, row in enumerate(rows):
         if (not isinstance(row, list) or len(row) != 3
-                or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in row)):
-            sec.problem(f"pitch_map[{i}]", f"expected [position, forward, reverse] numbers, got {row!r}")
+                or not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+                           for v in row)):
+            sec.problem(f"pitch_map[{i}]", f"expected [position, forward, reverse] finite numbers, got {row!r}")
             continue
         points.append(PitchPoint(float(row[0]), float(row[1]), float(row[2])))
     if any(b.pos <= a.pos for a, b in zip(points, points[1:])):

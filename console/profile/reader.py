@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 from typing import Any, Sequence
 
 _MISSING = object()
@@ -66,6 +68,9 @@ class Section:
             self.problem(key, f"expected a number, got {value!r}")
             return float(default) if isinstance(default, (int, float)) else 0.0
         value = float(value)
+        if not math.isfinite(value):            # TOML allows nan and inf; no profile value may be either
+            self.problem(key, f"expected a finite number, got {value}")
+            return float(default) if isinstance(default, (int, float)) else 0.0
         for bad, text in (
             (minval is not None and value < minval, f">= {minval}"),
             (maxval is not None and value > maxval, f"<= {maxval}"),

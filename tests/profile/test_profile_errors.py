@@ -21,6 +21,10 @@ CASES = {
     "wrong type": (_replace("ppr = 100  ", 'ppr = "a hundred"  '), ["axes.x.encoder.ppr"]),
     "out of range": (_replace("bits = 8 ", "bits = 99 "), ["dac.bits"]),
     "bad choice": (_replace('units = "inch"', 'units = "furlong"'), ["machine.units", "inch"]),
+    "not finite": (_replace("tau_s = 0.030  ", "tau_s = nan  "), ["axes.x.drive.tau_s", "finite"]),
+    "bad pitch map": (_replace("gain_factor = 1.0                 # software",
+                               "pitch_map = [[0.0, nan, 0.0]]\ngain_factor = 1.0  # software"),
+                      ["axes.x.pitch_map[0]", "finite"]),
     "not toml": ("[machine\nname = 1", ["not valid TOML"]),
 }
 

@@ -102,9 +102,20 @@ def machine_off(eng):
 def reset(eng):
     if eng.state != S.FAULT:
         raise Refused("no fault to reset")
+    _reset_card(eng)
     eng.fault = ""
     eng.faults.overruns_in_row = 0
     eng.set_state(S.OFF)
+
+
+def _reset_card(eng):
+    """A card that reports a latched fault (a serial card's watchdog or lost link) is reset with the engine."""
+    reading = eng.reading
+    clear = getattr(eng.card, "clear_faults", None)
+    if reading is None or reading.status.ok or clear is None:
+        return
+    if clear() is False:
+        raise Refused(f"the card is still faulted: {reading.status.reason or 'no reply'}")
 
 
 def abort(eng):

@@ -151,3 +151,22 @@ def test_program_commands_work_through_command_too(on):
     assert on.status().program_name == "via command"
     assert on.command("mdi", blocks=blocks[:1]).reason == "not homed"
     assert on.command("load_program", blocks=blocks, colour=1).reason.startswith("bad arguments")
+
+
+def test_reset_resets_a_faulted_card_with_the_engine(on):
+    on.card.inject("link_lost")
+    on.sleep(0.02)
+    assert on.status().state == S.FAULT
+    assert on.reset().ok                      # the engine asked the card to clear its latch
+    on.sleep(0.02)
+    st = on.status()
+    assert st.state == S.OFF and st.fault == ""
+
+
+def test_reset_is_refused_while_the_card_stays_faulted(on):
+    on.card.inject("link_lost")
+    on.sleep(0.02)
+    on.card.clear_faults = lambda: False      # a serial card that does not answer its RESET
+    ack = on.reset()
+    assert not ack.ok and ack.reason.startswith("the card is still faulted")
+    assert on.status().state == S.FAULT

@@ -41,7 +41,10 @@ def run(args) -> int:
         raise CliError("without --auto the operator marks the dial gauge: run it in a terminal, or pass --auto")
     from console.calibration.catalog import make_wizard
     from console.engine import connect
-    client = connect(profile, "sim", virtual=True)
+    try:
+        client = connect(profile, "sim", virtual=True)
+    except (OSError, RuntimeError, ValueError) as exc:   # ValueError: the engine refused a profile value
+        raise CliError(f"cannot start the engine: {exc}", EXIT_USAGE) from None
     try:
         drive = _measure_drive(client, profile, args.axis) if args.wizard == "pid" and args.measured else None
         wizard = make_wizard(args.wizard, client, profile, axis=args.axis, save=args.save, auto=not manual,

@@ -70,7 +70,7 @@ def _connect(profile, args):
         return connect(profile, args.card, virtual=args.virtual)
     except CardSpecError as exc:
         raise CliError(str(exc), EXIT_USAGE) from None
-    except (OSError, RuntimeError) as exc:
+    except (OSError, RuntimeError, ValueError) as exc:   # ValueError: the engine refused a profile value
         raise CliError(f"cannot start the engine: {exc}", EXIT_USAGE) from None
 
 

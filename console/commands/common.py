@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import sys
 from typing import Any
@@ -19,6 +20,42 @@ def add_profile_option(parser) -> None:
 def add_dialect_option(parser) -> None:
     parser.add_argument("--dialect", choices=("ngc", "rs274d"), default=None,
                         help="G-code dialect (default: the profile's)")
+
+
+def add_work_offset_option(parser) -> None:
+    parser.add_argument("--work-offset", type=_xyz, default=None, metavar="X,Y,Z",
+                        help="G54 work offset in machine units (work = machine - offset), as a touch-off sets it")
+
+
+def work_offsets(args) -> list[tuple[float, float, float]] | None:
+    """The decoder's work_offsets argument for --work-offset (G54 only), or None."""
+    return None if getattr(args, "work_offset", None) is None else [args.work_offset]
+
+
+def _xyz(text: str) -> tuple[float, float, float]:
+    import argparse
+    import math
+    parts = text.split(",")
+    try:
+        values = tuple(float(p) for p in parts)
+    except ValueError:
+        values = ()
+    if len(values) != 3 or not all(math.isfinite(v) for v in values):
+        raise argparse.ArgumentTypeError(f"expected three numbers X,Y,Z, got {text!r}")
+    return values
+
+
+@contextlib.contextmanager
+def program_file_errors(path):
+    """Reading a program: a missing, unreadable or directory path is a usage error with a plain message."""
+    try:
+        yield
+    except IsADirectoryError:
+        raise CliError(f"{path} is a directory, not a program file", EXIT_USAGE) from None
+    except FileNotFoundError:
+        raise CliError(f"{path}: no such file", EXIT_USAGE) from None
+    except OSError as exc:
+        raise CliError(f"cannot read {path}: {exc.strerror or exc}", EXIT_USAGE) from None
 
 
 def add_json_option(parser) -> None:

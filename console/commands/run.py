@@ -7,7 +7,8 @@ import sys
 import numpy as np
 
 from console.commands.common import (EXIT_OK, EXIT_REFUSED, EXIT_USAGE, CliError, add_dialect_option,
-                                     add_json_option, add_profile_option, emit_json, guarded, profile_or_exit)
+                                     add_json_option, add_profile_option, add_work_offset_option, emit_json, guarded,
+                                     profile_or_exit, program_file_errors, work_offsets)
 
 AXES = ("x", "y", "z")
 POLL_S = 0.1                 # status poll (engine time on the virtual clock, wall time otherwise)
@@ -19,6 +20,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("file", metavar="FILE", help="part program")
     add_profile_option(parser)
     add_dialect_option(parser)
+    add_work_offset_option(parser)
     parser.add_argument("--card", default="sim", metavar="sim|serial:PATH", help="card to run on (default: sim)")
     parser.add_argument("--virtual", action="store_true",
                         help="run the engine in-process on a virtual clock (as fast as possible)")
@@ -44,14 +46,9 @@ def run(args) -> int:
 
 def _verify(args, profile, start):
     from console.gcode.verify import verify_program
-    try:
-        report = verify_program(args.file, profile, args.dialect, start=start)
-    except IsADirectoryError:
-        raise CliError(f"{args.file} is a directory, not a program file", EXIT_USAGE) from None
-    except FileNotFoundError:
-        raise CliError(f"{args.file}: no such file", EXIT_USAGE) from None
-    except OSError as exc:
-        raise CliError(f"cannot read {args.file}: {exc.strerror or exc}", EXIT_USAGE) from None
+    with program_file_errors(args.file):
+        report = verify_program(args.file, profile, args.dialect, start=start,
+                                work_offsets=work_offsets(args))
     for e in report.program.errors + [w for w in report.warnings if w.code == "W005"]:
         print(f"{args.file}:{e.line}:{e.col}: {e.code} {e.message}", file=sys.stderr)
     if not report.ok:
@@ -117,7 +114,7 @@ def _execute(client, profile, report, args) -> dict:
         t0 = client.status().time_s
         client.trace()                                   # start the ferror window after homing
         ferr_max = np.zeros(3)
-        ended = _wait(client, bar, faults, lambda s: s.state.value != "AUTO", float("inf"),
+        ended = _wait(client, bar, faults, lambda s: s.state.value != "AUTO", _program_timeout_s(report),
                       lambda s: f"block {s.block_index}/{s.blocks_total} line {s.line}", ferr_max)
         t1 = client.status().time_s
         client.sleep(SETTLE_S)
@@ -148,8 +145,18 @@ def _wait(client, bar, faults, done, timeout_s, describe, ferr_max=None) -> bool
             return False
         if done(st):
             return True
-    faults.append("timed out")
+        if st.auto_state.value == "STOPPED":
+            # A batch run has no operator to press cycle start after M0/M1: say so and go on.
+            print(f"line {st.line}: program stop (M0/M1): resuming", file=sys.stderr)
+            client.resume()
+    faults.append(f"timed out after {timeout_s:.0f} s")
     return False
+
+
+def _program_timeout_s(report) -> float:
+    """Three times the planner's estimate plus a minute: a run that takes longer is stuck, not slow."""
+    estimate = report.estimated_time_s
+    return float("inf") if estimate is None else 3.0 * estimate + 60.0
 
 
 def _collect(client, faults: list) -> None:

@@ -6,7 +6,8 @@ import contextlib
 import sys
 
 from console.commands.common import (EXIT_OK, EXIT_REFUSED, EXIT_USAGE, CliError, add_dialect_option,
-                                     add_json_option, add_profile_option, emit_json, guarded, profile_or_exit)
+                                     add_json_option, add_profile_option, add_work_offset_option, emit_json,
+                                     guarded, profile_or_exit, program_file_errors, work_offsets)
 
 PROGRESS_MIN_LINES = 50000      # below this a verify is over before a bar would be worth drawing
 
@@ -15,6 +16,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("file", metavar="FILE", help="part program to check")
     add_profile_option(parser)
     add_dialect_option(parser)
+    add_work_offset_option(parser)
     add_json_option(parser)
     parser.add_argument("--no-estimate", action="store_true",
                         help="skip the planner's run-time estimate (estimated_time_s is null)")
@@ -27,16 +29,12 @@ def run(args) -> int:
     from console.gcode.verify import report_for
     bar = _ProgressBar()
     try:
-        program = decode_file(args.file, profile, args.dialect, progress=bar.update)
+        with program_file_errors(args.file):
+            program = decode_file(args.file, profile, args.dialect, progress=bar.update,
+                                  work_offsets=work_offsets(args))
         bar.close()
         with bar.status("estimating the run time with the motion planner"):
             report = report_for(str(args.file), program, profile, estimate=not args.no_estimate)
-    except IsADirectoryError:
-        raise CliError(f"{args.file} is a directory, not a program file", EXIT_USAGE) from None
-    except FileNotFoundError:
-        raise CliError(f"{args.file}: no such file", EXIT_USAGE) from None
-    except OSError as exc:
-        raise CliError(f"cannot read {args.file}: {exc.strerror or exc}", EXIT_USAGE) from None
     finally:
         bar.close()
     if args.json:

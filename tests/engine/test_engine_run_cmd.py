@@ -70,3 +70,22 @@ def test_run_missing_file_and_bad_card_are_usage_errors(capsys, program):
     assert code == 2 and "no such file" in err
     code, _, err = _run(capsys, program, "--dialect", "ngc", "--card", "usb3", "--virtual")
     assert code == 2 and "unknown card" in err and "Traceback" not in err
+
+
+def test_seed_logo_runs_with_a_work_offset_and_resumes_its_m0(capsys):
+    # Fig. 3.10 climbs to Z+0.500 above its work zero; lc30a's Z travel tops out at machine 0,
+    # so the machinist's touch-off (here --work-offset) is what lets it run.
+    code, out, err = _run(capsys, LOGO, "--virtual", "--json")
+    assert code == 1 and "leaves the soft limits" in err
+    code, out, err = _run(capsys, LOGO, "--work-offset", "0,0,-1", "--virtual", "--json")
+    assert code == 0, err
+    result = json.loads(out)
+    assert result["ok"] and result["blocks"] == 59
+    assert "line 2: program stop (M0/M1): resuming" in err
+    assert result["final_position"]["z"] == pytest.approx(-0.5, abs=1e-4)     # Z+0.500 in work coordinates
+
+
+def test_bad_work_offset_is_a_usage_error(capsys, program):
+    with pytest.raises(SystemExit) as info:
+        _run(capsys, program, "--work-offset", "1,x,2", "--virtual")
+    assert info.value.code == 2

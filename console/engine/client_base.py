@@ -10,7 +10,7 @@ from console.engine.api import Ack, Event
 from console.gcode.canon import BLOCK_DTYPE, MOTION_KINDS
 
 CHUNK_BLOCKS = 256          # blocks per load_program chunk (~26 kB: one command per sample at most)
-CLIENT_TIMEOUT_S = 0.5      # the engine stops motion when the client's heartbeat is older than this
+CLIENT_TIMEOUT_S = 1.0      # the engine stops motion when the client's heartbeat is older than this (0.5 s tripped on a loaded 2-core box)
 
 
 class HeartbeatWatch:

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import pytest
-from conftest import advance, load, log_text, make_app, power_up, widget_text
+from ui_helpers import advance, load, log_text, make_app, power_up, widget_text
 from ui_fakes import FakeEngineClient, fake_verifier
 
 from console.engine.api import AutoState, TaskState

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from conftest import make_app
+from ui_helpers import make_app
 from ui_fakes import fake_verifier, frozen_client
 
 DATA = Path(__file__).parent / "data"

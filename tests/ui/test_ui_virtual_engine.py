@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from conftest import advance, load, log_text, make_app, widget_text
+from ui_helpers import advance, load, log_text, make_app, widget_text
 
 from console.engine import connect
 from console.engine.api import AutoState, TaskState

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import subprocess
+
 from console.cards.base import CardReading, CardStatus
 from console.servo.clu import Clu
 
@@ -75,3 +77,17 @@ class FakePlant:
 
     def close(self) -> None:
         pass
+
+
+def stop_process(proc) -> None:
+    """Terminate a child (an emulator), kill it if it will not go, close its pipes."""
+    if proc.poll() is None:
+        proc.terminate()
+        try:
+            proc.wait(timeout=5)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+    for pipe in (proc.stdout, proc.stderr):
+        if pipe is not None:
+            pipe.close()

@@ -8,6 +8,8 @@ import time
 
 import pytest
 
+from serial_helpers import stop_process
+
 from console.cards.serial import SerialCard
 from console.cards.serial import frames as fr
 
@@ -26,15 +28,7 @@ def emulator_process():
 
     yield start
     for proc in procs:
-        if proc.poll() is None:
-            proc.terminate()
-            try:
-                proc.wait(timeout=5)
-            except subprocess.TimeoutExpired:
-                proc.kill()
-                proc.wait()
-        proc.stdout.close()
-        proc.stderr.close()
+        stop_process(proc)
 
 
 def run_periods(card, n, dac=(20, -20, 5)):

@@ -8,7 +8,7 @@ import sys
 
 import pytest
 
-from serial_helpers import fast_homing
+from serial_helpers import fast_homing, stop_process
 
 from console.engine import TaskState as S
 from console.engine import connect
@@ -42,14 +42,7 @@ def emulator(near_home_profile):
                              *LINK], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
     path = proc.stdout.readline().strip()
     yield proc, path
-    if proc.poll() is None:
-        proc.terminate()
-        try:
-            proc.wait(timeout=5)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait()
-    proc.stdout.close()
+    stop_process(proc)
 
 
 def test_engine_process_runs_a_program_on_the_emulator_and_faults_when_it_dies(emulator, near_home_profile):

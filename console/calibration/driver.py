@@ -26,12 +26,14 @@ class Driver:
         self.paced = paced
         self._resume_at = 0.0
 
-    def tick(self, budget_s: float = 0.03) -> None:
+    def tick(self, budget_s: float = 0.03, engine_budget_s: float | None = None) -> None:
+        """Run the step for at most budget_s of wall time (and, if given, engine_budget_s of engine time)."""
         w = self.wizard
         start = self.clock()
+        engine_s = 0.0
         while w.state in ("running", "cancelling"):
             now = self.clock()
-            if now - start > budget_s:
+            if now - start > budget_s or (engine_budget_s is not None and engine_s >= engine_budget_s):
                 return
             slow = self.paced() or not self.virtual
             if slow and now < self._resume_at:
@@ -41,6 +43,7 @@ class Driver:
                 continue
             if self.virtual:
                 w.client.sleep(wait)
+                engine_s += wait
             if slow:
                 self._resume_at = now + wait
                 return

@@ -1,6 +1,7 @@
 """Pilot: the backlash wizard walked to a saved profile, and cancelled halfway leaving the file byte-identical."""
 
 import shutil
+from pathlib import Path
 
 import pytest
 from calib_helpers import NEAR_HOME
@@ -9,15 +10,21 @@ from textual.app import App
 from console.engine import connect
 from console.profile import PROFILE_DIR, load_profile, save_profile_values
 from console.ui.calibrate import CalibrateScreen
+from console.ui.calibrate import screen as screen_module
+
+
+class PacedScreen(CalibrateScreen):
+    CSS_PATH = str(Path(screen_module.__file__).with_name("calibrate.tcss"))   # relative paths follow the subclass
+    engine_budget_s = 0.5        # engine seconds per 1/30 s tick: a step lasts long enough to be caught mid-way
 
 
 class Host(App):
-    def __init__(self, client, profile):
+    def __init__(self, client, profile, screen=CalibrateScreen):
         super().__init__()
-        self.client, self.profile = client, profile
+        self.client, self.profile, self.screen_class = client, profile, screen
 
     def on_mount(self) -> None:
-        self.push_screen(CalibrateScreen(self.client, self.profile, wizard_options={"repeats": 2}))
+        self.push_screen(self.screen_class(self.client, self.profile, wizard_options={"repeats": 2}))
 
 
 @pytest.fixture
@@ -68,7 +75,7 @@ async def test_backlash_wizard_walks_to_a_saved_profile(setup):
 async def test_cancel_halfway_leaves_the_profile_byte_identical(setup):
     path, profile, client = setup
     original = path.read_bytes()
-    app = Host(client, profile)
+    app = Host(client, profile, PacedScreen)
     async with app.run_test() as pilot:
         screen = app.screen
         await pilot.press("z", "enter", "enter")        # start the wizard, confirm the measuring step
@@ -123,11 +130,12 @@ async def test_tau_then_pid_designs_from_the_measured_drive(setup):
 async def test_leaving_the_screen_mid_step_cancels_the_wizard(setup):
     path, profile, client = setup
     original = path.read_bytes()
-    app = Host(client, profile)
+    app = Host(client, profile, PacedScreen)
     async with app.run_test() as pilot:
         screen = app.screen
         await pilot.press("x", "enter", "enter")       # X: the measuring step takes ~30 s of engine time
         w = screen.wizard
+        await _until(pilot, lambda: client.status().time_s > 1.0)
         assert w.state == "running", (w.state, w.error)
         app.pop_screen()
         await pilot.pause()
@@ -140,11 +148,12 @@ async def test_leaving_the_screen_mid_step_cancels_the_wizard(setup):
 async def test_estop_during_a_step_fails_the_wizard_and_changes_nothing(setup):
     path, profile, client = setup
     original = path.read_bytes()
-    app = Host(client, profile)
+    app = Host(client, profile, PacedScreen)
     async with app.run_test() as pilot:
         screen = app.screen
         await pilot.press("x", "enter", "enter")
         w = screen.wizard
+        await _until(pilot, lambda: client.status().time_s > 1.0)
         assert w.state == "running", (w.state, w.error)
         client.command("estop")
         await _until(pilot, lambda: w.state == "failed")

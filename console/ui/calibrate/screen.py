@@ -33,6 +33,9 @@ class CalibrateScreen(Screen):
             self.updates = updates
 
     CSS_PATH = "calibrate.tcss"
+    # Engine time one UI tick may run on a virtual clock (None: only the wall-time budget bounds it).
+    # Tests set it so a step's progress per tick does not depend on how fast the machine is.
+    engine_budget_s: float | None = None
     BINDINGS = [
         Binding("enter", "confirm", "Start / next step", priority=True, id="cal-confirm"),
         Binding("escape", "cancel", "Cancel / back", priority=True, id="cal-cancel"),
@@ -171,7 +174,7 @@ class CalibrateScreen(Screen):
             return
         before = (w.state, w.index)
         if w.state in ("running", "cancelling"):
-            self.driver.tick()
+            self.driver.tick(engine_budget_s=self.engine_budget_s)
             gauge = getattr(w, "gauge", None)
             live = f"running... engine time {self.client.status().time_s:.1f} s"
             if gauge is not None and w.name == "backlash" and w.index == 0:

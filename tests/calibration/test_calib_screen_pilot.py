@@ -18,6 +18,10 @@ class PacedScreen(CalibrateScreen):
     engine_budget_s = 0.5        # engine seconds per 1/30 s tick: a step lasts long enough to be caught mid-way
 
 
+class CrawlScreen(PacedScreen):
+    engine_budget_s = 0.05       # the ~30 s measuring step takes ~600 ticks: still running when the test acts
+
+
 class Host(App):
     def __init__(self, client, profile, screen=CalibrateScreen):
         super().__init__()
@@ -130,13 +134,13 @@ async def test_tau_then_pid_designs_from_the_measured_drive(setup):
 async def test_leaving_the_screen_mid_step_cancels_the_wizard(setup):
     path, profile, client = setup
     original = path.read_bytes()
-    app = Host(client, profile, PacedScreen)
+    app = Host(client, profile, CrawlScreen)
     async with app.run_test() as pilot:
         screen = app.screen
         await pilot.press("x", "enter", "enter")       # X: the measuring step takes ~30 s of engine time
         w = screen.wizard
-        await _until(pilot, lambda: client.status().time_s > 1.0)
-        assert w.state == "running", (w.state, w.error)
+        await _until(pilot, lambda: w.state != "waiting" or w.index > 0)   # the confirm key was handled
+        assert w.state == "running" and w.index == 0, (w.state, w.index, w.error)
         app.pop_screen()
         await pilot.pause()
         assert w.state == "cancelled"
@@ -148,13 +152,13 @@ async def test_leaving_the_screen_mid_step_cancels_the_wizard(setup):
 async def test_estop_during_a_step_fails_the_wizard_and_changes_nothing(setup):
     path, profile, client = setup
     original = path.read_bytes()
-    app = Host(client, profile, PacedScreen)
+    app = Host(client, profile, CrawlScreen)
     async with app.run_test() as pilot:
         screen = app.screen
         await pilot.press("x", "enter", "enter")
         w = screen.wizard
-        await _until(pilot, lambda: client.status().time_s > 1.0)
-        assert w.state == "running", (w.state, w.error)
+        await _until(pilot, lambda: w.state != "waiting" or w.index > 0)   # the confirm key was handled
+        assert w.state == "running" and w.index == 0, (w.state, w.index, w.error)
         client.command("estop")
         await _until(pilot, lambda: w.state == "failed")
         await pilot.pause()

@@ -1,9 +1,11 @@
-"""Shared CLI helpers: --profile/--dialect/--json options, loading a profile with a clean error, JSON out."""
+"""Shared CLI helpers: --profile/--dialect/--work-offset/--json options, clean profile and file errors, JSON out."""
 
 from __future__ import annotations
 
+import argparse
 import contextlib
 import json
+import math
 import sys
 from typing import Any
 
@@ -33,8 +35,6 @@ def work_offsets(args) -> list[tuple[float, float, float]] | None:
 
 
 def _xyz(text: str) -> tuple[float, float, float]:
-    import argparse
-    import math
     parts = text.split(",")
     try:
         values = tuple(float(p) for p in parts)

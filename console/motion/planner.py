@@ -29,7 +29,7 @@ class Planner(PlannerControls):
         self._stream = OpStream(p, blocks, start)
         self._queue: list = []
         self._qi = 0
-        self._period_s = p.period_s
+        self._hz = 1.0 / p.period_s                        # ref differences -> per second
         self._to_per_min = p.blu * 60.0 / p.period_s
         self._acl, self._dcl = p.acl_blu, p.dcl_blu
         self._max_rate = p.rate_blu(profile.max_feed)
@@ -204,7 +204,7 @@ class Planner(PlannerControls):
 
     def _output(self) -> None:
         rx, ry, rz = self._px + self._cx, self._py + self._cy, self._pz + self._cz
-        hz = 1.0 / self._period_s
+        hz = self._hz
         vx, vy, vz = (rx - self._rx) * hz, (ry - self._ry) * hz, (rz - self._rz) * hz
         self._ax, self._ay, self._az = (vx - self._vx) * hz, (vy - self._vy) * hz, (vz - self._vz) * hz
         self._vx, self._vy, self._vz = vx, vy, vz

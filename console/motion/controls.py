@@ -59,7 +59,8 @@ class PlannerControls:
         st = self.state
         if st in (PlannerState.HELD, PlannerState.HOLDING) and not self._abort:
             self._hold = False
-            self._nominal = False if self._op is not None and self._op.kind != O.DWELL else self._nominal
+            if self._op is not None and self._op.kind != O.DWELL:
+                self._nominal = False           # the rest of the move follows speed.py
             self.state = PlannerState.RUNNING
         elif st is PlannerState.STOPPED:
             self.state = PlannerState.RUNNING

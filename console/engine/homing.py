@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from console.engine.mover import AxisMover
+from console.engine.mover import AxisMover, tick_into
 
 AXES = ("x", "y", "z")
 SEARCH_MARGIN = 1.5      # search at most this many times the soft travel (plus one unit) for the switch
@@ -78,9 +78,7 @@ class HomingSource:
         self._set_phase(eng, "stopping")
 
     def shift(self, axis: int, delta: float) -> None:
-        m = self.movers[axis]
-        m.pos += delta
-        m.target += delta
+        self.movers[axis].shift(delta)
 
     def stop(self) -> None:
         """Abort: decelerate, leave the axis unhomed."""
@@ -94,12 +92,9 @@ class HomingSource:
     def tick(self, eng) -> bool:
         if self.axis >= 0:
             self._step_phase(eng, eng.reading)
-        for i, m in enumerate(self.movers):
-            eng.ref[i] = m.tick()
-            eng.vel[i] = m.vel
-            eng.acc[i] = m.acc
+        moving = tick_into(self.movers, eng)
         if self.phase == "stopping":
-            return any(m.moving for m in self.movers)
+            return moving
         return self.axis >= 0
 
     def _step_phase(self, eng, rd) -> None:

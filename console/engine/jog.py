@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from console.engine.mover import AxisMover
+from console.engine.mover import AxisMover, tick_into
 
 FAR_UNITS = 1.0e6   # continuous jog target before homing (no soft limits yet)
 
@@ -54,9 +54,7 @@ class JogSource:
 
     def shift(self, axis: int, delta: float) -> None:
         """Homing re-seated this axis's position: move the whole reference with it."""
-        m = self.movers[axis]
-        m.pos += delta
-        m.target += delta
+        self.movers[axis].shift(delta)
 
     @property
     def moving(self) -> bool:
@@ -64,16 +62,13 @@ class JogSource:
 
     def tick(self, eng) -> bool:
         """Advance one sample into the engine's ref/vel/acc; False once every axis is at rest."""
-        now_s, ref, vel, acc = eng.time_s, eng.ref, eng.vel, eng.acc
-        for i, m in enumerate(self.movers):
-            deadline = self.deadline_s[i]
+        now_s = eng.time_s
+        for i, deadline in enumerate(self.deadline_s):
             if deadline is not None and now_s > deadline:
                 self.deadline_s[i] = None    # renewals stopped: the engine stops the axis
-                m.stop()
-            ref[i] = m.tick()
-            vel[i] = m.vel
-            acc[i] = m.acc
-        return self.moving or any(d is not None for d in self.deadline_s)
+                self.movers[i].stop()
+        moving = tick_into(self.movers, eng)
+        return moving or any(d is not None for d in self.deadline_s)
 
     def finished(self, eng) -> None:
         pass

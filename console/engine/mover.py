@@ -44,6 +44,11 @@ class AxisMover:
         """Decelerate to rest as soon as possible (the target becomes the stopping point)."""
         self.target = self.stopping_point()
 
+    def shift(self, delta: float) -> None:
+        """Homing re-seated the axis's position: move the reference and its target with it."""
+        self.pos += delta
+        self.target += delta
+
     def tick(self) -> float:
         dt = self.period_s
         dist = self.target - self.pos
@@ -74,3 +79,15 @@ class AxisMover:
         self.vel = vel
         self.pos += step
         return self.pos
+
+
+def tick_into(movers, eng) -> bool:
+    """One sample of the three movers into the engine's ref/vel/acc; True while any still moves."""
+    ref, vel, acc = eng.ref, eng.vel, eng.acc
+    moving = False
+    for i, m in enumerate(movers):
+        ref[i] = m.tick()
+        vel[i] = m.vel
+        acc[i] = m.acc
+        moving = moving or m.moving
+    return moving

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from console.engine.api import AutoState, TaskState
-from console.engine.mover import AxisMover
+from console.engine.mover import AxisMover, tick_into
 from console.gcode.canon import BLOCK_DTYPE
 
 PLANNER_TO_AUTO = {"RUNNING": AutoState.RUNNING, "HOLDING": AutoState.RUNNING, "HELD": AutoState.HELD,
@@ -72,13 +72,7 @@ class ProgramSource:
 
     def _release_tick(self, eng) -> None:
         """The motor crosses the backlash gap; the table (and the DRO's path) stands still."""
-        moving = False
-        for i, m in enumerate(self.release):
-            eng.ref[i] = m.tick()
-            eng.vel[i] = m.vel
-            eng.acc[i] = m.acc
-            moving = moving or m.moving
-        if not moving:
+        if not tick_into(self.release, eng):
             self.release = None
             eng.comp[:] = 0.0
             eng.mech_dir[:] = [1, 1, 1]

@@ -7,7 +7,7 @@ import numpy as np
 from console.motion import ops as O
 from console.motion.backlash import ramp_samples
 from console.motion.estimate_fast import fast_count
-from console.motion.path import end_dirs_of, path_of
+from console.motion.path import end_dirs_of
 from console.motion.stream import MotionParams, OpStream, as_block_array
 
 
@@ -53,9 +53,7 @@ def _scalar_count(p, blocks, start):
             elif op.kind == O.DWELL:
                 total += op.samples
         if moved is not None:
-            b = blocks[i]
-            path = path_of(int(b["kind"]), pos, tuple(float(v) for v in b["end"]), b["center"],
-                           int(b["plane"]), int(b["direction"]), int(b["turns"]))
+            path = getattr(moved.path, "parent", moved.path)     # an arc cut at reversals: the whole arc
             idx.append(i), starts.append(pos), after.append(total), dirs.append(end_dirs_of(path))
     return total, (np.array(idx, dtype=np.int64), np.array(starts).reshape(-1, 3),
                    np.array(after, dtype=np.int64), np.array(dirs, dtype=np.int64).reshape(-1, 3))

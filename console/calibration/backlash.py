@@ -9,7 +9,7 @@ import numpy as np
 from console.calibration.backlash_stats import (BacklashStats, backlash_from_runs, backlash_stats,
                                                 first_motion, lost_motion)
 from console.calibration.machine import (at_rest, axis_index, command, home, power_on, run_program,
-                                         table_reading)
+                                         table_reading, units_per_inch)
 from console.calibration.wizard import Step, Wizard, WizardError
 
 SENSE_UNITS_INCH = 0.0001     # the table "moved" once the sensor reads this far off (a dial division)
@@ -33,15 +33,15 @@ class BacklashWizard(Wizard):
         self.i = axis_index(axis)
         self.repeats = repeats
         self.auto = auto
-        self.unit = 25.4 if profile.units == "mm" else 1.0
+        self.per_inch = units_per_inch(profile)
         ax = profile.axes[axis]
         self.blu = ax.units_per_count
         # Travel far enough to cross the gap and then carry the table a while.
-        self.travel = max(3.0 * ax.backlash, 0.02 * self.unit)
-        self.run_feed = 1.0 * self.unit                           # units/min, the sensor's runs
-        self.slow_feed = self.run_feed if auto else 0.2 * self.unit  # the reversal a person watches
+        self.travel = max(3.0 * ax.backlash, 0.02 * self.per_inch)
+        self.run_feed = 1.0 * self.per_inch                       # units/min, the sensor's runs
+        self.slow_feed = self.run_feed if auto else 0.2 * self.per_inch  # the reversal a person watches
         self.watching = False                 # a person is watching this run: keep it to wall-clock pace
-        self.threshold = SENSE_UNITS_INCH * self.unit
+        self.threshold = SENSE_UNITS_INCH * self.per_inch
         self.samples: list[float] = []
         self.counted: list[float] = []        # the seed's raw count: screw travel until the table moved
         self.residuals: list[float] = []

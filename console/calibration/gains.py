@@ -6,7 +6,7 @@ from typing import Any, Iterator
 
 from console.calibration.contour_model import predict_contours
 from console.calibration.gain_match import constant_speed_gain, matching_factors, mismatch_pct
-from console.calibration.machine import axis_index, command, home, move_by, power_on
+from console.calibration.machine import axis_index, command, home, move_by, power_on, units_per_inch
 from console.calibration.wizard import Step, Wizard, WizardError
 from console.profile import AXES
 
@@ -18,8 +18,8 @@ class GainsWizard(Wizard):
 
     def __init__(self, client, profile, axes: tuple[str, ...] = AXES, **kw):
         self.axes = axes
-        self.unit = 25.4 if profile.units == "mm" else 1.0
-        self.length = 1.0 * self.unit
+        self.per_inch = units_per_inch(profile)
+        self.length = 1.0 * self.per_inch
         self.feed = profile.max_feed
         self.before: dict[str, float] = {}
         self.after: dict[str, float] = {}
@@ -87,7 +87,7 @@ class GainsWizard(Wizard):
         p = self.profile
         kt_true = {a: self.before[a] / (p.axes[a].pid.kp * self.factors_before[a]) for a in self.axes}
         for label, factors in (("before", self.factors_before), ("after", self.factors)):
-            errors = predict_contours(p, kt_true, factors, self.feed, 2.0 * self.unit)
+            errors = predict_contours(p, kt_true, factors, self.feed, 2.0 * self.per_inch)
             self.contour[label] = {k: round(v, 7) for k, v in errors.items()}
 
     # --- results ---

@@ -15,6 +15,11 @@ def axis_index(axis: str) -> int:
     return AXES.index(axis)
 
 
+def units_per_inch(profile) -> float:
+    """Profile units in one inch: the wizards' sizes are written in inches (the seed's machine)."""
+    return 25.4 if profile.units == "mm" else 1.0
+
+
 def command(client, name: str, **args) -> None:
     """Send a command; a refusal becomes a WizardError naming the command and the reason."""
     ack = client.command(name, **args)

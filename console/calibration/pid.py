@@ -7,7 +7,7 @@ from typing import Any, Iterator
 
 import numpy as np
 
-from console.calibration.machine import axis_index, move_by, power_on
+from console.calibration.machine import axis_index, move_by, power_on, units_per_inch
 from console.calibration.pid_design import PidDesign, design_pid, predict_response
 from console.calibration.textplot import plot_lines
 from console.calibration.wizard import Step, Wizard, WizardError
@@ -29,7 +29,7 @@ class PidWizard(Wizard):
         self.measure = measure
         self.designs: dict[str, PidDesign] = {}
         self.steps_seen: dict[str, dict[str, np.ndarray]] = {}
-        self.unit = 25.4 if profile.units == "mm" else 1.0
+        self.per_inch = units_per_inch(profile)
         super().__init__(client, profile, **kw)
 
     def build_steps(self) -> list[Step]:
@@ -38,7 +38,7 @@ class PidWizard(Wizard):
             u = self.profile.unit_name
             steps.append(Step("Measure a step on the machine",
                               f"each of {', '.join(a.upper() for a in self.axes)} moves "
-                              f"{STEP_INCH * self.unit:g} {u} and back at {self.profile.max_feed:g} {u}/min",
+                              f"{STEP_INCH * self.per_inch:g} {u} and back at {self.profile.max_feed:g} {u}/min",
                               self._measure))
         return steps
 
@@ -64,7 +64,7 @@ class PidWizard(Wizard):
             i = axis_index(axis)
             d = self.designs[axis]
             ax = p.axes[axis]
-            step = STEP_INCH * self.unit
+            step = STEP_INCH * self.per_inch
             yield from move_by(self.client, axis, step, p.max_feed, settle_s=0.4)
             rows = self.client.trace(0.4 + abs(step) / (p.max_feed / 60.0) + 0.2)
             yield from move_by(self.client, axis, -step, p.max_feed, settle_s=0.1)

@@ -7,7 +7,8 @@ from typing import Any, Iterator
 
 import numpy as np
 
-from console.calibration.machine import axis_index, command, home, power_on, run_program, table_reading
+from console.calibration.machine import (axis_index, command, home, power_on, run_program, table_reading,
+                                         units_per_inch)
 from console.calibration.pitch_table import PitchTable, build_table, peak_error, points
 from console.calibration.wizard import Step, Wizard, WizardError
 
@@ -23,10 +24,10 @@ class PitchWizard(Wizard):
                  spacing: float | None = None, **kw):
         self.axis = axis
         self.i = axis_index(axis)
-        unit = 25.4 if profile.units == "mm" else 1.0
+        per_inch = units_per_inch(profile)
         ax = profile.axes[axis]
-        self.margin = max(0.1 * unit, 3.0 * ax.backlash)        # approach run before the first point
-        self.spacing = 0.1 * unit if spacing is None else spacing
+        self.margin = max(0.1 * per_inch, 3.0 * ax.backlash)        # approach run before the first point
+        self.spacing = 0.1 * per_inch if spacing is None else spacing
         # default span: the soft range less the approach margin, on whole multiples of the spacing
         grid = self.spacing
         self.start = math.ceil((ax.soft_min + self.margin) / grid - 1e-9) * grid if start is None else start

@@ -5,7 +5,6 @@ from __future__ import annotations
 import numpy as np
 
 from console.motion import ops as O
-from console.motion.backlash import ramp_samples
 from console.motion.estimate_fast import fast_count
 from console.motion.path import end_dirs_of
 from console.motion.stream import MotionParams, OpStream, as_block_array
@@ -68,9 +67,7 @@ def _offset_tail(profile, blocks, p, info, total, dialect) -> int:
     """
     from console.motion.planner import Planner
     idx, starts, after, dirs = info
-    speed = profile.backlash_takeup_feed / 60.0
-    accel = min(profile.accel, profile.decel)
-    need = max(ramp_samples(b, speed, accel, p.sample_hz) for b in p.backlash) + 2
+    need = max(p.ramp_samples()) + 2
     k = len(idx) - 1
     while k > 0 and total - after[k - 1] < need:
         k -= 1

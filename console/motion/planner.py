@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from console.motion import ops as O
-from console.motion.backlash import OffsetRamp, ramp_samples
+from console.motion.backlash import OffsetRamp
 from console.motion.controls import _SETTLE, PlannerControls, PlannerState
 from console.motion.speed import next_speed_blu
 from console.motion.stream import MotionParams, OpStream
@@ -41,10 +41,7 @@ class Planner(PlannerControls):
         self._ax = self._ay = self._az = 0.0
         self._ramp = None
         if p.mode == "offset" and any(b > 0 for b in p.backlash):
-            speed = profile.backlash_takeup_feed / 60.0
-            accel = min(profile.accel, profile.decel)
-            n = [ramp_samples(b, speed, accel, p.sample_hz) for b in p.backlash]
-            self._ramp = OffsetRamp(p.backlash, n, 1e-6 * p.blu)
+            self._ramp = OffsetRamp(p.backlash, p.ramp_samples(), 1e-6 * p.blu)
         self._op = None
         self._s = self._v = self._vs = self._len = 0.0
         self._takeup_sample = False

@@ -8,7 +8,7 @@ import numpy as np
 
 from console.gcode.canon import BLOCK_DTYPE, Kind, blocks_to_array
 from console.motion import ops as O
-from console.motion.backlash import TakeupTracker
+from console.motion.backlash import TakeupTracker, ramp_samples
 from console.motion.path import ArcPath, LinePath, path_of
 from console.motion.trapezoid import MIN_DELTA_BLU, accel_blu_per_sample2, rate_blu_per_sample
 
@@ -29,6 +29,12 @@ class MotionParams:
         self.axis_max_feed = tuple(profile.axes[a].max_feed for a in ("x", "y", "z"))
         self.backlash = tuple(profile.axes[a].backlash for a in ("x", "y", "z"))
         self.mode = profile.backlash_mode
+
+    def ramp_samples(self) -> tuple[int, ...]:
+        """Samples of each axis's offset ramp (backlash_mode "offset"): takeup feed, gentler of accel/decel."""
+        speed = self.profile.backlash_takeup_feed / 60.0
+        accel = min(self.profile.accel, self.profile.decel)
+        return tuple(ramp_samples(b, speed, accel, self.sample_hz) for b in self.backlash)
 
     def rate_blu(self, feed_per_min: float) -> float:
         return rate_blu_per_sample(feed_per_min, self.period_s, self.blu)

@@ -9,8 +9,8 @@ import numpy as np
 from console.commands.common import (EXIT_OK, EXIT_REFUSED, EXIT_USAGE, CliError, add_dialect_option,
                                      add_json_option, add_profile_option, add_work_offset_option, emit_json, guarded,
                                      profile_or_exit, program_file_errors, work_offsets)
+from console.profile import AXES
 
-AXES = ("x", "y", "z")
 POLL_S = 0.1                 # status poll (engine time on the virtual clock, wall time otherwise)
 HOMING_TIMEOUT_S = 600.0
 SETTLE_S = 0.5               # after the program ends, before the final position is read

@@ -13,9 +13,9 @@ from console.engine.homing import HomingSource
 from console.engine.jog import JogSource
 from console.engine.openloop import OpenLoopSource
 from console.engine.pitch import validate_pitch_map
+from console.profile import AXES
 
 S = TaskState
-AXES = ("x", "y", "z")
 AMPS_ON = (S.IDLE, S.JOG, S.HOMING, S.AUTO, S.MDI)
 CLU_PARAMS = {"kp", "ki", "kd", "ff1", "ff2", "gain_factor", "i_limit", "deadband"}
 

@@ -10,9 +10,9 @@ import numpy as np
 from console.engine.api import AutoState, TaskState
 from console.engine.faults import FaultMonitor
 from console.engine.pitch import PitchComp
+from console.profile import AXES
 from console.servo.counter import CounterUnwrapper
 
-AXES = ("x", "y", "z")
 EVENT_BACKLOG = 4096     # events kept for a slow client before the oldest are dropped
 
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-AXIS_NAMES = ("x", "y", "z")
+from console.profile import AXES
 
 
 def axis_max_feed(profile, axis) -> float:
@@ -52,9 +52,9 @@ class FaultMonitor:
             was_lo, was_hi = self.limits_before[i]
             self.limits_before[i] = [lo, hi]
             if lo and (not was_lo or vel[i] < 0.0):
-                return f"limit switch {AXIS_NAMES[i]}- tripped"
+                return f"limit switch {AXES[i]}- tripped"
             if hi and (not was_hi or vel[i] > 0.0):
-                return f"limit switch {AXIS_NAMES[i]}+ tripped"
+                return f"limit switch {AXES[i]}+ tripped"
         return ""
 
     def check_ferror(self, ferr, vel, skip_axis: int = -1) -> str:
@@ -65,7 +65,7 @@ class FaultMonitor:
                 continue                       # under MIN_FERROR: fine at any speed
             limit = self.ferror_limit(i, vel[i])
             if abs(e) > limit:
-                return (f"following error {AXIS_NAMES[i]}: {abs(ferr[i]):.5f} over the limit {limit:.5f} "
+                return (f"following error {AXES[i]}: {abs(ferr[i]):.5f} over the limit {limit:.5f} "
                         f"at {abs(vel[i]) * 60.0:.2f}/min")
         return ""
 

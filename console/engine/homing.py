@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 from console.engine.mover import AxisMover, tick_into
+from console.profile import AXES
 
-AXES = ("x", "y", "z")
 SEARCH_MARGIN = 1.5      # search at most this many times the soft travel (plus one unit) for the switch
 LATCH_REVS = 2.0         # the index must come within this many motor revolutions of the switch release
 

@@ -5,9 +5,8 @@ from __future__ import annotations
 import math
 from bisect import bisect_right
 
-from console.profile.schema import PitchPoint
+from console.profile.schema import AXES, PitchPoint
 
-AXES = ("x", "y", "z")
 TRIM_RATE_FRACTION = 0.1     # the applied trim slews at most this fraction of the axis's max speed
 
 

@@ -6,11 +6,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from console.gcode.arcs import PLANE_AXES
 from console.gcode.canon import Kind
 
 TWO_PI = 2.0 * np.pi
-# plane code (17/18/19) -> (first, second, normal) axis indices, as console.gcode.arcs.PLANE_AXES
-_AXES = {17: (0, 1, 2), 18: (2, 0, 1), 19: (1, 2, 0)}
 
 
 @dataclass
@@ -37,8 +36,8 @@ def geometry(blocks: np.ndarray, start=(0.0, 0.0, 0.0)) -> Geometry:
     arc_rows = np.flatnonzero(move_kind == Kind.ARC)
     if len(arc_rows):
         arcs = blocks[idx[arc_rows]]
-        for plane, axes in _AXES.items():
-            in_plane = arcs["plane"] == plane
+        for plane10, axes in PLANE_AXES.items():
+            in_plane = arcs["plane"] == plane10 // 10         # records store 17/18/19
             if in_plane.any():
                 sel = arc_rows[in_plane]
                 _arcs(arcs[in_plane], begin[sel], end[sel], sel, axes, lo, hi, length)

@@ -4,11 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from console.gcode.arcs import PLANE_AXES, PLANE_OFFSETS
 from console.gcode.canon import Kind
 
 _PLANE_CODE = {17: "G17", 18: "G18", 19: "G19"}
-_IJK = {17: ("I", "J"), 18: ("K", "I"), 19: ("J", "K")}
-_AXES = {17: (0, 1), 18: (2, 0), 19: (1, 2)}
 
 
 def num(value: float) -> str:
@@ -31,8 +30,8 @@ def write_ngc(blocks: np.ndarray, units: str) -> str:
             code = int(r["plane"])
             prefix = f"{_PLANE_CODE[code]} " if code != plane else ""
             plane = code
-            l1, l2 = _IJK[code]
-            a1, a2 = _AXES[code]
+            l1, l2, _ = PLANE_OFFSETS[code * 10]
+            a1, a2, _ = PLANE_AXES[code * 10]
             turns = f" P{int(r['turns'])}" if int(r["turns"]) != 1 else ""
             out.append(f"{prefix}{'G2' if r['direction'] < 0 else 'G3'} {xyz} {l1}{num(r['center'][a1])} "
                        f"{l2}{num(r['center'][a2])}{turns} F{num(r['feed'])}")

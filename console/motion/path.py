@@ -9,12 +9,14 @@ from __future__ import annotations
 
 import math
 
-from console.gcode.canon import Kind, Plane
+from console.gcode import arcs
+from console.gcode.canon import Kind
 
 TWO_PI = 2.0 * math.pi
 # In-plane axis pair (first, second) and the normal axis for each plane, chosen so that
 # first x second = normal (right-handed): G2 is clockwise seen from the normal's + side.
-PLANE_AXES = {int(Plane.XY): (0, 1, 2), int(Plane.XZ): (2, 0, 1), int(Plane.YZ): (1, 2, 0)}
+# The decoder's table, keyed by the records' plane (17/18/19 = int(Plane.XY/XZ/YZ)).
+PLANE_AXES = {plane10 // 10: axes for plane10, axes in arcs.PLANE_AXES.items()}
 
 
 class LinePath:

@@ -10,6 +10,7 @@ import numpy as np
 from console.calibration.machine import (axis_index, command, home, power_on, run_program, table_reading,
                                          units_per_inch)
 from console.calibration.pitch_table import PitchTable, build_table, peak_error, points
+from console.calibration.textplot import plot_lines
 from console.calibration.wizard import Step, Wizard, WizardError
 
 DWELL_S = 0.3            # at each point: the loop settles, then the last sample is read
@@ -127,3 +128,14 @@ class PitchWizard(Wizard):
             "reduction": round(before / after, 2) if before and after else None,
             "pitch_map": self.table.rows() if self.table else [],
         }
+
+    def error_plots(self, width: int = 60, height: int = 10) -> list[str]:
+        """Text plots of the error before and with the map, forward and reverse, less the reference error."""
+        out: list[str] = []
+        for label, err, where in (("before", self.err_before, self.nodes),
+                                  ("with the map", self.err_after, self.check)):
+            if err is not None:
+                series = {"forward": err[0] - self.ref_error, "reverse": err[1] - self.ref_error}
+                out += plot_lines(where, series, width=width, height=height, x_label=self.profile.unit_name,
+                                  y_label=f"error {label}")
+        return out

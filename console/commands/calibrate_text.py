@@ -50,18 +50,8 @@ def print_result(wizard, result: dict) -> None:
         print(f"\n{result['axis'].upper()} pitch map: {result['points']} points every {result['spacing']:g} {u}; "
               f"peak error {result['peak_error_before']:.6f} -> {result['peak_error_after']:.6f} {u} "
               f"({result['reduction']:g}x)")
-        for line in _pitch_plot(wizard):
+        for line in wizard.error_plots(width=60, height=8):
             print(line)
         return
     print(json.dumps(result, indent=2))
 
-
-def _pitch_plot(wizard) -> list[str]:
-    from console.calibration.textplot import plot_lines
-    out = []
-    for label, err, where in (("before", wizard.err_before, wizard.nodes), ("with the map", wizard.err_after,
-                                                                              wizard.check)):
-        if err is not None:
-            out += plot_lines(where, {"forward": err[0] - wizard.ref_error, "reverse": err[1] - wizard.ref_error},
-                              width=60, height=8, x_label=wizard.profile.unit_name, y_label=f"error {label}")
-    return out

@@ -43,13 +43,7 @@ def plots(wizard, width: int = 60) -> list[str]:
         for axis in wizard.designs:
             lines += [f"{axis.upper()} Bode"] + wizard.bode_text(axis, width) + wizard.step_text(axis, width)
     elif name == "pitch" and wizard.err_before is not None:
-        series = {"forward": wizard.err_before[0] - wizard.ref_error, "reverse": wizard.err_before[1] - wizard.ref_error}
-        lines += plot_lines(wizard.nodes, series, width=width, height=10, x_label=wizard.profile.unit_name,
-                            y_label="error before")
-        if wizard.err_after is not None:
-            after = {"forward": wizard.err_after[0] - wizard.ref_error, "reverse": wizard.err_after[1] - wizard.ref_error}
-            lines += plot_lines(wizard.check, after, width=width, height=10, x_label=wizard.profile.unit_name,
-                                y_label="error with the map")
+        lines += wizard.error_plots(width, height=10)
     elif name == "tau":
         for axis, traces in wizard.traces.items():
             if traces:

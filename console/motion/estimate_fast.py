@@ -16,7 +16,7 @@ import numpy as np
 from console.gcode.canon import Kind
 from console.motion import trapezoid as T
 from console.motion.path import LinePath, end_dirs_of, path_of
-from console.motion.stream import arc_pieces
+from console.motion.stream import LOOKAHEAD_BLOCKS, arc_pieces
 
 
 def plan_counts(delta, rate, acl: float, dcl: float) -> np.ndarray:
@@ -165,14 +165,14 @@ def _takeup_samples(params, kinds, midx, real, sdir, arcs) -> np.ndarray:
     n = len(kinds)
     rows = np.nonzero(real)[0]                    # real motion blocks (rows of midx)
     raw = midx[rows]
-    # look-ahead: the next real motion block within 8 raw blocks, no M0/M2 in between
+    # look-ahead: the next real motion block within LOOKAHEAD_BLOCKS raw blocks, no M0/M2 in between
     nxt = np.searchsorted(raw, raw + 1)
     has = nxt < len(raw)
     m = np.where(has, raw[np.minimum(nxt, len(raw) - 1)], n)
     stops = np.cumsum((kinds == int(Kind.END)) | (kinds == int(Kind.STOP)))
     mm = np.minimum(m, n) - 1
     blocked = stops[np.maximum(mm, 0)] - stops[raw] > 0
-    ok = has & (m <= raw + 8) & ~blocked
+    ok = has & (m <= raw + LOOKAHEAD_BLOCKS) & ~blocked
     after = np.where(ok[:, None], sdir[rows[np.minimum(nxt, len(raw) - 1)]], 0)
     # pieces: (owner row, first?, d0, d1); a line is one piece, an arc its cuts
     sd = sdir[rows]

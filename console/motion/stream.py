@@ -12,7 +12,7 @@ from console.motion.backlash import TakeupTracker, ramp_samples
 from console.motion.path import ArcPath, LinePath, path_of
 from console.motion.trapezoid import MIN_DELTA_BLU, accel_blu_per_sample2, rate_blu_per_sample
 
-LOOKAHEAD_MOVES = 2         # Fig. 3.8: look at this move and the one after it
+LOOKAHEAD_BLOCKS = 8        # Fig. 3.8's next move is looked for this many blocks ahead at most
 
 
 class MotionParams:
@@ -86,7 +86,7 @@ class OpStream:
 
     def _lookahead_dirs(self, j: int, start):
         """First axis directions of the next motion block after j (None if none moves)."""
-        for k in range(j + 1, min(self.n, j + 1 + 8)):
+        for k in range(j + 1, min(self.n, j + 1 + LOOKAHEAD_BLOCKS)):
             kind = int(self.blocks[k]["kind"])
             if kind in (Kind.RAPID, Kind.LINE, Kind.ARC):
                 path = self._path(k, start)

@@ -83,9 +83,7 @@ def run_lines(interp: Interp, lines: list[str], max_errors: int, progress, data:
     while i < total:
         if fastpath is not None:
             i = fastpath.run_from(i)
-            if progress is not None and i >= next_report:
-                progress(i, total)
-                next_report = i + PROGRESS_EVERY_LINES
+            next_report = _report(progress, i, total, next_report)
             if i >= total:
                 break
         if interp.state.ended:
@@ -101,13 +99,19 @@ def run_lines(interp: Interp, lines: list[str], max_errors: int, progress, data:
                                                               "checking stopped here"))
             break
         i += 1
-        if progress is not None and i >= next_report:
-            progress(i, total)
-            next_report = i + PROGRESS_EVERY_LINES
+        next_report = _report(progress, i, total, next_report)
     if interp.state.ended is False and not interp.errors:
         interp.warnings.append(GcodeError(total, 1, "W001", "program has no M2 or M30 at its end"))
     if progress is not None:
         progress(total, total)
+
+
+def _report(progress, i: int, total: int, next_report: int) -> int:
+    """Call progress(i, total) once every PROGRESS_EVERY_LINES lines; returns the next line to report at."""
+    if progress is None or i < next_report:
+        return next_report
+    progress(i, total)
+    return i + PROGRESS_EVERY_LINES
 
 
 def _has_content_before(lines: list[str], i: int) -> bool:

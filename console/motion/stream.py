@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from console.gcode.canon import BLOCK_DTYPE, Kind, blocks_to_array
+from console.gcode.canon import BLOCK_DTYPE, MOTION_KINDS, Kind, blocks_to_array
 from console.motion import ops as O
 from console.motion.backlash import TakeupTracker, ramp_samples
 from console.motion.path import ArcPath, LinePath, path_of
@@ -88,7 +88,7 @@ class OpStream:
         """First axis directions of the next motion block after j (None if none moves)."""
         for k in range(j + 1, min(self.n, j + 1 + LOOKAHEAD_BLOCKS)):
             kind = int(self.blocks[k]["kind"])
-            if kind in (Kind.RAPID, Kind.LINE, Kind.ARC):
+            if kind in MOTION_KINDS:
                 path = self._path(k, start)
                 if path.length / self.p.blu < MIN_DELTA_BLU:
                     continue
@@ -106,7 +106,7 @@ class OpStream:
         b = self.blocks[j]
         kind = int(b["kind"])
         line = int(b["line"])
-        if kind in (Kind.RAPID, Kind.LINE, Kind.ARC):
+        if kind in MOTION_KINDS:
             return self._motion_ops(j, b, kind, line)
         if kind == Kind.DWELL:
             op = O.Op(O.DWELL, line, j)

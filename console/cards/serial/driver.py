@@ -33,7 +33,7 @@ class SerialCard:
         self.reply_timeout_s = 0.8 * self.period_s if reply_timeout_s is None else reply_timeout_s
         self.watchdog_s = max(5 * self.period_s, 0.02) if watchdog_s is None else watchdog_s
         self.port = Port(path_or_url, baudrate=baudrate, write_timeout_s=max(self.period_s, 0.01))
-        self.decoder = StreamDecoder({t: n for t, n in fr.payload_sizes(None).items() if t & fr.REPLY})
+        self.decoder = StreamDecoder(fr.card_frame_sizes(None))
         self.errors = ErrorCounter()
         self.hello: dict = {}
         self.sent_log: list[tuple[int, list[int], bool]] | None = None   # tests: (tick, dac, enable)
@@ -169,7 +169,7 @@ class SerialCard:
         if result != fr.OK or wrong:
             raise SerialCardError(f"card on {self.path} does not match: {', '.join(wrong) or f'result {result}'}")
         self._codec = fr.CardCyclicCodec(cbits, bool(caps & fr.CAP_TABLE_POS))
-        self.decoder.sizes = {t: n for t, n in fr.payload_sizes(self._codec).items() if t & fr.REPLY}
+        self.decoder.sizes = fr.card_frame_sizes(self._codec)
         period_us, watchdog_us = round(self.period_s * 1e6), round(self.watchdog_s * 1e6)
         reply = self._request(fr.CONFIG, fr.CONFIG_REQ.pack(period_us, watchdog_us))
         if reply is None or reply.payload[0] != fr.OK:

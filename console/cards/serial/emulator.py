@@ -38,7 +38,7 @@ class CardEmulator:
         self.stall_after_s = stall_after_s
         self.applied_log: list[tuple[int, list[int], bool]] | None = [] if record else None
         self._splitter = FrameSplitter()
-        self.decoder = StreamDecoder({t: n for t, n in fr.payload_sizes(None).items() if not t & fr.REPLY})
+        self.decoder = StreamDecoder(fr.host_frame_sizes())
         self.errors = ErrorCounter()
         card.open()
         self._reading = card.read()

@@ -167,3 +167,13 @@ def payload_sizes(card_codec: CardCyclicCodec | None) -> dict[int, int]:
     if card_codec is not None:
         sizes[CARD_CYCLIC] = card_codec.size
     return sizes
+
+
+def card_frame_sizes(card_codec: CardCyclicCodec | None) -> dict[int, int]:
+    """Payload lengths of the frames the card sends (what the host decodes)."""
+    return {t: n for t, n in payload_sizes(card_codec).items() if t & REPLY}
+
+
+def host_frame_sizes() -> dict[int, int]:
+    """Payload lengths of the frames the host sends (what the card decodes)."""
+    return {t: n for t, n in payload_sizes(None).items() if not t & REPLY}

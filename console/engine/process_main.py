@@ -37,7 +37,10 @@ def engine_main(profile, card_spec: str, shm_name: str, conn, options: dict) -> 
         if warning:
             eng.emit("warning", f"engine: {warning}")
         shm.ctrl[ENGINE_PID] = os.getpid()
-        _loop(eng, shm, conn)
+        try:
+            _loop(eng, shm, conn)
+        finally:
+            _shutdown(eng)      # also when the loop dies of an exception: DAC 0, enable off
     finally:
         try:
             conn.close()
@@ -137,7 +140,6 @@ def _loop(eng, shm, conn) -> None:
             ctrl[OVERRUNS] += 1
             missed = int((end - deadline) / period_s)
             deadline += missed * period_s               # skip the slots already lost, keep the grid
-    _shutdown(eng)
 
 
 def _shutdown(eng) -> None:

@@ -29,6 +29,11 @@ class Block:
         entry = self.g.get(group)
         return entry[0] if entry else None
 
+    def motion_col(self) -> int:
+        """Column of the block's motion G code (errors about the motion point there), else its first word."""
+        entry = self.g.get(MOTION)
+        return entry[1] if entry else self.first_col
+
     def col_of(self, letter: str, default: int | None = None) -> int:
         word = self.w.get(letter)
         return word.col if word else (default if default is not None else self.first_col)

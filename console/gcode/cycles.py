@@ -14,7 +14,7 @@ MAX_PECKS = 10000
 def run_cycle(interp, st, block, motion: int, sc: float, line: int, out: list) -> None:
     """Expand one canned-cycle block at the programmed X/Y (LinuxCNC convert_cycle_xy's order of moves)."""
     w = block.w
-    col = block.g[1][1] if 1 in block.g else block.first_col
+    col = block.motion_col()
     if st.plane != 170:
         raise BlockError("E032", col, "canned cycles work only in the XY plane: select G17 first")
     _sticky(st, block, motion, sc, col)

@@ -183,7 +183,7 @@ class Interp:
 
     def need_feed(self, st: ModalState, block: Block, motion: int) -> None:
         if st.feed_per_min <= 0.0:
-            col = block.g[1][1] if 1 in block.g else block.first_col
+            col = block.motion_col()
             name = {10: "G1", 20: "G2", 30: "G3"}.get(motion, f"G{motion // 10}")
             raise BlockError("E016", col, f"{name} with zero feed rate: give an F word (feed per minute) first")
 
@@ -200,7 +200,7 @@ class Interp:
 
     def arc(self, st: ModalState, block: Block, motion: int, sc: float, line: int, out: list) -> None:
         w = block.w
-        col = block.g[1][1] if 1 in block.g else block.first_col
+        col = block.motion_col()
         i1, i2, n = PLANE_AXES[st.plane]
         l1, l2, ln = PLANE_OFFSETS[st.plane]
         if ln in w:

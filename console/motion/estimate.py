@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from console.motion import ops as O
+from console.motion.backlash import offset_for
 from console.motion.estimate_fast import fast_count
 from console.motion.path import end_dirs_of
 from console.motion.stream import MotionParams, OpStream, as_block_array
@@ -26,7 +27,7 @@ def count_samples(profile, blocks, start=(0.0, 0.0, 0.0), dialect=None, *, fast:
     else:
         total, info = got
     if p.mode == "offset" and any(b > 0 for b in p.backlash) and len(info[0]):
-        total += _offset_tail(profile, blocks, p, info, total, dialect)
+        total += _offset_tail(p, blocks, info, total)
     return total
 
 
@@ -58,14 +59,14 @@ def _scalar_count(p, blocks, start):
                    np.array(after, dtype=np.int64), np.array(dirs, dtype=np.int64).reshape(-1, 3))
 
 
-def _offset_tail(profile, blocks, p, info, total, dialect) -> int:
+def _offset_tail(p, blocks, info, total) -> int:
     """Samples the offset ramps still need after the last move: replay the program's tail.
 
     Every ramp lasts a fixed number of samples from the reversal that starts it, so
     only the last reversal of each axis matters: replay enough of the last blocks
     to contain any ramp still running at the end, from the directions before them.
     """
-    from console.motion.planner import Planner
+    from console.motion.planner import Planner, PlannerState
     idx, starts, after, dirs = info
     need = max(p.ramp_samples()) + 2
     k = len(idx) - 1
@@ -78,12 +79,12 @@ def _offset_tail(profile, blocks, p, info, total, dialect) -> int:
         if len(nz):
             last[a] = int(dirs[nz[-1], a])
     first = int(idx[k - 1]) + 1 if k > 0 else 0      # dwells between the two are in the replay
-    planner = Planner(profile, blocks[first:], tuple(starts[k]), dialect=dialect)
+    planner = Planner(p.profile, blocks[first:], tuple(starts[k]), dialect=p.dialect)
     ramp = planner._ramp
     ramp.last_dir = last
-    ramp.offset = [0.0 if d > 0 else -b for d, b in zip(last, p.backlash)]
+    ramp.offset = [offset_for(d, b) for d, b in zip(last, p.backlash)]
     planner._cx, planner._cy, planner._cz = ramp.offset
     while planner.tick():
-        if planner.state in (planner.state.STOPPED, planner.state.STEP_WAIT):
+        if planner.state in (PlannerState.STOPPED, PlannerState.STEP_WAIT):
             planner.resume()
     return before + planner.samples - total

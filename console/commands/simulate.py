@@ -5,8 +5,7 @@ from __future__ import annotations
 import sys
 
 from console.commands.common import (EXIT_OK, EXIT_REFUSED, EXIT_USAGE, CliError, add_dialect_option,
-                                     add_json_option, add_profile_option, emit_json, guarded, profile_or_exit,
-                                     program_file_errors)
+                                     add_json_option, add_profile_option, emit_json, guarded, profile_or_exit)
 
 
 def add_arguments(parser) -> None:
@@ -29,8 +28,10 @@ def run(args) -> int:
     except ImportError as exc:
         raise CliError(f"cannot simulate yet: {exc}", EXIT_USAGE) from None
     start = default_start(profile)
-    with program_file_errors(args.file):
+    try:
         program = decode_file(args.file, profile, args.dialect, start=start)
+    except OSError as exc:
+        raise CliError(f"cannot read {args.file}: {exc.strerror or exc}", EXIT_USAGE) from None
     if program.errors:
         for e in program.errors:
             print(f"{args.file}:{e.line}:{e.col}: {e.code} {e.message}", file=sys.stderr)

@@ -26,7 +26,7 @@ def count_samples(profile, blocks, start=(0.0, 0.0, 0.0), dialect=None, *, fast:
         total, info = _scalar_count(p, blocks, start)
     else:
         total, info = got
-    if p.mode == "offset" and any(b > 0 for b in p.backlash) and len(info[0]):
+    if p.offset_ramps and len(info[0]):
         total += _offset_tail(p, blocks, info, total)
     return total
 

@@ -40,7 +40,7 @@ class Planner(PlannerControls):
         self._vx = self._vy = self._vz = 0.0
         self._ax = self._ay = self._az = 0.0
         self._ramp = None
-        if p.mode == "offset" and any(b > 0 for b in p.backlash):
+        if p.offset_ramps:
             self._ramp = OffsetRamp(p.backlash, p.ramp_samples(), 1e-6 * p.blu)
         self._op = None
         self._s = self._v = self._vs = self._len = 0.0

@@ -29,6 +29,7 @@ class MotionParams:
         self.axis_max_feed = tuple(profile.axes[a].max_feed for a in ("x", "y", "z"))
         self.backlash = tuple(profile.axes[a].backlash for a in ("x", "y", "z"))
         self.mode = profile.backlash_mode
+        self.offset_ramps = self.mode == "offset" and any(b > 0 for b in self.backlash)
 
     def ramp_samples(self) -> tuple[int, ...]:
         """Samples of each axis's offset ramp (backlash_mode "offset"): takeup feed, gentler of accel/decel."""

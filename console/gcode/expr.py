@@ -60,7 +60,7 @@ class _Parser:
             pos = after
 
     def _operator(self, pos: int, ops: tuple[str, ...]) -> str | None:
-        for op in sorted(ops, key=len, reverse=True):
+        for op in ops:                  # no operator of a level starts another of the same level
             if self.s.startswith(op, pos):
                 if op == "*" and self.s.startswith("**", pos):
                     continue

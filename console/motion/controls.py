@@ -28,15 +28,19 @@ class PlannerControls:
         f = min(max(float(f), 0.0), 1.5)
         if f != self._fo:
             self._fo = f
-            if self._op is not None and self._op.kind == O.MOVE and not self._op.is_rapid:
-                self._nominal = False
+            self._override_changed(rapid=False)
 
     def set_rapid_override(self, f: float) -> None:
         f = min(max(float(f), 0.0), 1.0)
         if f != self._ro:
             self._ro = f
-            if self._op is not None and self._op.kind == O.MOVE and self._op.is_rapid:
-                self._nominal = False
+            self._override_changed(rapid=True)
+
+    def _override_changed(self, rapid: bool) -> None:
+        """A running move this override applies to continues sample by sample (speed.py)."""
+        op = self._op
+        if op is not None and op.kind == O.MOVE and op.is_rapid == rapid:
+            self._nominal = False
 
     def set_single_block(self, on: bool) -> None:
         self._single = bool(on)

@@ -12,6 +12,7 @@ from console.motion.backlash import TakeupTracker, ramp_samples
 from console.motion.path import ArcPath, LinePath, path_of
 from console.motion.trapezoid import MIN_DELTA_BLU, accel_blu_per_sample2, rate_blu_per_sample
 
+_EVENT_NAMES = {Kind.SPINDLE: "spindle", Kind.COOLANT: "coolant", Kind.TOOL_CHANGE: "tool"}   # block kind -> event
 LOOKAHEAD_BLOCKS = 8        # Fig. 3.8's next move is looked for this many blocks ahead at most
 
 
@@ -125,7 +126,7 @@ class OpStream:
             op.event = ("end", line, 0.0)
             self.i = self.n                  # M2/M30 ends the program
             return [op]
-        name = {Kind.SPINDLE: "spindle", Kind.COOLANT: "coolant", Kind.TOOL_CHANGE: "tool"}.get(kind)
+        name = _EVENT_NAMES.get(kind)
         if name is None:
             return []                        # OFFSETS: positions are already absolute
         p = float(b["p"])

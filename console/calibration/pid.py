@@ -91,10 +91,10 @@ class PidWizard(Wizard):
 
     def after_save(self) -> None:
         """The engine runs the new gains from now on, as the file will on the next start."""
-        for axis, d in self.designs.items():
-            gains = {"kp": d.kp, "ki": 0.0, "kd": round(d.kd_s, 5)}
-            if self.use_ff1:
-                gains["ff1"] = round(d.ff1_dac_per_count_per_s, 6)
+        saved = self.updates()                       # the very values written to the file
+        for axis in self.designs:
+            prefix = f"axes.{axis}.pid."
+            gains = {key[len(prefix):]: value for key, value in saved.items() if key.startswith(prefix)}
             ack = self.client.command("set_axis", axis=axis, **gains)
             if not ack.ok:
                 self.note(f"saved, but the engine kept its {axis} gains: {ack.reason}")

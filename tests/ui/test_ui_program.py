@@ -13,6 +13,15 @@ GOOD = "G0 X1 Y1\nG1 X2 Y1 F10\nG1 X2 Y2\nG1 X1 Y2\nG1 X1 Y1\nG0 Z0\n"
 BAD = "G0 X1 Y1\nG1 X2 BAD\nG1 X2 Y2\nG1 BAD Y2\n"
 
 
+
+async def run_good_program(pilot, app, client, tmp) -> None:
+    """Power up and home, load the good program, press R and let it run half a second."""
+    await power_up(pilot, app, client)
+    await load(pilot, app, tmp / "good.nc")
+    await advance(pilot, app, client)
+    await pilot.press("r")
+    await advance(pilot, app, client, 0.5)
+
 @pytest.fixture
 def setup(lc30a, tmp_path):
     client = FakeEngineClient(lc30a)
@@ -88,11 +97,7 @@ async def test_t_steps_one_block_per_press(setup):
 async def test_p_holds_and_s_resumes(setup):
     client, app, tmp = setup
     async with app.run_test(size=(80, 24)) as pilot:
-        await power_up(pilot, app, client)
-        await load(pilot, app, tmp / "good.nc")
-        await advance(pilot, app, client)
-        await pilot.press("r")
-        await advance(pilot, app, client, 0.5)
+        await run_good_program(pilot, app, client, tmp)
         assert app.main.check_action("resume", ()) is False   # not applicable: hidden
         await pilot.press("p")
         await advance(pilot, app, client, 0.1)
@@ -108,11 +113,7 @@ async def test_p_holds_and_s_resumes(setup):
 async def test_esc_stops_the_program(setup):
     client, app, tmp = setup
     async with app.run_test(size=(80, 24)) as pilot:
-        await power_up(pilot, app, client)
-        await load(pilot, app, tmp / "good.nc")
-        await advance(pilot, app, client)
-        await pilot.press("r")
-        await advance(pilot, app, client, 0.5)
+        await run_good_program(pilot, app, client, tmp)
         await pilot.press("escape")
         await advance(pilot, app, client)
         assert client.state == TaskState.IDLE

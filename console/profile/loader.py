@@ -8,6 +8,7 @@ from pathlib import Path
 
 from console.profile.errors import ProfileError
 from console.profile.reader import Section, check_unread
+from console.profile.user_dir import user_profile_path
 from console.profile.schema import (AXES, Axis, AxisHoming, Drive, Encoder, Pid, PitchPoint,
                                     Profile, Sim, SimAxis)
 
@@ -17,11 +18,22 @@ BIG = 1e6
 
 
 def resolve_profile_path(name_or_path: str | Path) -> Path:
-    """A bare name (no slash, no suffix) is looked up in machine_profiles/."""
+    """A bare name (no slash, no suffix): the user's copy first, else the shipped template."""
     text = str(name_or_path)
     if "/" not in text and not text.endswith(".toml"):
+        user_copy = user_profile_path(text)
+        if user_copy.is_file():
+            return user_copy
         return PROFILE_DIR / f"{text}.toml"
     return Path(text)
+
+
+def is_shipped_template(path: str | Path) -> bool:
+    """True for a file in machine_profiles/: read-only templates, a save goes to the user's copy."""
+    try:
+        return Path(path).resolve().parent == PROFILE_DIR
+    except OSError:
+        return False
 
 
 def load_profile(name_or_path: str | Path = DEFAULT_PROFILE) -> Profile:

@@ -17,6 +17,7 @@ SUBCOMMANDS = {
     "profile": ("console.commands.profile", "check a machine profile and print its derived figures"),
     "bench": ("console.commands.bench", "run the benchmarks"),
     "card-emulator": ("console.commands.card_emulator", "serve the simulated mill over the serial protocol"),
+    "opcua": ("console.commands.opcua", "shop-floor OPC UA server: serve, hash-password, trust"),
 }
 
 EXIT_OK, EXIT_REFUSED, EXIT_USAGE = 0, 1, 2

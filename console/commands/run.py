@@ -24,6 +24,10 @@ def add_arguments(parser) -> None:
     parser.add_argument("--card", default="sim", metavar="sim|serial:PATH", help="card to run on (default: sim)")
     parser.add_argument("--virtual", action="store_true",
                         help="run the engine in-process on a virtual clock (as fast as possible)")
+    parser.add_argument("--opcua", default=None, metavar="HOST:PORT",
+                        help="serve the machine over OPC UA while it runs (loopback unless the profile names it)")
+    parser.add_argument("--remote-start", action="store_true",
+                        help="with --opcua: arm remote operation and wait for a listed user's Start")
     add_json_option(parser)
 
 
@@ -33,9 +37,13 @@ def run(args) -> int:
     start = tuple(profile.axes[a].homing.offset for a in AXES)     # where homing leaves the machine
     report = _verify(args, profile, start)
     client = _connect(profile, args)
+    shop = None
     try:
-        result = _execute(client, profile, report, args)
+        shop = _shopfloor(client, profile, args, start)
+        result = _execute(client, profile, report, args, shop)
     finally:
+        if shop is not None:
+            shop[0].stop()
         client.close()
     if args.json:
         emit_json(result)
@@ -71,6 +79,53 @@ def _connect(profile, args):
         raise CliError(f"cannot start the engine: {exc}", EXIT_USAGE) from None
 
 
+def _shopfloor(client, profile, args, start):
+    """(server process, remote gate) when --opcua is given, else None."""
+    if args.opcua is None:
+        if args.remote_start:
+            raise CliError("--remote-start needs --opcua HOST:PORT", EXIT_USAGE)
+        return None
+    from console.commands.opcua import listen_address
+    from console.shopfloor.attach import attach_server
+    host, port = listen_address(args.opcua, profile)
+    try:
+        return attach_server(client, profile, host, port, start,
+                             notify=lambda n: print(f"remote {n.action} by {n.user}: {n.text}", file=sys.stderr))
+    except RuntimeError as exc:
+        raise CliError(str(exc), EXIT_USAGE) from None
+
+
+REMOTE_START_TIMEOUT_S = 600.0
+
+
+def _start(client, shop):
+    """Start the program here, or (--remote-start) arm remote operation and wait for a remote Start."""
+    if shop is None or not shop[1].armed:
+        return client.run()
+    print("waiting for a remote Start (remote operation armed)", file=sys.stderr)
+    waited = 0.0
+    while waited < REMOTE_START_TIMEOUT_S:
+        shop[1].poll()
+        if client.status().state.value == "AUTO":
+            return _ok_ack()
+        client.sleep(POLL_S)               # the engine keeps publishing while the machine waits
+        if hasattr(client, "export_status"):
+            _real_sleep(POLL_S)             # the virtual clock: a person's wait is wall-clock time
+        waited += POLL_S
+    raise CliError(f"no remote Start within {REMOTE_START_TIMEOUT_S:.0f} s: not run", EXIT_REFUSED)
+
+
+def _ok_ack():
+    from console.engine.api import Ack
+    return Ack(0, True)
+
+
+def _real_sleep(seconds: float) -> None:
+    """Waiting for a person: wall-clock time, also when the engine runs on the virtual clock."""
+    import time
+    time.sleep(seconds)
+
+
 class _Progress:
     """A rich progress bar on stderr (block and line); nothing when stderr is not a terminal."""
 
@@ -93,7 +148,7 @@ class _Progress:
             self.bar.stop()
 
 
-def _execute(client, profile, report, args) -> dict:
+def _execute(client, profile, report, args, shop=None) -> dict:
     blocks = report.program.blocks
     faults: list[str] = []
     bar = _Progress(len(blocks))
@@ -103,19 +158,24 @@ def _execute(client, profile, report, args) -> dict:
             if not ack.ok:
                 return _result(False, blocks, 0.0, np.zeros(3), client.status(), [ack.reason])
         ack = client.home()
+        gate = shop[1] if shop is not None else None
         if not ack.ok or not _wait(client, bar, faults, lambda s: s.state.value != "HOMING", HOMING_TIMEOUT_S,
-                                   lambda s: f"homing {s.homing_axis} ({s.homing_phase})"):
+                                   lambda s: f"homing {s.homing_axis} ({s.homing_phase})", gate=gate):
             return _result(False, blocks, 0.0, np.zeros(3), client.status(), faults or [ack.reason or "homing"])
         if not all(client.status().homed):
             return _result(False, blocks, 0.0, np.zeros(3), client.status(), faults or ["homing failed"])
-        for ack in (client.load_program(blocks, args.file), client.run()):
-            if not ack.ok:
-                return _result(False, blocks, 0.0, np.zeros(3), client.status(), [ack.reason])
+        ack = client.load_program(blocks, args.file)
+        if ack.ok and shop is not None and args.remote_start:
+            shop[1].arm(True)
+        if ack.ok:
+            ack = _start(client, shop)
+        if not ack.ok:
+            return _result(False, blocks, 0.0, np.zeros(3), client.status(), [ack.reason])
         t0 = client.status().time_s
         client.trace()                                   # start the ferror window after homing
         ferr_max = np.zeros(3)
         ended = _wait(client, bar, faults, lambda s: s.state.value != "AUTO", _program_timeout_s(report),
-                      lambda s: f"block {s.block_index}/{s.blocks_total} line {s.line}", ferr_max)
+                      lambda s: f"block {s.block_index}/{s.blocks_total} line {s.line}", ferr_max, gate=gate)
         t1 = client.status().time_s
         client.sleep(SETTLE_S)
         final = client.status()
@@ -126,11 +186,13 @@ def _execute(client, profile, report, args) -> dict:
         bar.close()
 
 
-def _wait(client, bar, faults, done, timeout_s, describe, ferr_max=None) -> bool:
+def _wait(client, bar, faults, done, timeout_s, describe, ferr_max=None, gate=None) -> bool:
     """Poll until done(status); track faults and the largest following error. False on fault or timeout."""
     waited = 0.0
     while waited <= timeout_s:
         client.sleep(POLL_S)
+        if gate is not None:
+            gate.poll()
         waited += POLL_S
         st = client.status()
         if ferr_max is not None:

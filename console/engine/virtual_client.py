@@ -11,6 +11,8 @@ from console.engine.dispatch import handle
 from console.engine.status_layout import VECTOR_LEN, pack, texts, unpack
 from console.engine.trace import TraceRing, trace_rows
 
+EXPORT_PERIOD_S = 0.01          # engine time between two exported status snapshots
+
 
 class VirtualClient(ClientBase):
     """sleep(s) runs s worth of cycles as fast as the CPU allows; commands act between two cycles.
@@ -31,6 +33,9 @@ class VirtualClient(ClientBase):
         self._client_watch = HeartbeatWatch(CLIENT_TIMEOUT_S)
         self._beat = 0
         self.on_cycle = None            # tests: called after every cycle with the engine
+        self._export = None             # status memory for a reader beside us (the OPC UA server)
+        self._export_every = 1
+        self._export_text_gen = -1
 
     # --- lifecycle ---
     def start(self) -> None:
@@ -39,7 +44,30 @@ class VirtualClient(ClientBase):
             self._started = True
             self._cycle()               # seat the counters: the machine is known from sample 1
 
+    def export_status(self) -> str:
+        """Also publish the status into shared memory laid out as the engine process's; returns its name.
+
+        The virtual engine has no memory of its own: this lets a separate reader (OPC UA) watch it.
+        """
+        from console.engine.ipc import EngineShm
+        if self._export is None:
+            self._export = EngineShm.create(self.profile.sample_hz)
+            self._export_every = max(1, int(round(self.profile.sample_hz * EXPORT_PERIOD_S)))
+        return self._export.name
+
+    def _publish_export(self, eng) -> None:
+        import json
+        pack(eng, self._vec)
+        text = None
+        if eng.text_gen != self._export_text_gen:
+            text = json.dumps(texts(eng)).encode()
+            self._export_text_gen = eng.text_gen
+        self._export.publish(self._vec, text)
+
     def close(self) -> None:
+        if self._export is not None:
+            self._export.close()
+            self._export = None
         if self._started:
             self.engine.drop_amps()
             try:
@@ -64,6 +92,8 @@ class VirtualClient(ClientBase):
             self._beat += 1
         if self._client_watch.see(self._beat, eng.time_s):
             eng.lose_client()
+        if self._export is not None and eng.sample % self._export_every == 0:
+            self._publish_export(eng)
         if self.on_cycle is not None:
             self.on_cycle(eng)
 

@@ -6,6 +6,7 @@ import math
 import tomllib
 from pathlib import Path
 
+from console.profile.bounds import BOUNDS, PROFILE_MAX_BYTES, bound
 from console.profile.errors import ProfileError
 from console.profile.reader import Section, check_unread
 from console.profile.user_dir import user_profile_path
@@ -14,7 +15,13 @@ from console.profile.schema import (AXES, Axis, AxisHoming, Drive, Encoder, Pid,
 
 PROFILE_DIR = Path(__file__).resolve().parents[2] / "machine_profiles"
 DEFAULT_PROFILE = "lc30a"
-BIG = 1e6
+SIM_AXIS_KEYS = (   # SimAxis field, profile key[, default]
+    ("rpm_at_full_scale", "rpm_at_full_scale"), ("tau_s", "tau_s"), ("backlash", "backlash"),
+    ("accel_limit", "accel_limit_per_s2"), ("travel_min", "travel_min"), ("travel_max", "travel_max"),
+    ("home_switch", "home_switch"), ("limit_min", "limit_min"), ("limit_max", "limit_max"), ("start", "start"),
+    ("linear_encoder_resolution", "linear_encoder_resolution", 0.0),
+    ("pitch_error_amplitude", "pitch_error_amplitude", 0.0), ("pitch_error_period", "pitch_error_period", 1.0),
+)
 
 
 def resolve_profile_path(name_or_path: str | Path) -> Path:
@@ -83,33 +90,33 @@ def _build(root: Section, path: str, problems: list[str]) -> Profile:
     if sorted(order) != sorted(AXES) or len(order) != len(AXES):
         homing.problem("order", f"{order!r} must list each of x, y, z exactly once")
         order = ["z", "x", "y"]
-    max_feed = motion.get_float("max_feed_per_min", above=0, maxval=2000 * scale)
+    max_feed = motion.get_float("max_feed_per_min", **bound("motion.max_feed_per_min", scale))
     sim_sec = root.section("sim", optional=True)
     return Profile(
         path=path,
         name=machine.get_str("name"),
         description=machine.get_str("description", ""),
         units=units,
-        sample_hz=machine.get_float("sample_hz", minval=10, maxval=20000),
-        dac_bits=dac.get_int("bits", minval=4, maxval=24),
-        dac_full_scale_v=dac.get_float("full_scale_v", above=0, maxval=100),
-        counter_bits=counter.get_int("bits", minval=8, maxval=64),
+        sample_hz=machine.get_float("sample_hz", **bound("machine.sample_hz")),
+        dac_bits=dac.get_int("bits", **_int(bound("dac.bits"))),
+        dac_full_scale_v=dac.get_float("full_scale_v", **bound("dac.full_scale_v")),
+        counter_bits=counter.get_int("bits", **_int(bound("counter.bits"))),
         dialect=gcode.get_str("dialect", choices=("ngc", "rs274d")),
-        implied_decimals=gcode.get_int("implied_decimals", 3, minval=0, maxval=6),
-        feed_implied_decimals=gcode.get_int("feed_implied_decimals", 0, minval=0, maxval=6),
-        arc_tolerance=gcode.get_float("arc_tolerance", 0.002828 * scale, above=0, maxval=0.1 * scale),
-        accel=motion.get_float("accel_per_s2", above=0, maxval=1000 * scale),
-        decel=motion.get_float("decel_per_s2", above=0, maxval=1000 * scale),
+        implied_decimals=gcode.get_int("implied_decimals", 3, **_int(bound("gcode.implied_decimals"))),
+        feed_implied_decimals=gcode.get_int("feed_implied_decimals", 0, **_int(bound("gcode.feed_implied_decimals"))),
+        arc_tolerance=gcode.get_float("arc_tolerance", 0.002828 * scale, **bound("gcode.arc_tolerance", scale)),
+        accel=motion.get_float("accel_per_s2", **bound("motion.accel_per_s2", scale)),
+        decel=motion.get_float("decel_per_s2", **bound("motion.decel_per_s2", scale)),
         max_feed=max_feed,
-        rapid_feed=motion.get_float("rapid_feed_per_min", above=0, maxval=5000 * scale),
+        rapid_feed=motion.get_float("rapid_feed_per_min", **bound("motion.rapid_feed_per_min", scale)),
         backlash_mode=motion.get_str("backlash_mode", choices=("takeup", "offset", "none")),
-        backlash_takeup_feed=motion.get_float("backlash_takeup_per_min", above=0, maxval=2000 * scale),
-        jog_feed=motion.get_float("jog_feed_per_min", above=0, maxval=5000 * scale),
-        jog_unhomed_feed=motion.get_float("jog_unhomed_per_min", above=0, maxval=5000 * scale),
-        jog_ttl_s=motion.get_float("jog_ttl_s", above=0.01, maxval=5.0),
-        ferror=safety.get_float("ferror", above=0, maxval=10 * scale),
-        min_ferror=safety.get_float("min_ferror", above=0, maxval=10 * scale),
-        max_overruns=safety.get_int("max_overruns", minval=1, maxval=100000),
+        backlash_takeup_feed=motion.get_float("backlash_takeup_per_min", **bound("motion.backlash_takeup_per_min", scale)),
+        jog_feed=motion.get_float("jog_feed_per_min", **bound("motion.jog_feed_per_min", scale)),
+        jog_unhomed_feed=motion.get_float("jog_unhomed_per_min", **bound("motion.jog_unhomed_per_min", scale)),
+        jog_ttl_s=motion.get_float("jog_ttl_s", **bound("motion.jog_ttl_s")),
+        ferror=safety.get_float("ferror", **bound("safety.ferror", scale)),
+        min_ferror=safety.get_float("min_ferror", **bound("safety.min_ferror", scale)),
+        max_overruns=safety.get_int("max_overruns", **_int(bound("safety.max_overruns"))),
         homing_order=tuple(order),
         axes=axes,
         sim=_sim(sim_sec, scale) if sim_sec is not None else None,
@@ -121,33 +128,33 @@ def _axis(sec: Section, name: str, scale: float) -> Axis:
     drive = sec.section("drive")
     pid = sec.section("pid")
     home = sec.section("homing")
-    quad = enc.get_int("quadrature", minval=1, maxval=4)
+    quad = enc.get_int("quadrature", **_int(bound("axis.encoder.quadrature")))
     if quad not in (1, 2, 4):
         enc.problem("quadrature", f"{quad} is not allowed (expected 1, 2 or 4)")
-    soft_min = sec.get_float("soft_min", minval=-BIG, maxval=BIG)
-    soft_max = sec.get_float("soft_max", minval=-BIG, maxval=BIG)
+    soft_min = sec.get_float("soft_min", **bound("axis.soft_min"))
+    soft_max = sec.get_float("soft_max", **bound("axis.soft_max"))
     if soft_min is not None and soft_max is not None and soft_min >= soft_max:
         sec.problem("soft_max", f"{soft_max} must be above soft_min {soft_min}")
     return Axis(
         name=name,
-        gear_ratio=sec.get_float("gear_ratio", above=0, maxval=1000),
-        pitch=sec.get_float("pitch", above=0, maxval=2 * scale),
-        backlash=sec.get_float("backlash", minval=0, maxval=0.5 * scale),
+        gear_ratio=sec.get_float("gear_ratio", **bound("axis.gear_ratio")),
+        pitch=sec.get_float("pitch", **bound("axis.pitch", scale)),
+        backlash=sec.get_float("backlash", **bound("axis.backlash", scale)),
         soft_min=soft_min,
         soft_max=soft_max,
-        gain_factor=sec.get_float("gain_factor", 1.0, minval=0.5, maxval=2.0),
-        max_feed=sec.get_float("max_feed_per_min", 0.0, minval=0, maxval=5000 * scale),
-        encoder=Encoder(ppr=enc.get_int("ppr", minval=1, maxval=1_000_000), quadrature=quad),
-        drive=Drive(rpm_at_full_scale=drive.get_float("rpm_at_full_scale", above=0, maxval=100000),
-                    tau_s=drive.get_float("tau_s", above=0, maxval=10)),
-        pid=Pid(kp=pid.get_float("kp", minval=0, maxval=1000), ki=pid.get_float("ki", minval=0, maxval=1000),
-                kd=pid.get_float("kd", minval=0, maxval=10), ff1=pid.get_float("ff1", 0.0, minval=0, maxval=10),
-                ff2=pid.get_float("ff2", 0.0, minval=0, maxval=10),
-                i_limit=pid.get_float("i_limit", 0.0, minval=0, maxval=1e9),
-                deadband=pid.get_float("deadband", 0.0, minval=0, maxval=1000)),
-        homing=AxisHoming(search_vel=home.get_float("search_per_min", minval=-1000 * scale, maxval=1000 * scale),
-                          latch_vel=home.get_float("latch_per_min", above=0, maxval=100 * scale),
-                          offset=home.get_float("offset", 0.0, minval=-BIG, maxval=BIG)),
+        gain_factor=sec.get_float("gain_factor", 1.0, **bound("axis.gain_factor")),
+        max_feed=sec.get_float("max_feed_per_min", 0.0, **bound("axis.max_feed_per_min", scale)),
+        encoder=Encoder(ppr=enc.get_int("ppr", **_int(bound("axis.encoder.ppr"))), quadrature=quad),
+        drive=Drive(rpm_at_full_scale=drive.get_float("rpm_at_full_scale", **bound("axis.drive.rpm_at_full_scale")),
+                    tau_s=drive.get_float("tau_s", **bound("axis.drive.tau_s"))),
+        pid=Pid(kp=pid.get_float("kp", **bound("axis.pid.kp")), ki=pid.get_float("ki", **bound("axis.pid.ki")),
+                kd=pid.get_float("kd", **bound("axis.pid.kd")), ff1=pid.get_float("ff1", 0.0, **bound("axis.pid.ff1")),
+                ff2=pid.get_float("ff2", 0.0, **bound("axis.pid.ff2")),
+                i_limit=pid.get_float("i_limit", 0.0, **bound("axis.pid.i_limit")),
+                deadband=pid.get_float("deadband", 0.0, **bound("axis.pid.deadband"))),
+        homing=AxisHoming(search_vel=home.get_float("search_per_min", **bound("axis.homing.search_per_min", scale)),
+                          latch_vel=home.get_float("latch_per_min", **bound("axis.homing.latch_per_min", scale)),
+                          offset=home.get_float("offset", 0.0, **bound("axis.homing.offset"))),
         pitch_map=_pitch_map(sec),
     )
 
@@ -172,20 +179,18 @@ def _sim(sec: Section, scale: float) -> Sim:
     axes = {}
     for name in AXES:
         a = axes_sec.section(name)
-        axes[name] = SimAxis(
-            rpm_at_full_scale=a.get_float("rpm_at_full_scale", above=0, maxval=100000),
-            tau_s=a.get_float("tau_s", above=0, maxval=10),
-            backlash=a.get_float("backlash", minval=0, maxval=0.5 * scale),
-            accel_limit=a.get_float("accel_limit_per_s2", above=0, maxval=10000 * scale),
-            travel_min=a.get_float("travel_min", minval=-BIG, maxval=BIG),
-            travel_max=a.get_float("travel_max", minval=-BIG, maxval=BIG),
-            home_switch=a.get_float("home_switch", minval=-BIG, maxval=BIG),
-            limit_min=a.get_float("limit_min", minval=-BIG, maxval=BIG),
-            limit_max=a.get_float("limit_max", minval=-BIG, maxval=BIG),
-            start=a.get_float("start", minval=-BIG, maxval=BIG),
-            linear_encoder_resolution=a.get_float("linear_encoder_resolution", 0.0, minval=0, maxval=1 * scale),
-            pitch_error_amplitude=a.get_float("pitch_error_amplitude", 0.0, minval=0, maxval=1 * scale),
-            pitch_error_period=a.get_float("pitch_error_period", 1.0 * scale, above=0, maxval=BIG),
-        )
-    return Sim(seed=sec.get_int("seed", 1, minval=0, maxval=2**31), noise_counts=sec.get_float(
-        "noise_counts", 0.0, minval=0, maxval=1000), axes=axes)
+        axes[name] = SimAxis(**{field: _sim_value(a, key, default, scale) for field, key, *default in SIM_AXIS_KEYS})
+    return Sim(seed=sec.get_int("seed", 1, **_int(bound("sim.seed"))),
+               noise_counts=sec.get_float("noise_counts", 0.0, **bound("sim.noise_counts")), axes=axes)
+
+
+def _sim_value(sec: Section, key: str, default: list, scale: float) -> float:
+    """A [sim] axis value; a default is written in inches like the bounds (scaled for a mm profile)."""
+    b = BOUNDS[f"sim_axis.{key}"]
+    default = [d * scale if b.scaled else d for d in default]
+    return sec.get_float(key, *default, **b.kwargs(scale))
+
+
+def _int(kwargs: dict) -> dict:
+    """get_int takes minval/maxval only (the table's integer keys have no open bound)."""
+    return {k: (None if v is None else int(v)) for k, v in kwargs.items() if k != "above"}

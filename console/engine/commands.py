@@ -13,6 +13,7 @@ from console.engine.homing import HomingSource
 from console.engine.jog import JogSource
 from console.engine.openloop import OpenLoopSource
 from console.engine.pitch import validate_pitch_map
+from console.engine.validate import check_axis_params
 from console.profile import AXES
 
 S = TaskState
@@ -198,11 +199,15 @@ def set_axis(eng, axis, **params):
     unknown = set(params) - CLU_PARAMS - {"backlash", "pitch_map"}
     if unknown:
         raise Refused(f"unknown axis parameter(s): {', '.join(sorted(unknown))}")
-    # every value is checked before anything changes: a refusal leaves the axis as it was
-    clu = {k: number(v, k, -1e6, 1e6) for k, v in params.items() if k in CLU_PARAMS}
+    # every value is checked (the loader's bounds) before anything changes: a refusal leaves the axis as it was
+    try:
+        checked = check_axis_params(params, eng.profile)
+    except ValueError as exc:
+        raise Refused(f"{AXES[i]} {exc}") from None
+    clu = {k: v for k, v in checked.items() if k in CLU_PARAMS}
     changes = {}
     if "backlash" in params:
-        changes["backlash"] = number(params["backlash"], "backlash", 0.0, 1.0)
+        changes["backlash"] = checked["backlash"]
     if "gain_factor" in params:
         changes["gain_factor"] = clu["gain_factor"]
     if "pitch_map" in params:

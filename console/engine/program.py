@@ -6,7 +6,7 @@ import numpy as np
 
 from console.engine.api import AutoState, TaskState
 from console.engine.mover import AxisMover, tick_into
-from console.gcode.canon import BLOCK_DTYPE
+from console.gcode.canon import BLOCK_DTYPE, Kind
 
 PLANNER_TO_AUTO = {"RUNNING": AutoState.RUNNING, "HOLDING": AutoState.RUNNING, "HELD": AutoState.HELD,
                    "STEP_WAIT": AutoState.STEP_WAIT, "STOPPED": AutoState.STOPPED, "DONE": AutoState.NONE}
@@ -20,14 +20,19 @@ class ProgramBuffer:
         self.blocks = np.zeros(total, dtype=BLOCK_DTYPE)
         self.filled = 0
         self.complete = False
+        self.boxes = None          # per-move (lo, hi, line), measured at program_end (validate.program_boxes)
 
-    def add(self, chunk: bytes) -> None:
+    def add(self, chunk: bytes) -> np.ndarray:
+        """Append a chunk; returns the rows it added (for the caller to check)."""
+        if len(chunk) % BLOCK_DTYPE.itemsize:
+            raise ValueError(f"program chunk of {len(chunk)} bytes is not a whole number of blocks")
         rows = np.frombuffer(chunk, dtype=BLOCK_DTYPE)
         end = self.filled + len(rows)
         if end > len(self.blocks):
             raise ValueError(f"program chunk overflows the announced {len(self.blocks)} blocks")
         self.blocks[self.filled:end] = rows
         self.filled = end
+        return self.blocks[end - len(rows):end]
 
 
 def make_planner(profile, blocks, start):
@@ -55,6 +60,7 @@ class ProgramSource:
 
         self.aborted = False
         self.last_block = -1
+        self.carries_spindle = "spindle_dir" in (blocks.dtype.names or ())
         self.auto_state = AutoState.RUNNING
         eng.apply_overrides(self)
 
@@ -91,6 +97,7 @@ class ProgramSource:
         for kind, line, value in p.pop_events():
             self._event(eng, kind, line, value)
         if p.block_index != self.last_block:
+            self._follow_spindle(eng, self.last_block + 1, p.block_index + 1)
             self.last_block = p.block_index
             eng.emit("block", f"block {p.block_index + self.first_block} line {p.line}",
                      block=int(p.block_index + self.first_block), line=int(p.line))
@@ -100,7 +107,20 @@ class ProgramSource:
             eng.set_state(TaskState.MDI if self.mdi else TaskState.AUTO, state)
         return more
 
+    def _follow_spindle(self, eng, first: int, stop: int) -> None:
+        """The spindle blocks passed since the last tick set the display from the state they carry
+        (M3 with no S is on at 0 rpm; the signed rpm of the planner's event would read off)."""
+        if not self.carries_spindle or stop <= first:
+            return
+        passed = self.blocks[max(first, 0):stop]
+        spindle = passed[passed["kind"] == Kind.SPINDLE]
+        if len(spindle):
+            eng.spindle_rpm = float(spindle[-1]["spindle_rpm"])
+            eng.spindle_dir = int(spindle[-1]["spindle_dir"])
+
     def _event(self, eng, kind: str, line: int, value: float) -> None:
+        if kind == "spindle" and self.carries_spindle:
+            return                       # _follow_spindle has it from the block's own state
         if kind == "spindle":            # signed rpm: + M3, - M4, 0 off
             eng.spindle_rpm = abs(float(value))
             eng.spindle_dir = (value > 0) - (value < 0)

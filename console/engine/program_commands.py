@@ -7,6 +7,7 @@ import numpy as np
 from console.engine.api import AutoState, TaskState
 from console.engine.commands import Refused, need
 from console.engine.program import ProgramBuffer, ProgramSource
+from console.engine.validate import BlockRefused, check_run_limits, check_soft_limits, check_values, program_boxes
 
 S = TaskState
 MAX_BLOCKS = 20_000_000
@@ -25,10 +26,10 @@ def program_chunk(eng, data):
     if eng.program is None or eng.program.complete:
         raise Refused("no program load in progress")
     try:
-        eng.program.add(bytes(data))
-    except ValueError as exc:
+        check_values(eng.program.add(bytes(data)), eng.profile)
+    except ValueError as exc:            # a bad block (BlockRefused) or a chunk of the wrong size
         eng.program = None
-        raise Refused(str(exc)) from None
+        raise Refused(f"program {exc}" if isinstance(exc, BlockRefused) else str(exc)) from None
 
 
 def program_end(eng):
@@ -38,6 +39,8 @@ def program_end(eng):
     if prog.filled != len(prog.blocks):
         eng.program = None
         raise Refused(f"program incomplete: {prog.filled} of {len(prog.blocks)} blocks arrived")
+    # measured once here; a run checks them against the soft limits from where the machine stands then
+    prog.boxes = program_boxes(prog.blocks, eng.ref)
     prog.complete = True
     eng.emit("message", f"program {prog.name} loaded: {prog.filled} blocks", blocks=prog.filled)
 
@@ -60,10 +63,15 @@ def _start(eng, from_line: int, single_block: bool) -> None:
         first = int(later[0])
         eng.emit("warning", f"running from line {from_line}: modal state before it (spindle, coolant) "
                  "is not replayed", line=from_line)
+    start = eng.ref + eng.backlash_release()          # where the planner starts (make_planner's default)
+    try:
+        check_run_limits(blocks, first, eng.program.boxes, eng.profile, start)
+    except BlockRefused as exc:
+        raise Refused(f"program refused: {exc}") from None
     eng.single_block = eng.single_block or single_block
     try:
         eng.source = ProgramSource(eng, blocks[first:], mdi=False, first_block=first,
-                                   planner=eng.make_planner(blocks[first:]))
+                                   planner=eng.make_planner(blocks[first:], start))
     except (ValueError, RuntimeError) as exc:
         raise Refused(f"planner refused the program: {exc}") from None
     eng.set_state(S.AUTO, AutoState.RUNNING)
@@ -116,12 +124,23 @@ def mdi(eng, blocks):
     need(eng, S.IDLE)
     if not all(eng.homed):
         raise Refused("not homed")
-    arr = np.frombuffer(bytes(blocks), dtype=eng.block_dtype) if isinstance(blocks, (bytes, bytearray)) \
-        else np.asarray(blocks)
+    try:
+        arr = np.frombuffer(bytes(blocks), dtype=eng.block_dtype) if isinstance(blocks, (bytes, bytearray)) \
+            else np.asarray(blocks)
+    except ValueError:
+        raise Refused("MDI blocks are not a whole number of canonical blocks") from None
     if len(arr) == 0:
         return
+    if arr.dtype != eng.block_dtype:
+        raise Refused("MDI blocks must be canonical blocks (BLOCK_DTYPE)")
+    start = eng.ref + eng.backlash_release()
     try:
-        eng.source = ProgramSource(eng, arr.copy(), mdi=True, planner=eng.make_planner(arr.copy()))
+        check_values(arr, eng.profile)
+        check_soft_limits(arr, eng.profile, start)
+    except BlockRefused as exc:
+        raise Refused(f"MDI refused: {exc}") from None
+    try:
+        eng.source = ProgramSource(eng, arr.copy(), mdi=True, planner=eng.make_planner(arr.copy(), start))
     except (ValueError, RuntimeError) as exc:
         raise Refused(f"planner refused the MDI line: {exc}") from None
     eng.set_state(S.MDI, AutoState.RUNNING)

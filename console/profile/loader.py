@@ -21,6 +21,7 @@ SIM_AXIS_KEYS = (   # SimAxis field, profile key[, default]
     ("home_switch", "home_switch"), ("limit_min", "limit_min"), ("limit_max", "limit_max"), ("start", "start"),
     ("linear_encoder_resolution", "linear_encoder_resolution", 0.0),
     ("pitch_error_amplitude", "pitch_error_amplitude", 0.0), ("pitch_error_period", "pitch_error_period", 1.0),
+    ("friction_v", "friction_deadband_v", 0.0),
 )
 
 

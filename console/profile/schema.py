@@ -91,6 +91,7 @@ class SimAxis:
     linear_encoder_resolution: float  # 0 = no linear encoder
     pitch_error_amplitude: float      # sinusoidal leadscrew pitch error, units
     pitch_error_period: float         # units
+    friction_v: float = 0.0           # drive input deadband (static friction), volts
 
 
 @dataclass(frozen=True)

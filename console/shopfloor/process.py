@@ -6,7 +6,9 @@ import asyncio
 import logging
 import multiprocessing as mp
 import sys
+import time
 
+STOP_TIMEOUT_S = 3.0
 READY_TIMEOUT_S = 90.0       # imports and a first-use RSA key on a busy machine
 
 
@@ -50,6 +52,17 @@ class ServerProcess:
         return self.endpoint
 
     def stop(self) -> None:
+        """Ask for a last publish (subscribers see the final state), then end the process."""
+        if self.proc.is_alive() and self.endpoint:
+            try:
+                self.conn.send(("stop",))
+                end = time.monotonic() + STOP_TIMEOUT_S
+                while time.monotonic() < end:
+                    if self.conn.poll(0.1) and self.conn.recv()[0] == "stopped":
+                        self.proc.join(STOP_TIMEOUT_S)
+                        break
+            except (EOFError, OSError):
+                pass
         if self.proc.is_alive():
             self.proc.terminate()
             self.proc.join(5)

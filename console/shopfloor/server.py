@@ -13,6 +13,7 @@ from console.shopfloor.address_space import NAMESPACE_URI, build, status_values,
 log = logging.getLogger("mill-console.opcua")
 REPLY_TIMEOUT_S = 10.0
 PUMP_S = 0.02
+FINAL_PUBLISH_S = 0.5
 METHODS = (("LoadProgram", "load", True), ("Start", "start", False), ("Hold", "hold", False),
            ("Resume", "resume", False), ("ResetFault", "reset", False))
 
@@ -25,6 +26,7 @@ class ConsoleLink:
         self.armed = False
         self._ids = itertools.count(1)
         self._waiting: dict[int, asyncio.Future] = {}
+        self.stopping = asyncio.Event()      # the console is closing: publish the last status, then go
 
     async def pump(self) -> None:
         while True:
@@ -39,6 +41,8 @@ class ConsoleLink:
     def _handle(self, msg) -> None:
         if msg[0] == "armed":
             self.armed = bool(msg[1])
+        elif msg[0] == "stop":
+            self.stopping.set()
         elif msg[0] == "reply" and msg[1] in self._waiting:
             self._waiting.pop(msg[1]).set_result((bool(msg[2]), str(msg[3])))
 
@@ -84,15 +88,23 @@ async def serve(profile, host: str, port: int, source, conn=None, stop: asyncio.
             conn.send(("ready", f"opc.tcp://{host}:{port}/mill-console/"))
         pump = asyncio.create_task(link.pump())
         try:
-            while stop is None or not stop.is_set():
-                st = source.snapshot()
-                if st is not None:
-                    if st.fault and st.fault != last_fault[0]:
-                        last_fault[:] = [st.fault, st.time_s]
-                    await update(nodes, status_values(st, link.armed, tuple(last_fault)))
+            while not (stop is not None and stop.is_set()) and not link.stopping.is_set():
+                await _refresh(nodes, source, link, last_fault)
                 await asyncio.sleep(period_s)
+            if link.stopping.is_set():
+                await _refresh(nodes, source, link, last_fault)
+                await asyncio.sleep(FINAL_PUBLISH_S)     # let subscriptions deliver the last change
+                link.conn.send(("stopped",))
         finally:
             pump.cancel()
+
+
+async def _refresh(nodes, source, link, last_fault: list) -> None:
+    st = source.snapshot()
+    if st is not None:
+        if st.fault and st.fault != last_fault[0]:
+            last_fault[:] = [st.fault, st.time_s]
+        await update(nodes, status_values(st, link.armed, tuple(last_fault)))
 
 
 async def _add_methods(control, idx, link: ConsoleLink, rules: MachineRules) -> None:

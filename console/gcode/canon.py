@@ -27,6 +27,7 @@ class Kind(IntEnum):
     OPTIONAL_STOP = 8  # M1
     END = 9          # M2 / M30
     OFFSETS = 10     # work offset changed: center field holds the new offset (x, y, z); p = 54..59 or 92
+    PATH_MODE = 12   # G61.1 / G61 / G64: p = 61.1, 61 or 64; center = (P, Q, 0) in machine units, -1 where not given
 
 
 class Plane(IntEnum):

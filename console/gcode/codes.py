@@ -14,7 +14,7 @@ G_GROUPS: dict[int, int] = {
     490: 8,                                                       # tool length offset (cancel only)
     980: 10, 990: 10,                                             # canned cycle return level
     540: 12, 550: 12, 560: 12, 570: 12, 580: 12, 590: 12,         # work coordinate system
-    610: 13, 640: 13,                                             # path control
+    610: 13, 611: 13, 640: 13,                                    # path control
     40: 0, 530: 0, 920: 0,                                        # non-modal: dwell, machine coords, G92
 }
 
@@ -28,7 +28,7 @@ G_REFUSED: dict[int, str] = {
     420: "cutter radius compensation", 421: "dynamic cutter compensation", 430: "tool length offset",
     431: "dynamic tool length offset", 432: "additional tool length offset", 521: "local coordinates",
     591: "extended coordinate system", 592: "extended coordinate system", 593: "extended coordinate system",
-    611: "exact stop mode G61.1", 700: "lathe finishing cycle", 710: "lathe roughing cycle",
+    700: "lathe finishing cycle", 710: "lathe roughing cycle",
     711: "lathe roughing cycle", 712: "lathe roughing cycle", 720: "lathe roughing cycle",
     730: "chip-break drilling cycle", 740: "left-hand tapping cycle", 760: "threading cycle",
     840: "tapping cycle", 850: "boring cycle", 860: "boring cycle", 870: "back boring cycle",

@@ -19,7 +19,7 @@ class ModalState:
     metric: bool = False             # program units: G21 (True) / G20
     coord_index: int = 0             # 0..5 for G54..G59
     retract_r: bool = False          # G99 (True: back to R) / G98 (back to the start height)
-    exact_stop: bool = False         # G61 / G64
+    exact_stop: bool = False         # G61 or G61.1 (True) / G64
     feed_per_min: float = 0.0        # machine units per minute
     speed_rpm: float = 0.0
     tool_selected: int = 0

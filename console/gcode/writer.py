@@ -44,6 +44,9 @@ def write_ngc(blocks: np.ndarray, units: str) -> str:
             out.append({0: "M9", 1: "M8", 2: "M7"}[int(r["p"])])
         elif kind == Kind.TOOL_CHANGE:
             out.append(f"T{int(r['p'])} M6")
+        elif kind == Kind.PATH_MODE:
+            tol = "".join(f" {k}{num(v)}" for k, v in zip("PQ", r["center"][:2]) if v >= 0)
+            out.append(f"G{num(r['p'])}{tol}")
         elif kind in (Kind.STOP, Kind.OPTIONAL_STOP, Kind.END):
             out.append({Kind.STOP: "M0", Kind.OPTIONAL_STOP: "M1", Kind.END: "M2"}[kind])
     return "\n".join(out) + "\n"

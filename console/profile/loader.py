@@ -8,6 +8,7 @@ from pathlib import Path
 
 from console.profile.bounds import BOUNDS, PROFILE_MAX_BYTES, bound
 from console.profile.errors import ProfileError
+from console.profile.opcua_section import read_opcua
 from console.profile.reader import Section, check_unread
 from console.profile.user_dir import user_profile_path
 from console.profile.schema import (AXES, Axis, AxisHoming, Drive, Encoder, Pid, PitchPoint,
@@ -93,6 +94,7 @@ def _build(root: Section, path: str, problems: list[str]) -> Profile:
         order = ["z", "x", "y"]
     max_feed = motion.get_float("max_feed_per_min", **bound("motion.max_feed_per_min", scale))
     sim_sec = root.section("sim", optional=True)
+    opcua_sec = root.section("opcua", optional=True)
     return Profile(
         path=path,
         name=machine.get_str("name"),
@@ -106,6 +108,8 @@ def _build(root: Section, path: str, problems: list[str]) -> Profile:
         implied_decimals=gcode.get_int("implied_decimals", 3, **_int(bound("gcode.implied_decimals"))),
         feed_implied_decimals=gcode.get_int("feed_implied_decimals", 0, **_int(bound("gcode.feed_implied_decimals"))),
         arc_tolerance=gcode.get_float("arc_tolerance", 0.002828 * scale, **bound("gcode.arc_tolerance", scale)),
+        subroutine_path=_str_list(gcode, "subroutine_path"),
+        loop_limit=gcode.get_int("loop_limit", 1_000_000, minval=100, maxval=1_000_000_000),
         accel=motion.get_float("accel_per_s2", **bound("motion.accel_per_s2", scale)),
         decel=motion.get_float("decel_per_s2", **bound("motion.decel_per_s2", scale)),
         max_feed=max_feed,
@@ -121,7 +125,17 @@ def _build(root: Section, path: str, problems: list[str]) -> Profile:
         homing_order=tuple(order),
         axes=axes,
         sim=_sim(sim_sec, scale) if sim_sec is not None else None,
+        opcua=read_opcua(opcua_sec),
     )
+
+
+def _str_list(sec: Section, key: str) -> tuple[str, ...]:
+    """A list of non-empty strings (directories), default empty."""
+    items = sec.get_list(key, [])
+    if not all(isinstance(v, str) and v.strip() for v in items):
+        sec.problem(key, f"{items!r} must be a list of directory names (non-empty strings)")
+        return ()
+    return tuple(items)
 
 
 def _axis(sec: Section, name: str, scale: float) -> Axis:

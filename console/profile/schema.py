@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from console.profile.opcua_section import OpcUaSettings
+
 AXES = ("x", "y", "z")
 
 
@@ -130,6 +132,9 @@ class Profile:
     homing_order: tuple[str, ...]
     axes: dict[str, Axis] = field(default_factory=dict)
     sim: Sim | None = None
+    opcua: OpcUaSettings = field(default_factory=OpcUaSettings)
+    subroutine_path: tuple[str, ...] = ()   # [gcode]: directories searched for O<name> call files
+    loop_limit: int = 1_000_000             # [gcode]: lines run beyond one pass of the file before E060
 
     # --- derived ---
     @property

@@ -68,6 +68,9 @@ CODES: dict[str, str] = {
     "E033": "word with no code in the block that uses it",
     "E034": "N word not at the start of the block",
     "E035": "code not available in the rs274d dialect",
+    "E050": "rs274d program mixes integers (implied decimals) with decimal-point numbers",
+    "E051": "'%' tape mark in the middle of the program",
+    "E052": "axis words, but the program produced no motion",
     "E098": "internal decoder error (a bug: please report it with the program)",
     "E099": "too many errors: checking stopped",
     "W001": "program has no M2 or M30 end",
@@ -76,4 +79,6 @@ CODES: dict[str, str] = {
     "W004": "rapid (G0) at the programmed feed limited to the machine's rapid rate",
     "W005": "program leaves the soft limits",
     "W006": "time estimate unavailable",
+    "W010": "dialect detected from the text (auto), not given",
+    "W011": "the given dialect does not match how the numbers are written",
 }

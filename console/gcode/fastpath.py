@@ -64,7 +64,8 @@ class FastPath:
         has_ijk = present["I"] | present["J"] | present["K"]
         arc_words = has_ijk | present["R"]
         is_arc_mode = (mode == 2) | (mode == 3)
-        if np.any(has_axes & (mode < 0)) or np.any(arc_words & ~is_arc_mode):
+        bare_arc = ((g == 2) | (g == 3)) & ~has_axes & ~arc_words      # LinuxCNC refuses it: the interpreter says why
+        if np.any(has_axes & (mode < 0)) or np.any(arc_words & ~is_arc_mode) or np.any(bare_arc):
             return False
         if np.any(words["F"][present["F"]] < 0):
             return False

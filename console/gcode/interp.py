@@ -110,7 +110,7 @@ class Interp:
             if motion == 0 and self.dialect == "rs274d" and st.feed_per_min > self.profile.rapid_feed:
                 warns.append(GcodeError(line, block.first_col, "W004", "G0 at the programmed feed "
                                         f"is limited to the machine's rapid rate {self.profile.rapid_feed:g}/min"))
-        elif motion in (20, 30) and (block.has_axes() or any(k in w for k in "IJKR")):
+        elif motion in (20, 30) and (1 in g or block.has_axes() or any(k in w for k in "IJKR")):   # bare G2: E017
             self.arc(st, block, motion, sc, line, out)
         elif motion in CYCLES and block.has_axes():
             run_cycle(self, st, block, motion, sc, line, out)
@@ -148,11 +148,11 @@ class Interp:
             st.coord_index = (g[12][0] - 540) // 10
             out.append(_rec(Kind.OFFSETS, st, line, center=st.offset(), p=54.0 + st.coord_index))
         if 13 in g:
-            code = g[13][0]
-            st.exact_stop = code != 640
-            sc = self.scale(st.metric)
-            tol = [block.w[k].value * sc if code == 640 and k in block.w else -1.0 for k in "PQ"]
-            out.append(_rec(Kind.PATH_MODE, st, line, center=(tol[0], tol[1], 0.0), p=code / 10.0))
+            st.exact_stop = g[13][0] == 610
+            if g[13][0] == 640 and ("P" in block.w or "Q" in block.w):
+                col = block.col_of("P") if "P" in block.w else block.col_of("Q")
+                warns.append(GcodeError(line, col, "W003", "G64 P/Q blend tolerance is ignored: "
+                                                           "this controller stops at every block end"))
         if 3 in g:
             st.absolute = g[3][0] == 900
         if 4 in g:

@@ -7,9 +7,11 @@ from pathlib import Path
 
 import numpy as np
 
+from console.gcode.dialect import DialectChoice, choose_dialect, mdi_dialect
 from console.gcode.errors import GcodeError
 from console.gcode.interp import Interp
 from console.gcode.records import Sink, to_array
+from console.gcode.tape import TapeMarks, find_marks, first_words_after, misplaced_mark, no_motion_error, strip_bom
 
 PROGRESS_EVERY_LINES = 20000
 
@@ -22,6 +24,8 @@ class Program:
     lines: int = 0
     dialect: str = "ngc"
     units: str = "inch"
+    dialect_source: str = "given"    # "given", "profile" or "detected" (console.gcode.dialect)
+    dialect_reason: str = ""
 
     @property
     def ok(self) -> bool:
@@ -51,17 +55,36 @@ def split_lines(text: str) -> list[str]:
 
 def decode_text(text, profile, dialect: str | None = None, *, start=(0.0, 0.0, 0.0), max_errors: int = 100,
                 progress=None, work_offsets=None, fast: bool = True) -> Program:
-    """Decode a part program. Never raises for any text or bytes: problems come back as errors."""
-    dialect = dialect or profile.dialect
-    data = _as_bytes(text)
-    lines = split_lines(as_text(text))
-    interp = Interp(profile, dialect, start, work_offsets)
+    """Decode a part program. Never raises for any text or bytes: problems come back as errors.
+
+    dialect None is the profile's; "auto" (the shipped profiles' choice) detects it (console.gcode.dialect).
+    """
+    data = strip_bom(_as_bytes(text))
+    source = as_text(data)
+    lines = split_lines(source)
+    choice, errors, warnings = choose_dialect(lines, dialect, profile)
+    marks = find_marks(source, lines)
+    del source
+    interp = Interp(profile, choice.dialect, start, work_offsets)
+    interp.errors.extend(errors)
+    interp.warnings.extend(warnings)
     try:
-        run_lines(interp, lines, max_errors, progress, data if fast and dialect == "ngc" else None)
+        run_lines(interp, lines, max_errors, progress, data if fast and choice.dialect == "ngc" else None, marks)
     except Exception as exc:   # a bug of ours must still not become a traceback for the machinist
         interp.errors.append(GcodeError(0, 0, "E098", f"internal decoder error, please report: "
                                                       f"{type(exc).__name__}: {exc}"))
-    return Program(to_array(interp.out), interp.errors, interp.warnings, len(lines), dialect, profile.units)
+    blocks = to_array(interp.out)
+    if not interp.errors:
+        dropped = no_motion_error(lines, blocks)
+        if dropped is not None:
+            interp.errors.append(dropped)
+    return _program(interp, len(lines), choice, blocks)
+
+
+def _program(interp: Interp, n_lines: int, choice: DialectChoice, blocks=None) -> Program:
+    blocks = to_array(interp.out) if blocks is None else blocks
+    return Program(blocks, interp.errors, interp.warnings, n_lines, choice.dialect,
+                   interp.profile.units, choice.source, choice.reason)
 
 
 def decode_file(path, profile, dialect: str | None = None, *, start=(0.0, 0.0, 0.0), max_errors: int = 100,
@@ -72,13 +95,14 @@ def decode_file(path, profile, dialect: str | None = None, *, start=(0.0, 0.0, 0
                        work_offsets=work_offsets, fast=fast)
 
 
-def run_lines(interp: Interp, lines: list[str], max_errors: int, progress, data: bytes | None) -> None:
+def run_lines(interp: Interp, lines: list[str], max_errors: int, progress, data: bytes | None,
+              marks: TapeMarks = TapeMarks(None, None)) -> None:
     """Feed the lines to the interpreter (through the fast path where it applies), then end-of-program checks."""
     from console.gcode.fastpath import FastPath
     total = len(lines)
     fastpath = FastPath(interp, data, total) if data is not None else None
-    tape_open = False
     i = 0
+    closed = False                       # by the closing %: an end, as M2 (LinuxCNC)
     next_report = PROGRESS_EVERY_LINES
     while i < total:
         if fastpath is not None:
@@ -87,20 +111,22 @@ def run_lines(interp: Interp, lines: list[str], max_errors: int, progress, data:
             if i >= total:
                 break
         if interp.state.ended:
-            _after_end(interp, lines, i)
+            _after_end(interp, lines, i, "M2/M30")
             break
         status = interp.execute_line(lines[i], i + 1)
-        if status == "tape":
-            if tape_open or _has_content_before(lines, i):
-                break                    # the closing % ends the program
-            tape_open = True
+        if status == "tape" and i != marks.opening:
+            if i == marks.closing:
+                _after_end(interp, lines, i + 1, "closing %")
+                closed = True
+                break
+            interp.errors.append(misplaced_mark(i + 1))
         if len(interp.errors) >= max_errors:
             interp.errors.append(GcodeError(i + 1, 1, "E099", f"more than {max_errors} errors: "
                                                               "checking stopped here"))
             break
         i += 1
         next_report = _report(progress, i, total, next_report)
-    if interp.state.ended is False and not interp.errors:
+    if not interp.state.ended and not closed and not interp.errors:
         interp.warnings.append(GcodeError(total, 1, "W001", "program has no M2 or M30 at its end"))
     if progress is not None:
         progress(total, total)
@@ -114,25 +140,25 @@ def _report(progress, i: int, total: int, next_report: int) -> int:
     return i + PROGRESS_EVERY_LINES
 
 
-def _has_content_before(lines: list[str], i: int) -> bool:
-    return any(line.strip() for line in lines[:i])
-
-
-def _after_end(interp: Interp, lines: list[str], i: int) -> None:
-    for j in range(i, len(lines)):
-        text = lines[j].strip()
-        if text and text != "%":
-            interp.warnings.append(GcodeError(j + 1, 1, "W002", "text after the program end (M2/M30) "
-                                                                "is ignored"))
-            return
+def _after_end(interp: Interp, lines: list[str], i: int, end: str) -> None:
+    j = first_words_after(lines, i)
+    if j is not None:
+        interp.warnings.append(GcodeError(j + 1, 1, "W002", f"text after the program end ({end}) is ignored"))
 
 
 class MdiSession:
-    """Keeps modal state between MDI lines; each execute() returns the blocks of that line only."""
+    """Keeps modal state between MDI lines; each execute() returns the blocks of that line only.
+
+    MDI is ngc unless the operator chooses rs274d (dialect="rs274d"); "auto" and None mean ngc,
+    since one typed line is too little to detect from (console.gcode.dialect.mdi_dialect).
+    """
 
     def __init__(self, profile, dialect: str | None = None, work_offsets=None):
         self.profile = profile
-        self.dialect = dialect or profile.dialect
+        self.dialect = mdi_dialect(dialect)
+        self.choice = DialectChoice(self.dialect, "given" if dialect in ("ngc", "rs274d") else "mdi default",
+                                    "MDI is ngc unless the operator chooses rs274d" if self.dialect == "ngc"
+                                    else "the operator chose rs274d for MDI")
         self.interp = Interp(profile, self.dialect, (0.0, 0.0, 0.0), work_offsets)
 
     def execute(self, text, pos) -> Program:
@@ -140,12 +166,11 @@ class MdiSession:
         interp.state.pos = tuple(float(v) for v in pos)
         interp.state.ended = False
         interp.out, interp.errors, interp.warnings = Sink(), [], []
-        lines = split_lines(as_text(text))
+        lines = split_lines(as_text(strip_bom(_as_bytes(text))))
         try:
             for n, line in enumerate(lines, start=1):
                 if interp.execute_line(line, n) == "error":
                     break
         except Exception as exc:
             interp.errors.append(GcodeError(0, 0, "E098", f"internal decoder error: {type(exc).__name__}: {exc}"))
-        return Program(to_array(interp.out), interp.errors, interp.warnings, len(lines), self.dialect,
-                       self.profile.units)
+        return _program(interp, len(lines), self.choice)

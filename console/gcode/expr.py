@@ -1,4 +1,4 @@
-"""Constant expressions in [ ] (numbers, + - * / MOD **, comparisons, AND OR XOR, SQRT, SIN ...; no #)."""
+"""Expressions in [ ] and real values: numbers, # parameters, + - * / MOD **, comparisons, AND OR XOR, SQRT, SIN ..."""
 
 from __future__ import annotations
 
@@ -14,20 +14,36 @@ _FUNCS = ("ABS", "ACOS", "ASIN", "ATAN", "COS", "EXP", "FIX", "FUP", "LN", "ROUN
 _LEVELS = (("AND", "OR", "XOR"), ("EQ", "NE", "GT", "GE", "LT", "LE"), ("+", "-"), ("*", "/", "MOD"), ("**",))
 
 
-def parse_expression(s: str, pos: int, cols: list[int]) -> tuple[float, int]:
+def parse_expression(s: str, pos: int, cols: list[int], params=None) -> tuple[float, int]:
     """Evaluate the bracketed expression starting at s[pos] == '['; return (value, position after ']')."""
-    parser = _Parser(s, cols)
+    parser = _Parser(s, cols, params)
     value, end = parser.bracket(pos)
-    if not math.isfinite(value):
-        raise BlockError("E015", cols[pos], "expression result is not a finite number")
-    return value, end
+    return parser.finite(value, pos), end
+
+
+def read_real_value(s: str, pos: int, cols: list[int], params=None) -> tuple[float, int]:
+    """A word's value as LinuxCNC reads it: number, [expression], #parameter, FUNC[..], each with a sign."""
+    parser = _Parser(s, cols, params)
+    value, end = parser.unary(pos)
+    return parser.finite(value, pos), end
+
+
+def read_parameter_ref(s: str, pos: int, cols: list[int], params) -> tuple[object, int]:
+    """The parameter named at s[pos] == '#': (index or lower-case name, position after it)."""
+    return _Parser(s, cols, params).param_ref(pos)
 
 
 class _Parser:
-    def __init__(self, s: str, cols: list[int]):
+    def __init__(self, s: str, cols: list[int], params=None):
         self.s = s
         self.cols = cols
+        self.params = params
         self.depth = 0
+
+    def finite(self, value: float, pos: int) -> float:
+        if not math.isfinite(value):
+            self.fail(pos, "expression result is not a finite number")
+        return value
 
     def col(self, pos: int) -> int:
         return self.cols[min(pos, len(self.cols) - 1)] if self.cols else 1
@@ -88,16 +104,23 @@ class _Parser:
 
     def unary(self, pos: int) -> tuple[float, int]:
         s = self.s
+        sign = 1.0
+        while pos < len(s) and s[pos] in "+-":       # a loop, not recursion: "------1" must not overflow
+            sign = -sign if s[pos] == "-" else sign
+            pos += 1
+        value, end = self.primary(pos)
+        return sign * value, end
+
+    def primary(self, pos: int) -> tuple[float, int]:
+        s = self.s
         if pos >= len(s):
             self.fail(pos, "expression ends too early")
         ch = s[pos]
-        if ch in "+-":
-            value, pos = self.unary(pos + 1)
-            return (-value if ch == "-" else value), pos
         if ch == "[":
             return self.bracket(pos)
         if ch == "#":
-            raise BlockError("E014", self.col(pos), "# parameters are not supported")
+            ref, end = self.param_ref(pos)
+            return self.params.read(ref, self.col(pos)), end
         m = _NUMBER.match(s, pos)
         if m:
             return float(m.group()), m.end()
@@ -106,9 +129,32 @@ class _Parser:
                 return self.function(name, pos)
         self.fail(pos, f"unexpected '{ch}' in expression")
 
+    def param_ref(self, pos: int) -> tuple[object, int]:
+        """After '#': a name in < >, or a number, expression or parameter giving the index (##1 is indirect)."""
+        if self.params is None:
+            raise BlockError("E014", self.col(pos), "# parameters are not available here")
+        self.depth += 1
+        if self.depth > 50:
+            self.fail(pos, "parameters nested too deeply")
+        s = self.s
+        if s.startswith("<", pos + 1):
+            close = s.find(">", pos + 2)
+            if close < 0:
+                raise BlockError("E014", self.col(pos), "parameter name opened with '<' is not closed with '>'")
+            name = s[pos + 2:close].lower()
+            if not name or not all(c.isalnum() or c == "_" for c in name) or not name.isascii():
+                raise BlockError("E014", self.col(pos), f"#<{name}> is not a parameter name (letters, digits, _)")
+            self.depth -= 1
+            return name, close + 1
+        if pos + 1 >= len(s):
+            raise BlockError("E014", self.col(pos), "# needs a parameter number or <name> after it")
+        value, end = self.unary(pos + 1)
+        self.depth -= 1
+        return self.params.index(value, self.col(pos)), end
+
     def function(self, name: str, pos: int) -> tuple[float, int]:
         if name == "EXISTS":
-            raise BlockError("E014", self.col(pos), "EXISTS[] needs # parameters, which are not supported")
+            return self.exists(pos)
         arg, after = self.bracket(pos + len(name))
         if name == "ATAN":
             if after >= len(self.s) or self.s[after] != "/":
@@ -119,6 +165,18 @@ class _Parser:
             return _call(name, arg), after
         except (ValueError, OverflowError):
             self.fail(pos, f"{name}[{arg:g}] has no real value")
+
+
+    def exists(self, pos: int) -> tuple[float, int]:
+        start = pos + len("EXISTS")
+        if self.params is None:
+            raise BlockError("E014", self.col(pos), "# parameters are not available here")
+        if not self.s.startswith("[#<", start):
+            self.fail(start, "EXISTS needs a named parameter: EXISTS[#<name>]")
+        name, after = self.param_ref(start + 1)
+        if after >= len(self.s) or self.s[after] != "]":
+            self.fail(after, "EXISTS[#<name>] not closed with ']'")
+        return float(self.params.exists(name)), after + 1
 
 
 def _call(name: str, x: float) -> float:

@@ -1,9 +1,9 @@
 G20 F1
-O100 sub
-#1 = 5
-G1 X#1
+G1 O100
+#0 = 5
+G1 X#<undefined>
 G41 D1
-M98 P100
+G38.2 Z-1
 G1 A1
 G1 X[1 + ]
 G28

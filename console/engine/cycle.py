@@ -260,9 +260,7 @@ class Engine:
             return
         if src.name in ("program", "mdi"):
             if not still:                    # the takeup stays in the mechanics after the program
-                self.comp[:] = self.ref - self.path_ref
-                for i in range(3):
-                    self.mech_dir[i] = -1 if self.comp[i] < -0.5 * self.profile.axes[AXES[i]].backlash else 1
+                self.keep_takeup()
         else:
             vel, mech = self.vel, self.mech_dir
             for i in range(3):
@@ -293,7 +291,15 @@ class Engine:
             self.auto_state = auto_state
             self.touch_text()
 
+    def keep_takeup(self) -> None:
+        """A program or MDI left the motor ahead of the path by its backlash takeup: it stays there."""
+        self.comp[:] = self.ref - self.path_ref
+        for i in range(3):
+            self.mech_dir[i] = -1 if self.comp[i] < -0.5 * self.profile.axes[AXES[i]].backlash else 1
+
     def drop_amps(self) -> None:
+        if self.source is not None and self.source.name in ("program", "mdi"):
+            self.keep_takeup()               # else the DRO jumps by the takeup when amps go off mid-run
         self.enabled = False
         self.source = None
         self.vel[:] = 0.0

@@ -8,6 +8,7 @@ from console.gcode.canon import Kind
 from console.gcode.cycles import run_cycle
 from console.gcode.errors import BlockError, GcodeError
 from console.gcode.lexer import lex_line
+from console.gcode.params import Params
 from console.gcode.records import Sink
 from console.gcode.records import rec as _rec
 from console.gcode.state import ModalState, initial_state
@@ -28,6 +29,7 @@ class Interp:
         self.errors: list[GcodeError] = []
         self.warnings: list[GcodeError] = []
         self.r_tolerance = R_TOLERANCE_INCH * (MM_PER_INCH if self.machine_metric else 1.0)
+        self.params = Params(self)       # # parameters; O-word flow is console.gcode.flow
 
     # --- units ---
     def scale(self, metric: bool) -> float:
@@ -51,13 +53,18 @@ class Interp:
     # --- one line ---
     def execute_line(self, raw: str, line_no: int) -> str:
         """'ok', 'empty', 'tape' (a % marker), 'skipped' (block delete) or 'error'."""
+        params = self.params
+        params.discard()
         try:
-            lexed = lex_line(raw, self.dialect, self.profile.implied_decimals, self.profile.feed_implied_decimals)
+            lexed = lex_line(raw, self.dialect, self.profile.implied_decimals, self.profile.feed_implied_decimals,
+                             params)
             if lexed.tape_marker:
                 return "tape"
             if lexed.block_delete:
+                params.discard()
                 return "skipped"
             if not lexed.words:
+                params.commit()          # a line of parameter settings only
                 return "empty"
             block = collect(lexed.words)
             scratch = self.state.copy()
@@ -71,6 +78,7 @@ class Interp:
             self.errors.append(GcodeError(line_no, 1, "E026", f"value out of range in this block ({exc})"))
             return "error"
         self.state = scratch
+        params.commit()                  # settings take effect after the line (LinuxCNC)
         self.out.extend(out)
         self.warnings.extend(warns)
         return "ok"

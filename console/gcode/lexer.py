@@ -7,7 +7,7 @@ import re
 from dataclasses import dataclass
 
 from console.gcode.errors import BlockError
-from console.gcode.expr import parse_expression
+from console.gcode.expr import read_parameter_ref, read_real_value
 
 # ngc: explicit decimals; rs274d: optional sign, digits with the decimal point implied (or explicit)
 _NUMBER = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)")
@@ -65,8 +65,11 @@ def clean(raw: str) -> tuple[str, list[int], bool, bool]:
     return "".join(chars).upper(), cols, block_delete, False
 
 
-def lex_line(raw: str, dialect: str, implied_decimals: int, feed_implied_decimals: int) -> Line:
-    """Split one source line into words; raise BlockError at the first thing that is not a word."""
+def lex_line(raw: str, dialect: str, implied_decimals: int, feed_implied_decimals: int, params=None) -> Line:
+    """Split one source line into words; raise BlockError at the first thing that is not a word.
+
+    With `params` (console.gcode.params.Params), # values are read and `#n=value` settings are queued on it.
+    """
     text, cols, block_delete, tape = clean(raw)
     if tape:
         return Line([], tape_marker=True)
@@ -75,8 +78,11 @@ def lex_line(raw: str, dialect: str, implied_decimals: int, feed_implied_decimal
     while pos < n:
         letter = text[pos]
         col = cols[pos]
+        if letter == "#" and params is not None:
+            pos = _assignment(text, pos, cols, params)
+            continue
         _check_letter(letter, col, pos, words)
-        value, pos = _value(text, pos + 1, cols, letter, dialect, implied_decimals, feed_implied_decimals)
+        value, pos = _value(text, pos + 1, cols, letter, dialect, implied_decimals, feed_implied_decimals, params)
         words.append(Word(letter, value, col))
     return Line(words, block_delete=block_delete)
 
@@ -87,7 +93,8 @@ def _check_letter(letter: str, col: int, pos: int, words: list[Word]) -> None:
             raise BlockError("E034", col, "N (line number) word must come first in the block")
         return
     if letter == "O":
-        raise BlockError("E013", col, "O-words (subroutines, loops, conditions) are not supported")
+        raise BlockError("E013", col, "an O-word must begin its line (O100 sub, O100 call ...), alone "
+                                      "with its expressions")
     if letter == "#":
         raise BlockError("E014", col, "# parameters are not supported")
     if letter in "@^":
@@ -100,21 +107,27 @@ def _check_letter(letter: str, col: int, pos: int, words: list[Word]) -> None:
     raise BlockError("E001", col, f"unexpected character '{shown}' where a word letter (G, X, F ...) belongs")
 
 
+def _assignment(text: str, pos: int, cols: list[int], params) -> int:
+    """`#ref=value`: queued on params (it takes effect after the line); returns the position after the value."""
+    ref, after = read_parameter_ref(text, pos, cols, params)
+    if after >= len(text) or text[after] != "=":
+        col = cols[min(after, len(cols) - 1)]
+        raise BlockError("E014", col, "a parameter outside a word is a setting: #1=value")
+    if after + 1 >= len(text):
+        raise BlockError("E014", cols[after], "nothing after '=' in a parameter setting")
+    value, end = read_real_value(text, after + 1, cols, params)
+    params.assign(ref, value, cols[pos])
+    return end
+
+
 def _value(text: str, pos: int, cols: list[int], letter: str, dialect: str, implied: int,
-           feed_implied: int) -> tuple[float, int]:
+           feed_implied: int, params=None) -> tuple[float, int]:
     col = cols[pos] if pos < len(cols) else (cols[-1] + 1 if cols else 1)
     if pos >= len(text):
         raise BlockError("E002", col, f"{letter} has no number after it")
-    sign = 1.0
     start = pos
-    if text[pos] in "+-" and pos + 1 < len(text) and text[pos + 1] == "[":
-        sign = -1.0 if text[pos] == "-" else 1.0
-        pos += 1
-    if text[pos] == "[":
-        value, end = parse_expression(text, pos, cols)
-        return sign * value, end
-    if text[pos] == "#":
-        raise BlockError("E014", col, "# parameters are not supported")
+    if _computed(text, pos):
+        return read_real_value(text, pos, cols, params)
     m = _NUMBER.match(text, start)
     if m is None:
         raise BlockError("E002", col, f"{letter} has no number after it")
@@ -134,3 +147,16 @@ def _value(text: str, pos: int, cols: list[int], letter: str, dialect: str, impl
     if not math.isfinite(value):
         raise BlockError("E026", col, f"{letter}{digits[:20]} is too large")
     return value, m.end()
+
+
+def _computed(text: str, pos: int) -> bool:
+    """A value that is an expression, a parameter or a function (each maybe signed), not a plain number."""
+    while pos < len(text) and text[pos] in "+-":
+        pos += 1
+    if pos >= len(text):
+        return False
+    ch = text[pos]
+    return ch in "[#" or (ch.isalpha() and _FUNCTION.match(text, pos) is not None)
+
+
+_FUNCTION = re.compile(r"(?:ABS|ACOS|ASIN|ATAN|COS|EXP|FIX|FUP|LN|ROUND|SIN|SQRT|TAN|EXISTS)\[")

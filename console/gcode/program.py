@@ -9,6 +9,7 @@ import numpy as np
 
 from console.gcode.dialect import DialectChoice, choose_dialect, mdi_dialect
 from console.gcode.errors import GcodeError
+from console.gcode.flow import Flow
 from console.gcode.interp import Interp
 from console.gcode.records import Sink, to_array
 from console.gcode.tape import TapeMarks, find_marks, first_words_after, misplaced_mark, no_motion_error, strip_bom
@@ -54,7 +55,7 @@ def split_lines(text: str) -> list[str]:
 
 
 def decode_text(text, profile, dialect: str | None = None, *, start=(0.0, 0.0, 0.0), max_errors: int = 100,
-                progress=None, work_offsets=None, fast: bool = True) -> Program:
+                progress=None, work_offsets=None, fast: bool = True, program_dir=None) -> Program:
     """Decode a part program. Never raises for any text or bytes: problems come back as errors.
 
     dialect None is the profile's; "auto" (the shipped profiles' choice) detects it (console.gcode.dialect).
@@ -68,14 +69,16 @@ def decode_text(text, profile, dialect: str | None = None, *, start=(0.0, 0.0, 0
     interp = Interp(profile, choice.dialect, start, work_offsets)
     interp.errors.extend(errors)
     interp.warnings.extend(warnings)
+    checked = lines
     try:
-        run_lines(interp, lines, max_errors, progress, data if fast and choice.dialect == "ngc" else None, marks)
+        checked = run_lines(interp, lines, max_errors, progress, data if fast and choice.dialect == "ngc" else None,
+                            marks, program_dir)
     except Exception as exc:   # a bug of ours must still not become a traceback for the machinist
         interp.errors.append(GcodeError(0, 0, "E098", f"internal decoder error, please report: "
                                                       f"{type(exc).__name__}: {exc}"))
     blocks = to_array(interp.out)
     if not interp.errors:
-        dropped = no_motion_error(lines, blocks)
+        dropped = no_motion_error(checked, blocks)
         if dropped is not None:
             interp.errors.append(dropped)
     return _program(interp, len(lines), choice, blocks)
@@ -92,15 +95,20 @@ def decode_file(path, profile, dialect: str | None = None, *, start=(0.0, 0.0, 0
     """Decode a file; OSError (missing, unreadable) propagates for the caller to report."""
     data = Path(path).read_bytes()
     return decode_text(data, profile, dialect, start=start, max_errors=max_errors, progress=progress,
-                       work_offsets=work_offsets, fast=fast)
+                       work_offsets=work_offsets, fast=fast, program_dir=Path(path).resolve().parent)
 
 
 def run_lines(interp: Interp, lines: list[str], max_errors: int, progress, data: bytes | None,
-              marks: TapeMarks = TapeMarks(None, None)) -> None:
-    """Feed the lines to the interpreter (through the fast path where it applies), then end-of-program checks."""
+              marks: TapeMarks = TapeMarks(None, None), program_dir=None) -> list[str]:
+    """Feed the lines to the interpreter (through the fast path where it applies), then end-of-program checks.
+
+    A program with O-words or M98/M99 runs through console.gcode.flow, which says which line comes next.
+    Returns the lines the no-motion check reads: all of them, or with O-words only those that ran.
+    """
     from console.gcode.fastpath import FastPath
     total = len(lines)
-    fastpath = FastPath(interp, data, total) if data is not None else None
+    flow = Flow.of(interp, lines, program_dir)
+    fastpath = FastPath(interp, data, total) if data is not None and flow is None else None
     i = 0
     closed = False                       # by the closing %: an end, as M2 (LinuxCNC)
     next_report = PROGRESS_EVERY_LINES
@@ -111,9 +119,10 @@ def run_lines(interp: Interp, lines: list[str], max_errors: int, progress, data:
             if i >= total:
                 break
         if interp.state.ended:
-            _after_end(interp, lines, i, "M2/M30")
+            if flow is None or not flow.in_call():
+                _after_end(interp, lines if flow is None else flow.lines_outside_definitions(), i, "M2/M30")
             break
-        status = interp.execute_line(lines[i], i + 1)
+        status, nxt = flow.step(i) if flow is not None else (interp.execute_line(lines[i], i + 1), i + 1)
         if status == "tape" and i != marks.opening:
             if i == marks.closing:
                 _after_end(interp, lines, i + 1, "closing %")
@@ -124,12 +133,13 @@ def run_lines(interp: Interp, lines: list[str], max_errors: int, progress, data:
             interp.errors.append(GcodeError(i + 1, 1, "E099", f"more than {max_errors} errors: "
                                                               "checking stopped here"))
             break
-        i += 1
+        i = nxt
         next_report = _report(progress, i, total, next_report)
     if not interp.state.ended and not closed and not interp.errors:
         interp.warnings.append(GcodeError(total, 1, "W001", "program has no M2 or M30 at its end"))
     if progress is not None:
         progress(total, total)
+    return lines if flow is None else flow.lines_run()
 
 
 def _report(progress, i: int, total: int, next_report: int) -> int:

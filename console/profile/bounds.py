@@ -53,7 +53,7 @@ def _b(minval=None, maxval=None, *, above=None, scaled=False) -> Bound:
 # Keyed by the profile's dotted key, with "axes.<axis>." written "axis." and sim axes "sim_axis.".
 BOUNDS: dict[str, Bound] = {
     "machine.sample_hz": _b(10, 20000),
-    "machine.max_program_mb": _b(maxval=4096, above=0),
+    "gcode.max_program_mb": _b(maxval=4096, above=0),
     "dac.bits": _b(4, 24),
     "dac.full_scale_v": _b(maxval=100, above=0),
     "counter.bits": _b(8, 64),

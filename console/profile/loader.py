@@ -126,6 +126,7 @@ def _build(root: Section, path: str, problems: list[str]) -> Profile:
         axes=axes,
         sim=_sim(sim_sec, scale) if sim_sec is not None else None,
         opcua=read_opcua(opcua_sec),
+        max_program_mb=gcode.get_float("max_program_mb", 256.0, **bound("gcode.max_program_mb")),
     )
 
 

@@ -133,6 +133,7 @@ class Profile:
     axes: dict[str, Axis] = field(default_factory=dict)
     sim: Sim | None = None
     opcua: OpcUaSettings = field(default_factory=OpcUaSettings)
+    max_program_mb: float = 256.0    # a program file above this is refused before reading
     subroutine_path: tuple[str, ...] = ()   # [gcode]: directories searched for O<name> call files
     loop_limit: int = 1_000_000             # [gcode]: lines run beyond one pass of the file before E060
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import json
 import sys
 
 # name -> (module, one-line help). Modules expose add_arguments(parser) and run(args) -> int.
@@ -24,7 +25,11 @@ EXIT_OK, EXIT_REFUSED, EXIT_USAGE = 0, 1, 2
 
 
 class _Parser(argparse.ArgumentParser):
+    json_wanted = False             # main() sets it when --json is on the command line
+
     def error(self, message: str):  # usage errors exit 2 with a one-line reason
+        if _Parser.json_wanted:
+            sys.stdout.write(json.dumps({"ok": False, "error": message, "exit_code": EXIT_USAGE}) + "\n")
         self.print_usage(sys.stderr)
         self.exit(EXIT_USAGE, f"{self.prog}: error: {message}\n")
 
@@ -53,6 +58,7 @@ def _module(module_name: str):
 
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
+    _Parser.json_wanted = "--json" in argv
     chosen = next((a for a in argv if not a.startswith("-")), None)
     if chosen is not None and chosen not in SUBCOMMANDS:
         build_parser(only="").parse_args(argv)  # prints the usage error, exits 2
@@ -65,10 +71,6 @@ def main(argv: list[str] | None = None) -> int:
     if module is None:
         print(f"mill-console {args.command}: not built yet in this version", file=sys.stderr)
         return EXIT_USAGE
-    try:
-        return int(module.run(args) or 0)
-    except KeyboardInterrupt:
-        print("interrupted", file=sys.stderr)
-        return EXIT_USAGE
-    except BrokenPipeError:
-        return EXIT_USAGE
+    from console.commands.outcome import finish, install_sigterm
+    install_sigterm()
+    return finish(module.run, args)

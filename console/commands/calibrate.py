@@ -5,7 +5,7 @@ from __future__ import annotations
 import sys
 
 from console.commands.common import (EXIT_OK, EXIT_REFUSED, EXIT_USAGE, CliError, add_json_option,
-                                     add_profile_option, emit_json, guarded, profile_or_exit)
+                                     add_profile_option, emit_json, finite_float, guarded, profile_or_exit)
 
 
 def add_arguments(parser) -> None:
@@ -23,9 +23,9 @@ def add_arguments(parser) -> None:
     parser.add_argument("--ff1", action="store_true", help="pid: also propose velocity feedforward FF1")
     parser.add_argument("--measured", action="store_true",
                         help="pid: run the tau wizard first and design from the measured Km and tau_m")
-    parser.add_argument("--start", type=float, default=None, help="pitch: first map position")
-    parser.add_argument("--end", type=float, default=None, help="pitch: last map position")
-    parser.add_argument("--spacing", type=float, default=None, help="pitch: distance between map points")
+    parser.add_argument("--start", type=finite_float, default=None, help="pitch: first map position")
+    parser.add_argument("--end", type=finite_float, default=None, help="pitch: last map position")
+    parser.add_argument("--spacing", type=finite_float, default=None, help="pitch: distance between map points")
     add_json_option(parser)
 
 

@@ -10,6 +10,7 @@ import sys
 from typing import Any
 
 from console.profile import DEFAULT_PROFILE, Profile, ProfileError, load_profile
+from console.profile.bounds import BIG
 
 EXIT_OK, EXIT_REFUSED, EXIT_USAGE = 0, 1, 2
 
@@ -41,8 +42,21 @@ def _xyz(text: str) -> tuple[float, float, float]:
     except ValueError:
         values = ()
     if len(values) != 3 or not all(math.isfinite(v) for v in values):
-        raise argparse.ArgumentTypeError(f"expected three numbers X,Y,Z, got {text!r}")
+        raise argparse.ArgumentTypeError(f"expected three finite numbers X,Y,Z, got {text!r}")
+    if any(abs(v) > BIG for v in values):
+        raise argparse.ArgumentTypeError(f"each offset must be within -{BIG:g}..{BIG:g} (machine units), got {text!r}")
     return values
+
+
+def finite_float(text: str) -> float:
+    """argparse type: a finite number (nan and inf give a clear usage error, not a later odd one)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
+    return value
 
 
 @contextlib.contextmanager
@@ -71,15 +85,22 @@ class CliError(Exception):
 
 
 def profile_or_exit(name: str) -> Profile:
-    """Load the profile; a bad profile is refused input (exit 1) with every problem listed."""
+    """Load the profile; a bad profile is refused input (exit 1) with every problem listed; a file that
+    cannot be read (missing, a directory, a FIFO or device, too large) is an I/O error (exit 2)."""
     try:
         return load_profile(name)
     except ProfileError as exc:
-        raise CliError(str(exc), EXIT_REFUSED if "file not found" not in exc.problems else EXIT_USAGE) from None
+        io_error = any(p == "file not found" or p.startswith("cannot read") for p in exc.problems)
+        raise CliError(str(exc), EXIT_USAGE if io_error else EXIT_REFUSED) from None
 
 
 def emit_json(obj: Any) -> None:
     sys.stdout.write(json.dumps(obj, indent=2, sort_keys=False, allow_nan=False, default=_jsonable) + "\n")
+
+
+def failure(message: str, code: int) -> dict:
+    """The --json object of a command that did not complete (refused, failed, interrupted)."""
+    return {"ok": False, "error": message, "exit_code": code}
 
 
 def _jsonable(value):
@@ -98,6 +119,8 @@ def guarded(run):
             return run(args)
         except CliError as exc:
             print(f"mill-console {args.command}: {exc}", file=sys.stderr)
+            if getattr(args, "json", False):
+                emit_json(failure(str(exc), exc.code))
             return exc.code
 
     wrapper.__name__ = run.__name__

@@ -16,6 +16,9 @@ def add_arguments(parser) -> None:
     add_profile_option(serve)
     serve.add_argument("--listen", default=None, metavar="HOST:PORT", help="default: the profile's [opcua] listen")
     serve.add_argument("--shm", required=True, metavar="NAME", help="the engine's status memory name")
+    watch = sub.add_parser("watch", help="subscribe to a machine's server anonymously and print what changes")
+    watch.add_argument("url", metavar="opc.tcp://HOST:PORT/mill-console/")
+    watch.add_argument("--seconds", type=float, default=10.0, help="how long to watch (default 10)")
     sub.add_parser("hash-password", help="read a password on stdin, print the profile's password_pbkdf2 value")
     trust = sub.add_parser("trust", help="trust a client certificate (DER) for signed sessions")
     trust.add_argument("cert", metavar="CERT.der")
@@ -27,6 +30,8 @@ def run(args) -> int:
         return _hash_password()
     if args.opcua_command == "trust":
         return _trust(args.cert)
+    if args.opcua_command == "watch":
+        return _watch(args.url, args.seconds)
     return _serve(args)
 
 
@@ -54,6 +59,24 @@ def _trust(cert_path: str) -> int:
     target.mkdir(parents=True, exist_ok=True)
     shutil.copyfile(src, target / f"{fingerprint(der)[:16]}.der")
     print(f"trusted {cert_path} (sha256 {fingerprint(der)[:16]}...) in {target}")
+    return EXIT_OK
+
+
+def _watch(url: str, seconds: float) -> int:
+    import asyncio
+    import logging
+
+    from console.shopfloor.watch import watch
+    logging.getLogger("asyncua").setLevel(logging.ERROR)
+    if not (seconds > 0):
+        raise CliError("--seconds must be above 0", EXIT_USAGE)
+    try:
+        n = asyncio.run(watch(url, seconds, lambda path, value: print(f"{path} = {value}", flush=True)))
+    except (OSError, asyncio.TimeoutError) as exc:
+        raise CliError(f"cannot connect to {url}: {exc}", EXIT_USAGE) from None
+    except Exception as exc:                     # asyncua reports a refused session as its own errors
+        raise CliError(f"{url}: {type(exc).__name__}: {exc}", EXIT_USAGE) from None
+    print(f"{n} changes in {seconds:g} s", file=sys.stderr)
     return EXIT_OK
 
 

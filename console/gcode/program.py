@@ -12,6 +12,7 @@ from console.gcode.errors import GcodeError
 from console.gcode.flow import Flow
 from console.gcode.interp import Interp
 from console.gcode.records import Sink, to_array
+from console.profile.input_files import read_program
 from console.gcode.tape import TapeMarks, find_marks, first_words_after, misplaced_mark, no_motion_error, strip_bom
 
 PROGRESS_EVERY_LINES = 20000
@@ -93,7 +94,7 @@ def _program(interp: Interp, n_lines: int, choice: DialectChoice, blocks=None) -
 def decode_file(path, profile, dialect: str | None = None, *, start=(0.0, 0.0, 0.0), max_errors: int = 100,
                 progress=None, work_offsets=None, fast: bool = True) -> Program:
     """Decode a file; OSError (missing, unreadable) propagates for the caller to report."""
-    data = Path(path).read_bytes()
+    data = read_program(path, profile)      # bounded: a FIFO, a device or an oversized file is refused
     return decode_text(data, profile, dialect, start=start, max_errors=max_errors, progress=progress,
                        work_offsets=work_offsets, fast=fast, program_dir=Path(path).resolve().parent)
 

@@ -8,6 +8,7 @@ from pathlib import Path
 
 from console.profile.bounds import BOUNDS, PROFILE_MAX_BYTES, bound
 from console.profile.errors import ProfileError
+from console.profile.input_files import read_bounded
 from console.profile.opcua_section import read_opcua
 from console.profile.reader import Section, check_unread
 from console.profile.user_dir import user_profile_path
@@ -48,7 +49,7 @@ def is_shipped_template(path: str | Path) -> bool:
 def load_profile(name_or_path: str | Path = DEFAULT_PROFILE) -> Profile:
     path = resolve_profile_path(name_or_path)
     try:
-        text = path.read_text(encoding="utf-8")
+        text = read_bounded(path, PROFILE_MAX_BYTES, "profiles are at most 1 MB").decode("utf-8")
     except FileNotFoundError:
         raise ProfileError(str(path), ["file not found"]) from None
     except (OSError, UnicodeDecodeError) as exc:

@@ -90,3 +90,29 @@ class RemoteGate:
 
 def _ack(ack) -> tuple[bool, str]:
     return (True, "ok") if ack.ok else (False, f"refused: {ack.reason}")
+
+
+class GateThread:
+    """Answers remote requests on its own thread, so a remote load's verify never blocks the console."""
+
+    def __init__(self, gate: RemoteGate, period_s: float = 0.05):
+        import threading
+        self.gate = gate
+        self.period_s = period_s
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._loop, name="opcua-gate", daemon=True)
+
+    def start(self) -> None:
+        self._thread.start()
+
+    def _loop(self) -> None:
+        while not self._stop.wait(self.period_s):
+            try:
+                self.gate.poll()
+            except (EOFError, OSError):
+                return                      # the server process is gone: nothing more to answer
+
+    def stop(self) -> None:
+        self._stop.set()
+        if self._thread.is_alive():
+            self._thread.join(timeout=2.0)

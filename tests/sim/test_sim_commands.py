@@ -5,6 +5,7 @@ import json
 import pytest
 
 from console.cli import main
+from console.profile import load_profile
 
 PROGRAM = "G90 G1 X3.2 Y2.1 F18\nG1 X3.0 Y2.0\nM2\n"
 
@@ -18,7 +19,10 @@ def test_simulate_json_and_trace(tmp_path, capsys):
     assert list(js) == ["ok", "samples", "sim_time_s", "wall_time_s", "estimated_time_s", "max_following_error",
                         "max_contour_error", "rms_contour_error", "final_position_error", "units"]
     assert js["ok"] and js["units"] == "inch"
-    assert abs(js["final_position_error"]["x"]) < 2e-4 and 0 < js["max_contour_error"] < 5e-4
+    # the planner compensates the profile's backlash; the table ends off by what the profile has wrong
+    lc30a = load_profile("lc30a")
+    mismatch = abs(lc30a.sim.axes["x"].backlash - lc30a.axes["x"].backlash)
+    assert abs(js["final_position_error"]["x"]) < mismatch + 2e-4 and 0 < js["max_contour_error"] < mismatch + 5e-4
     assert abs(js["estimated_time_s"] - js["sim_time_s"]) < 1.0       # the run adds only its settle time
     assert len(csv.read_text().splitlines()) == js["samples"] + 1
 

@@ -33,13 +33,15 @@ def test_step_response_fits_tau_within_5_percent(lc30a, axis):
     card = SimCard(lc30a)
     counts = _open_loop_counts(card, axis, 20, 150)
     t = np.arange(1, 151) * lc30a.period_s
-    late = t > 10 * 0.030
+    sim = lc30a.sim.axes["xyz"[axis]]
+    late = t > 10 * sim.tau_s
     # After the transient x(t) = u*(t - tau): the line's intercept over its slope is -tau.
     slope, intercept = np.polyfit(t[late], counts[late], 1)
     tau_fit = -intercept / slope
-    assert tau_fit == pytest.approx(lc30a.sim.axes["xyz"[axis]].tau_s, rel=0.05)
+    assert tau_fit == pytest.approx(sim.tau_s, rel=0.05)
     km = PlantParams.of(lc30a, "xyz"[axis]).km_units_per_s_per_v
-    speed_counts = km * 20 * lc30a.kdac_v_per_count * lc30a.axes["xyz"[axis]].counts_per_unit
+    volts = 20 * lc30a.kdac_v_per_count - sim.friction_v        # the friction deadband takes its share
+    speed_counts = km * volts * lc30a.axes["xyz"[axis]].counts_per_unit
     assert slope == pytest.approx(speed_counts, rel=0.01)
 
 
@@ -63,22 +65,33 @@ def test_current_limit_caps_acceleration(lc30a):
     small = AxisPlant(p, lc30a.period_s, 0.0)
     small.step(1.0)            # a small step stays linear (exponential)
     u = p.km_units_per_s_per_v
-    assert small.motor_vel == pytest.approx(u * (1 - math.exp(-lc30a.period_s / p.tau_s)))
+    assert small.motor_vel == pytest.approx(u * (1.0 - p.friction_v) * (1 - math.exp(-lc30a.period_s / p.tau_s)))
     for _ in range(300):
         plant.step(10.0)
-    assert plant.motor_vel == pytest.approx(10 * u, rel=1e-6)   # still reaches the full speed
+    assert plant.motor_vel == pytest.approx((10 - p.friction_v) * u, rel=1e-6)   # still reaches the full speed
+
+
+def test_friction_deadband_holds_the_motor_below_its_voltage():
+    p = PlantParams(0.05, 0.03, 0.0, 0.0, -1e9, 1e9, 0.0, 1.0, friction_v=0.2)
+    held, moving = AxisPlant(p, 0.01, 0.0), AxisPlant(p, 0.01, 0.0)
+    for _ in range(100):
+        held.step(-0.19)
+        moving.step(-1.2)
+    assert held.motor_pos == 0.0
+    assert moving.motor_vel == pytest.approx(-0.05 * 1.0, rel=1e-6)    # Km * (|V| - deadband), V's sign
 
 
 def test_backlash_is_lost_motion_on_reversal(lc30a):
     card = SimCard(lc30a)
     b = lc30a.sim.axes["x"].backlash
     _open_loop_counts(card, 0, 30, 60)                  # move +: gap taken up in +
-    motor0, table0 = card.motor_pos(0), card.dial_gauge(0)
+    screw = card.plants[0].screw_pos               # motor travel plus the screw's pitch error
+    motor0, table0 = screw(), card.dial_gauge(0)
     assert table0 == pytest.approx(motor0)
     # Reverse slowly and record the motor travel until the table (dial gauge) first moves.
     while card.dial_gauge(0) >= table0 - 1e-12:
         card.write([-5, 0, 0], True)
-    lost = motor0 - card.motor_pos(0)
+    lost = motor0 - screw()
     step = abs(card.plants[0].motor_vel) * lc30a.period_s
     assert lost == pytest.approx(b, abs=step + 1e-9)
 
@@ -101,3 +114,13 @@ def test_hard_stop_holds_the_table(lc30a):
     assert card.dial_gauge(0) == lc30a.sim.axes["x"].travel_max
     r = card.read()
     assert r.limit_max[0] and not r.limit_min[0]
+
+
+def test_friction_deadband_key_is_read_and_bounded():
+    from console.profile import PROFILE_DIR, ProfileError
+    from console.profile.loader import parse_profile
+    text = (PROFILE_DIR / "lc30a.toml").read_text()
+    assert parse_profile(text).sim.axes["x"].friction_v > 0            # every shipped profile has friction
+    bad = text.replace("friction_deadband_v = 0.03", "friction_deadband_v = -0.1", 1)
+    with pytest.raises(ProfileError, match="sim.axes.x.friction_deadband_v"):
+        parse_profile(bad)

@@ -24,10 +24,14 @@ def test_following_error_is_speed_over_kt_at_constant_speed(lc30a, speed_ipm):
     at = np.flatnonzero(np.abs(speed - v) < 1e-6 * v)
     steady = at[(at > at[0] + 30) & (at < at[-1])]            # 30 samples ~ 7 closed-loop time constants
     ferr = tr.following_error[steady, 0]
-    kt_true = lc30a.axis_model("x").kt_per_s * 2878.5 / 2850.0   # the [sim] drive gain of X (+1%)
+    sim = lc30a.sim.axes["x"]
+    kt_true = lc30a.axis_model("x").kt_per_s * sim.rpm_at_full_scale / lc30a.axes["x"].drive.rpm_at_full_scale
+    # the friction deadband needs its volts on top: that many DAC counts more, at Kp = 1 as many counts of error
+    friction = sim.friction_v / lc30a.kdac_v_per_count * lc30a.axes["x"].units_per_count
+    expected = v / kt_true + friction
     # the DAC takes whole counts: the error dithers within a count of speed/Kt
-    assert abs(ferr.mean() - v / kt_true) < 0.3e-4
-    assert np.all(np.abs(ferr - v / kt_true) < 1.0e-4)
+    assert abs(ferr.mean() - expected) < 0.3e-4
+    assert np.all(np.abs(ferr - expected) < 1.0e-4)
 
 
 @pytest.mark.parametrize("mode", ["takeup", "offset"])
@@ -38,8 +42,8 @@ def test_planner_backlash_compensation_removes_the_plants_lost_motion(lc30a, mod
     for a, bb in zip("xyz", b):                               # uncompensated: short by the backlash
         assert lost.final_position_error[a] == pytest.approx(bb, abs=1.5e-4)
     comp = _run(dataclasses.replace(lc30a, backlash_mode=mode), moves, 12)
-    for a in "xyz":
-        assert abs(comp.final_position_error[a]) <= 1.5e-4
+    for a, bb in zip("xyz", b):                               # compensated: off by what the profile has wrong
+        assert abs(comp.final_position_error[a]) <= abs(bb - lc30a.axes[a].backlash) + 1.5e-4
     assert comp.max_contour_error < lost.max_contour_error
 
 

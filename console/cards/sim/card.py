@@ -18,7 +18,8 @@ class SimCard:
     The raw counters start at 0 at power-on wherever the axes stand, as the
     HCTL-2000 does when reset (seed §3.4.1): the controller learns absolute
     position by homing, or a caller seats the CLU with `power_on_counts()`.
-    `start` (x, y, z) overrides the table's power-on position from `[sim]`.
+    `start` (x, y, z) overrides the power-on position from `[sim]` (of the motor: the table is off it
+    by the screw's pitch error there).
     """
 
     name = "sim"

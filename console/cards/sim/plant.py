@@ -1,4 +1,4 @@
-"""One simulated axis: drive Km/(1+tau s) under ZOH with a current limit, gear, screw, backlash, table.
+"""One simulated axis: drive Km/(1+tau s) under ZOH with a current limit and a friction deadband, screw, backlash, table.
 
 Motor-side position is kept in machine units of the motor shaft as the
 nominal gearing sees it (motor revs * pitch / gear ratio), so the encoder
@@ -6,7 +6,9 @@ count is motor_pos * counts_per_unit. The table follows the screw through a
 deadband of width `backlash` (the nut's lost motion): the table stays put
 until the screw has taken up the gap. Contact convention: the table sits in
 [screw, screw + backlash]; it starts with the gap taken up in + (table =
-screw), the seed's assumption (§3.4.3).
+screw), the seed's assumption (§3.4.3). Friction is a deadband on the
+drive input: the first `friction_v` volts either way only overcome static
+friction, so the steady speed is Km * (|V| - friction_v) in the direction of V.
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ class PlantParams:
     travel_max: float
     pitch_error_amplitude: float  # sinusoidal leadscrew error, units
     pitch_error_period: float     # units
+    friction_v: float = 0.0       # drive input deadband (static friction), volts
 
     @classmethod
     def of(cls, profile, name: str) -> "PlantParams":
@@ -36,13 +39,13 @@ class PlantParams:
         if sim is None:
             return cls(km, axis.drive.tau_s, 0.0, axis.backlash, -math.inf, math.inf, 0.0, 1.0)
         return cls(km, sim.tau_s, sim.accel_limit, sim.backlash, sim.travel_min, sim.travel_max,
-                   sim.pitch_error_amplitude, sim.pitch_error_period)
+                   sim.pitch_error_amplitude, sim.pitch_error_period, sim.friction_v)
 
 
 class AxisPlant:
     """State: motor speed and position (motor side), table position. step() advances one period."""
 
-    __slots__ = ("p", "period_s", "_a", "_c", "_km", "_tau", "_amax", "_backlash", "_pe_amp", "_pe_k",
+    __slots__ = ("p", "period_s", "_a", "_c", "_km", "_tau", "_amax", "_backlash", "_pe_amp", "_pe_k", "_friction",
                  "motor_vel", "motor_pos", "table_pos", "at_stop")
 
     def __init__(self, params: PlantParams, period_s: float, start_pos: float):
@@ -54,11 +57,14 @@ class AxisPlant:
         self._km = params.km_units_per_s_per_v
         self._amax = params.accel_limit_per_s2 if params.accel_limit_per_s2 > 0 else math.inf
         self._backlash = params.backlash
+        self._friction = params.friction_v
         self._pe_amp = params.pitch_error_amplitude
         self._pe_k = 2.0 * math.pi / params.pitch_error_period if params.pitch_error_period > 0 else 0.0
         self.motor_vel = 0.0
-        self.motor_pos = start_pos - self._pitch_error(start_pos)
-        self.table_pos = start_pos
+        # The motor starts at the nominal position (the encoder reads it exactly); the table is
+        # wherever the screw's pitch error puts it, so a run starting at `start` has no step in it.
+        self.motor_pos = start_pos
+        self.table_pos = self.screw_pos()
         self.at_stop = False
 
     def _pitch_error(self, pos: float) -> float:
@@ -73,6 +79,8 @@ class AxisPlant:
         """Advance one period with the drive input held at `volts` (zero-order hold)."""
         T = self.period_s
         v0 = self.motor_vel
+        if self._friction:
+            volts = _deadband(volts, self._friction)
         u = self._km * volts                        # the speed the drive is heading for
         gap = u - v0
         if self._tau <= 0.0:
@@ -124,3 +132,12 @@ class AxisPlant:
     def stall(self) -> None:
         """A stalled (locked) axis: nothing moves this period."""
         self.motor_vel = 0.0
+
+
+def _deadband(volts: float, width: float) -> float:
+    """The drive input left once static friction is overcome (0 inside the deadband)."""
+    if volts > width:
+        return volts - width
+    if volts < -width:
+        return volts + width
+    return 0.0

@@ -134,7 +134,7 @@ class Flow:
         if kw == "":                                  # program number, or a subprogram met in sequence
             return s.partner[i] + 1 if i in s.partner else i + 1
         if kw == "sub":
-            return s.partner[i] + 1                    # a definition: skipped where it stands
+            return s.jump(s.partner, i) + 1                    # a definition: skipped where it stands
         if kw == "call":
             return self._call(src, i, c)
         if kw in ("endsub", "return"):
@@ -152,7 +152,7 @@ class Flow:
             return self._endif(s, i)                   # the branch before ran to here: skip to endif
         if self.value(c, 0) != 0.0:
             return i + 1
-        nxt = s.next_branch[i]
+        nxt = s.jump(s.next_branch, i)
         nc = s.controls[nxt]
         if nc.keyword == "elseif":
             self.branch_jump = nxt
@@ -166,7 +166,7 @@ class Flow:
         return jumped
 
     def _endif(self, s: Structure, i: int) -> int:
-        return s.partner[s.opener[i]] + 1
+        return s.jump(s.partner, s.opener[i]) + 1
 
     def _loop(self, src: Source, i: int, c: OLine) -> int:
         s = src.structure
@@ -175,7 +175,7 @@ class Flow:
         if kw == "while" and i in s.opener:             # the end of a do ... while
             return s.opener[i] + 1 if self.value(c, 0) != 0.0 else i + 1
         if kw == "while":
-            return i + 1 if self.value(c, 0) != 0.0 else s.partner[i] + 1
+            return i + 1 if self.value(c, 0) != 0.0 else s.jump(s.partner, i) + 1
         if kw == "endwhile":
             return s.opener[i]
         if kw == "do":
@@ -183,13 +183,13 @@ class Flow:
         if kw == "repeat":
             count = self.value(c, 0)
             frame.repeats[i] = int(count) if count > 0 else 0
-            return i + 1 if frame.repeats[i] > 0 else s.partner[i] + 1
+            return i + 1 if frame.repeats[i] > 0 else s.jump(s.partner, i) + 1
         if kw == "endrepeat":
             start = s.opener[i]
             frame.repeats[start] = frame.repeats.get(start, 1) - 1
             return start + 1 if frame.repeats[start] > 0 else i + 1
         loop = s.opener[i]
-        end = s.partner[loop]
+        end = s.jump(s.partner, loop)
         if kw == "break":
             frame.repeats.pop(loop, None)
             return end + 1

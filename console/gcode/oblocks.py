@@ -26,6 +26,14 @@ class Structure:
     subs: dict[str, int] = field(default_factory=dict)        # label -> its sub line
     programs: dict[int, int] = field(default_factory=dict)    # Fanuc O-number -> its O line (body up to M99)
     program_number: int | None = None                         # a bare O-number that opens the main program
+    unclosed: dict[int, BlockError] = field(default_factory=dict)   # opener -> error, raised when its end is needed
+
+    def jump(self, table: dict[int, int], i: int) -> int:
+        """table[i] (partner or next_branch); an opener never closed is an error only now (as LinuxCNC)."""
+        if i in table:
+            return table[i]
+        opener = self.opener.get(i, i)
+        raise self.unclosed.get(opener) or self.unclosed.get(i) or BlockError("E013", 1, "O-word block not closed")
 
     def definition_lines(self) -> set[int]:
         """Lines inside sub ... endsub and Fanuc O ... M99 definitions (never run in sequence)."""
@@ -183,8 +191,8 @@ class _Builder:
             c = self.s.controls[start]
             closer = {"sub": "endsub", "if": "endif", "while": "endwhile", "do": "while",
                       "repeat": "endrepeat"}[c.keyword]
-            self.s.problems.setdefault(start, BlockError("E013", c.col, f"{c.shown()} has no matching "
-                                                                        f"O{_name(c.label)} {closer}"))
+            self.s.unclosed[start] = BlockError("E013", c.col, f"{c.shown()} has no matching "
+                                                               f"O{_name(c.label)} {closer}")
 
 
 def _name(label: str) -> str:

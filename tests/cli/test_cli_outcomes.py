@@ -97,7 +97,7 @@ def test_usage_errors_say_what_is_wrong_and_print_one_object(args, words):
 
 
 def test_run_virtual_on_a_serial_card_is_refused():
-    proc = _cli("run", LOGO, "--virtual", "--card", "serial:/dev/ttyS0", "--json")
+    proc = _cli("run", LOGO, "--work-offset", "0,0,-1", "--virtual", "--card", "serial:/dev/ttyS0", "--json")
     assert proc.returncode == 2
     assert "virtual clock" in _one_object(proc.stdout)["error"]
 

@@ -38,6 +38,9 @@ class PlannerControls:
 
     def _override_changed(self, rapid: bool) -> None:
         """A running move this override applies to continues sample by sample (speed.py)."""
+        if self._run is not None:
+            self._run.set_overrides(self._fo, self._ro)
+            return
         op = self._op
         if op is not None and op.kind == O.MOVE and op.is_rapid == rapid:
             self._nominal = False
@@ -104,6 +107,7 @@ class PlannerControls:
     def _finish(self) -> None:
         self.state = PlannerState.DONE
         self._op = None
+        self._run = None
         self.feed_per_min = 0.0
         self._events.append(("end", self.line, -1.0 if self._abort else 0.0))
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from console.gcode.canon import Kind
 from console.motion import ops as O
 from console.motion.backlash import offset_for
 from console.motion.estimate_fast import fast_count
@@ -21,6 +22,8 @@ def count_samples(profile, blocks, start=(0.0, 0.0, 0.0), dialect=None, *, fast:
     p = MotionParams(profile, dialect)
     blocks = as_block_array(blocks)
     start = tuple(float(v) for v in start)
+    if blends(p, blocks):
+        return _planner_count(p, blocks, start)
     got = fast_count(p, blocks, start) if fast and len(blocks) else None
     if got is None:
         total, info = _scalar_count(p, blocks, start)
@@ -29,6 +32,24 @@ def count_samples(profile, blocks, start=(0.0, 0.0, 0.0), dialect=None, *, fast:
     if p.offset_ramps and len(info[0]):
         total += _offset_tail(p, blocks, info, total)
     return total
+
+
+def blends(params, blocks) -> bool:
+    """Does any move of the program run in G61 or G64 (a look-ahead run rather than trapezoids)?"""
+    modes = blocks["p"][blocks["kind"] == int(Kind.PATH_MODE)]
+    return params.path_mode != 0 or bool(np.any(np.round(modes * 10) != 611))
+
+
+def _planner_count(p, blocks, start) -> int:
+    """Blended runs: the planner's own samples (the look-ahead's queue depends on the samples run)."""
+    from console.motion.planner import Planner, PlannerState
+    planner = Planner(p.profile, blocks, start, dialect=p.dialect)
+    tick = planner.tick
+    stopped = (PlannerState.STOPPED, PlannerState.STEP_WAIT)
+    while tick():
+        if planner.state in stopped:
+            planner.resume()
+    return planner.samples
 
 
 def _scalar_count(p, blocks, start):

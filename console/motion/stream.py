@@ -13,6 +13,7 @@ from console.motion.path import ArcPath, LinePath, path_of
 from console.motion.trapezoid import MIN_DELTA_BLU, accel_blu_per_sample2, rate_blu_per_sample
 
 _EVENT_NAMES = {Kind.SPINDLE: "spindle", Kind.COOLANT: "coolant", Kind.TOOL_CHANGE: "tool"}   # block kind -> event
+PATH_MODES = {"G61.1": 0, "G61": 1, "G64": 2}    # op.mode: exact stop (the seed's), exact path, blend
 LOOKAHEAD_BLOCKS = 8        # Fig. 3.8's next move is looked for this many blocks ahead at most
 
 
@@ -29,8 +30,15 @@ class MotionParams:
         self.dcl_blu = accel_blu_per_sample2(profile.decel, self.period_s, self.blu)
         self.axis_max_feed = tuple(profile.axes[a].max_feed for a in ("x", "y", "z"))
         self.backlash = tuple(profile.axes[a].backlash for a in ("x", "y", "z"))
+        self.axis_max_accel = tuple(getattr(profile.axes[a], "max_accel", 0.0) for a in ("x", "y", "z"))
         self.mode = profile.backlash_mode
         self.offset_ramps = self.mode == "offset" and any(b > 0 for b in self.backlash)
+        self.path_mode = PATH_MODES[getattr(profile, "path_mode", "G61.1")]
+        self.path_tolerance = getattr(profile, "path_tolerance", 0.0)
+        self.naive_cam_tolerance = getattr(profile, "naive_cam_tolerance", 0.0)
+
+    def accel_blu(self, accel_per_s2: float) -> float:
+        return accel_blu_per_sample2(accel_per_s2, self.period_s, self.blu)
 
     def ramp_samples(self) -> tuple[int, ...]:
         """Samples of each axis's offset ramp (backlash_mode "offset"): takeup feed, gentler of accel/decel."""
@@ -44,8 +52,8 @@ class MotionParams:
     def feed_for(self, kind: int, feed: float, path) -> float:
         """units/min a block runs at: programmed, rapid, clamped to machine and axis limits."""
         if kind == Kind.RAPID:
-            # rs274d: the decoder put the programmed F into the rapid's feed field
-            rate = feed if (self.dialect == "rs274d" and feed > 0) else self.profile.rapid_feed
+            # rs274d (or "auto", resolved per program): the decoder put the rate it used into the rapid's feed
+            rate = feed if (self.dialect != "ngc" and feed > 0) else self.profile.rapid_feed
         else:
             rate = min(feed, self.profile.max_feed)
         for i, lim in enumerate(self.axis_max_feed):
@@ -75,6 +83,8 @@ class OpStream:
         self.pos = tuple(float(v) for v in start)
         self.takeup = TakeupTracker(params.backlash) if params.mode == "takeup" else None
         self._next_path = None          # (index, path) cache for the look-ahead
+        self.path_mode = params.path_mode
+        self.tol = params.path_tolerance
 
     def _path(self, j: int, start):
         if self._next_path is not None and self._next_path[0] == j:
@@ -126,6 +136,9 @@ class OpStream:
             op.event = ("end", line, 0.0)
             self.i = self.n                  # M2/M30 ends the program
             return [op]
+        if kind == Kind.PATH_MODE:
+            self._set_path_mode(b)
+            return []
         name = _EVENT_NAMES.get(kind)
         if name is None:
             return []                        # OFFSETS: positions are already absolute
@@ -135,6 +148,13 @@ class OpStream:
         op = O.Op(O.EVENT, line, j)
         op.event = (name, line, p)
         return [op]
+
+    def _set_path_mode(self, b) -> None:
+        """G61.1 / G61 / G64 [P]: the mode of the moves that follow (G64 without P: the profile's tolerance)."""
+        code = round(float(b["p"]) * 10)
+        self.path_mode = {611: 0, 610: 1, 640: 2}[code]
+        tol = float(b["center"][0])
+        self.tol = tol if (code == 640 and tol >= 0.0) else self.p.path_tolerance
 
     def _motion_ops(self, j, b, kind, line):
         start = self.pos
@@ -164,6 +184,7 @@ class OpStream:
             op.length_blu = piece.length / self.p.blu
             op.rate_blu = rate
             op.is_rapid = kind == Kind.RAPID
+            op.mode, op.tol = self.path_mode, self.tol
             rest -= piece.length
             op.rest_after = max(rest, 0.0) if k < len(pieces) - 1 else 0.0
             out.append(op)

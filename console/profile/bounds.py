@@ -68,6 +68,8 @@ BOUNDS: dict[str, Bound] = {
     "motion.jog_feed_per_min": _b(maxval=5000, above=0, scaled=True),
     "motion.jog_unhomed_per_min": _b(maxval=5000, above=0, scaled=True),
     "motion.jog_ttl_s": _b(maxval=5.0, above=0.01),
+    "motion.path_tolerance": _b(0, 0.1, scaled=True),          # G64 P when a program gives none
+    "motion.naive_cam_tolerance": _b(0, 0.1, scaled=True),     # G64 Q when a program gives none
     "safety.ferror": _b(maxval=10, above=0, scaled=True),
     "safety.min_ferror": _b(maxval=10, above=0, scaled=True),
     "safety.max_overruns": _b(1, 100000),
@@ -79,6 +81,7 @@ BOUNDS: dict[str, Bound] = {
     "axis.soft_max": _b(-BIG, BIG),
     "axis.gain_factor": _b(0.5, 2.0),
     "axis.max_feed_per_min": _b(0, 5000, scaled=True),
+    "axis.max_accel_per_s2": _b(0, 1000, scaled=True),         # 0 = the path's accel/decel
     "axis.encoder.ppr": _b(1, 1_000_000),
     "axis.encoder.quadrature": _b(1, 4),
     "axis.drive.rpm_at_full_scale": _b(maxval=100000, above=0),

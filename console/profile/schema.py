@@ -62,6 +62,7 @@ class Axis:
     pid: Pid
     homing: AxisHoming
     pitch_map: tuple[PitchPoint, ...] = ()
+    max_accel: float = 0.0      # units/s^2 for this axis in G61/G64 (0 = the path's accel/decel)
 
     # --- derived (never typed in) ---
     @property
@@ -136,6 +137,9 @@ class Profile:
     max_program_mb: float = 256.0    # a program file above this is refused before reading
     subroutine_path: tuple[str, ...] = ()   # [gcode]: directories searched for O<name> call files
     loop_limit: int = 1_000_000             # [gcode]: lines run beyond one pass of the file before E060
+    path_mode: str = "G61.1"                # [motion]: the mode a program starts in: G61.1, G61 or G64
+    path_tolerance: float = 0.0             # [motion]: G64 P when the program gives none (units)
+    naive_cam_tolerance: float = 0.0        # [motion]: G64 Q when the program gives none (units)
 
     # --- derived ---
     @property

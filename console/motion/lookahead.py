@@ -1,0 +1,248 @@
+"""Look-ahead over a run of blended moves (G61 / G64): the pieces, the backward pass, the speed per sample.
+
+A run is the moves between two points where the machine must stop (program
+end, M0/M1, dwell, single block, events, takeups, a path-mode change). Its
+pieces (blend.py) are queued as far ahead as the machine needs to stop from its
+highest speed; the backward pass gives each piece's end speed (`vend`), so the
+end of the queue can always be stopped at. Per sample the speed moves toward
+the piece's target by at most its acceleration and under the curve that
+reaches `vend` at the piece's end: one sqrt, no look-ahead work in the loop.
+Distances are BLU, speeds BLU/sample.
+"""
+
+from __future__ import annotations
+
+import math
+
+from console.motion.blend import (JUMP_SHARE, REVERSAL_RAD, TANGENT_RAD, BlendArc, blend_distance,
+                                  end_tangent, start_tangent, turn_angle)
+from console.motion.path import LinePath
+from console.motion.speed import stop_speed_blu
+
+PLAN_SHARE = 0.9            # the plan decelerates at 90% of the limit: the sample steps round up to it
+MAX_AHEAD = 4000            # pieces queued ahead at most (memory; a horizon this fine is never reached)
+G61, G64 = 1, 2             # op.mode of blended moves (0 = G61.1 exact stop, the seed's trapezoids)
+
+
+def horizon_blu(params, limits) -> float:
+    """How far ahead the queue reaches: the stop from the fastest speed at the gentlest planned decel."""
+    v = max(limits.max_rate, params.rate_blu(params.profile.rapid_feed))
+    a = PLAN_SHARE * 0.5 * min(limits.dcl, *limits.axis_acc)
+    return v * v / (2.0 * a) + 4.0 * v + 1.0
+
+
+class Run:
+    """The queued pieces of one run and the position and speed along them."""
+
+    def __init__(self, limits, first_op, source, fo: float, ro: float, horizon_blu: float):
+        self.lim = limits
+        self.src = source                  # source.take(last_op) -> next joinable op or None
+        self.mode, self.tol = first_op.mode, first_op.tol
+        self.fo, self.ro = fo, ro
+        self.horizon = horizon_blu
+        self.pieces: list = []
+        self.i = 0
+        self.s = self.v = 0.0
+        self.queued = 0.0                  # BLU from the start of pieces[i] to the end of the queue
+        self.more = True
+        self._last_op = None
+        self._append(first_op)
+        self._plan(0, full=True)
+        self._fill()
+
+    # ---- building the queue ----
+    def _fill(self) -> None:
+        n0 = len(self.pieces)
+        added = False
+        while self.more and self.queued - self.s < self.horizon and len(self.pieces) - self.i < MAX_AHEAD:
+            op = self.src(self._last_op)
+            if op is None:
+                self.more = False
+                break
+            self._append(op)
+            added = True
+        if added:
+            self._plan(min(n0, len(self.pieces)))
+
+    def _append(self, op) -> None:
+        lim = self.lim
+        path = op.path
+        pieces = self.pieces
+        prev = pieces[-1] if pieces else None
+        first = None
+        if prev is not None:
+            u1, u2 = end_tangent(prev.path), start_tangent(path)
+            theta = turn_angle(u1, u2)
+            if theta > TANGENT_RAD:
+                first = self._corner(prev, op, u1, u2, theta)
+        if first is None:
+            first = lim.piece(path, op)
+        else:
+            pieces.append(first[0])
+            self.queued += first[0].L
+            first = first[1]
+        if first is not None and first.L > 0.0:
+            pieces.append(first)
+            self.queued += first.L
+        pieces[-1].op_end = True
+        self._last_op = op
+
+    def _corner(self, prev, op, u1, u2, theta):
+        """(blend piece, rest of this op's line or None) for a G64 corner, else None with prev.jump set."""
+        lim = self.lim
+        prev_op = prev.op
+        if (self.mode == G64 and self.tol > 0.0 and theta < REVERSAL_RAD and isinstance(prev.path, LinePath)
+                and isinstance(prev_op.path, LinePath) and isinstance(op.path, LinePath)):
+            corner = prev.path.end
+            d = min(blend_distance(theta, self.tol, prev_op.path.length, op.path.length), prev.path.length)
+            current = prev is self.pieces[self.i]
+            keep_blu = prev.L - d / lim.blu
+            # never cut a line back behind the position already reached on it
+            if d > 0.0 and (keep_blu > self.s + 1e-6 if current else keep_blu >= 0.0):
+                arc = BlendArc(corner, u1, u2, d, theta)
+                if arc.r > 0.0 and arc.length > 0.0:
+                    self._shorten(prev, corner, u1, d)
+                    blend = lim.blend(arc, op, (prev_op, op))
+                    rest = LinePath(arc.end, op.path.end)
+                    return blend, (lim.line(rest, op) if rest.length > 0.0 else None)
+        prev.jump = lim.jump_limit(u1, u2)
+        return None
+
+    def _shorten(self, prev, corner, u1, d: float) -> None:
+        """Cut the end of a line piece back by d (the blend arc takes it); drop it if nothing is left."""
+        start = prev.path.start
+        new_end = tuple(c - a * d for c, a in zip(corner, u1))
+        old = prev.L
+        prev.full_end = corner
+        prev.path = LinePath(start, new_end)
+        prev.L = prev.path.length / self.lim.blu
+        self.queued += prev.L - old
+        if prev.L <= 1e-9 and prev is self.pieces[-1] and len(self.pieces) - 1 > self.i:
+            self.pieces.pop()
+            self.queued -= prev.L
+
+    # ---- the backward pass ----
+    def _target(self, piece) -> float:
+        t = piece.vgeo
+        for op in piece.ops:
+            if op.is_rapid:
+                r = op.rate_blu * self.ro
+            else:
+                r = op.rate_blu * self.fo
+                if r > self.lim.max_rate:
+                    r = self.lim.max_rate
+            if r < t:
+                t = r
+        return t
+
+    def _plan(self, n_old: int, full: bool = False) -> None:
+        """End speeds from the end of the queue backward (only as far as they change, unless full)."""
+        pieces = self.pieces
+        n = len(pieces)
+        for k in range(max(self.i, n_old - 1 if not full else self.i), n):
+            pieces[k].target = self._target(pieces[k])
+        last = pieces[-1]
+        last.vend = 0.0
+        for j in range(n - 2, self.i - 1, -1):
+            pc, nxt = pieces[j], pieces[j + 1]
+            a = PLAN_SHARE * nxt.dcl
+            if j + 1 == n - 1:
+                reach = stop_speed_blu(nxt.L, a)
+            else:
+                reach = math.sqrt(nxt.vend * nxt.vend + 2.0 * a * nxt.L)
+            vj = min(pc.target, nxt.target, reach)
+            if pc.jump and pc.jump < vj:
+                vj = pc.jump
+            if not full and j < n_old - 1 and vj == pc.vend:
+                break
+            pc.vend = vj
+
+    def set_overrides(self, fo: float, ro: float) -> None:
+        self.fo, self.ro = fo, ro
+        self._plan(0, full=True)
+
+    # ---- the sample ----
+    def advance(self, stopping: bool) -> bool:
+        """One sample along the queue; True when the run's last piece has ended (at rest)."""
+        pieces = self.pieces
+        pc = pieces[self.i]
+        v = self.v
+        target = 0.0 if stopping else pc.target
+        if v < target:
+            w = v + pc.acl
+            if w > target:
+                w = target
+        else:
+            w = v - pc.dcl
+            if w < target:
+                w = target
+        r = pc.L - self.s
+        last = self.i == len(pieces) - 1
+        if last:
+            cap = stop_speed_blu(r, pc.dcl)
+        else:
+            a = PLAN_SHARE * pc.dcl
+            cap = math.sqrt(a * a + pc.vend * pc.vend + 2.0 * a * r) - a
+        if w > cap:
+            # Below v - dcl only when the override was lowered: then brake at the full decel, which
+            # keeps under the plan made before (it decelerates at PLAN_SHARE of it), so within geometry.
+            w = cap if (cap >= v - pc.dcl or last) else v - pc.dcl
+        if w > r and not last:
+            w = self._crossing(pc, pieces[self.i + 1], v, w, cap)
+        if w < 0.0:
+            w = 0.0
+        s = self.s + w
+        self.v = w
+        if last:
+            if s >= pc.L - 1e-9:
+                self.s = pc.L
+                return not self._extend_at_end()
+            self.s = s
+        else:
+            while s >= pc.L and self.i < len(pieces) - 1:
+                s -= pc.L
+                self.queued -= pc.L
+                self.i += 1
+                pc = pieces[self.i]
+            self.s = s
+            if self.i == len(pieces) - 1 and s >= pc.L - 1e-9:
+                self.s = pc.L
+                return not self._extend_at_end()
+            if self.i > 512:
+                del pieces[:self.i]
+                self.i = 0
+        if self.more and self.queued - self.s < self.horizon:
+            self._fill()
+        return False
+
+    def _crossing(self, pc, nxt, v: float, w: float, cap: float) -> float:
+        """A sample that crosses into the next piece changes speed by what both pieces allow."""
+        up, down = min(pc.acl, nxt.acl), min(pc.dcl, nxt.dcl)
+        if pc.jump:
+            up, down = (1.0 - JUMP_SHARE) * up, (1.0 - JUMP_SHARE) * down
+        if w > v + up:
+            return v + up
+        if w < v - down and cap >= v - down:
+            return v - down
+        return w
+
+    def _extend_at_end(self) -> bool:
+        """At the end of the queue: True if more pieces came (the run goes on from rest)."""
+        if not self.more:
+            return False
+        self._fill()
+        if self.i < len(self.pieces) - 1:
+            self.queued -= self.pieces[self.i].L
+            self.i += 1
+            self.s = 0.0
+            return True
+        return False
+
+    # ---- reading ----
+    @property
+    def piece(self):
+        return self.pieces[self.i]
+
+    def point(self):
+        pc = self.pieces[self.i]
+        return pc.path.point(self.s / pc.L) if pc.L > 0.0 else pc.path.end

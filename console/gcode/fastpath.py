@@ -10,6 +10,8 @@ reports it exactly as it would have without the fast path.
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 
 from console.gcode.arcs import PLANE_AXES, PLANE_OFFSETS, REL_TOLERANCE, centre_r
@@ -32,7 +34,7 @@ class FastPath:
         plain = columns.plain & (np.isnan(g) | (g == 0) | (g == 1) | (g == 2) | (g == 3))
         self.n_lines = n_lines
         self.breaks = np.flatnonzero(~plain)     # indices of lines the interpreter must read
-        self.slow_until = 0
+        self.slow_until = n_lines if uses_language(data) else 0   # parameters, O-words: all interpreter
 
     def run_from(self, i: int) -> int:
         """Decode plain lines from i on while they last; return the index of the next line to interpret."""
@@ -140,6 +142,14 @@ class FastPath:
         centre[:, i1], centre[:, i2], centre[:, n] = c1, c2, start[:, n]
         out["center"][arcs] = centre
         return True
+
+
+_CONTROL = re.compile(rb"(?im)^[ \t]*(?:/[ \t]*)?(?:n[ \t0-9.]*)?o|m[ \t0]*9[ \t]*[89]")
+
+
+def uses_language(data: bytes) -> bool:
+    """Does the program use # parameters, O-words or M98/M99? Then every line goes to the interpreter."""
+    return b"#" in data or _CONTROL.search(data) is not None
 
 
 def _ffill(values: np.ndarray, given: np.ndarray, initial: float) -> np.ndarray:

@@ -1,4 +1,4 @@
-"""Backlash wizard (§3.4.3): approach in one direction, reverse slowly, count counts until the table moves."""
+"""Backlash wizard (§3.4.3): reverse until the table moves (up to a stated limit), then measure the lost motion."""
 
 from __future__ import annotations
 
@@ -9,11 +9,13 @@ import numpy as np
 from console.calibration.backlash_stats import (BacklashStats, backlash_from_runs, backlash_stats,
                                                 first_motion, lost_motion)
 from console.calibration.machine import (at_rest, axis_index, command, home, power_on, run_program,
-                                         table_reading, units_per_inch)
+                                         settle, table_reading, units_per_inch)
 from console.calibration.wizard import Step, Wizard, WizardError
 
 SENSE_UNITS_INCH = 0.0001     # the table "moved" once the sensor reads this far off (a dial division)
 SETTLE_S = 0.3                # after the reference stops, the screw is still closing its following error
+MAX_TRAVEL_INCH = 0.25        # default limit of the search for the gap, shown before anything moves
+CARRY_INCH = 0.002            # the search stops once the table has come along this far
 
 
 class BacklashWizard(Wizard):
@@ -28,7 +30,8 @@ class BacklashWizard(Wizard):
 
     name = "backlash"
 
-    def __init__(self, client, profile, axis: str, *, repeats: int = 5, auto: bool = True, **kw):
+    def __init__(self, client, profile, axis: str, *, repeats: int = 5, auto: bool = True,
+                 max_travel: float | None = None, **kw):
         self.axis = axis
         self.i = axis_index(axis)
         self.repeats = repeats
@@ -36,8 +39,13 @@ class BacklashWizard(Wizard):
         self.per_inch = units_per_inch(profile)
         ax = profile.axes[axis]
         self.blu = ax.units_per_count
-        # Travel far enough to cross the gap and then carry the table a while.
-        self.travel = max(3.0 * ax.backlash, 0.02 * self.per_inch)
+        # The gap is not known: step 1 reverses until the table moves, never further than this.
+        self.max_travel = MAX_TRAVEL_INCH * self.per_inch if max_travel is None else float(max_travel)
+        if not self.max_travel > 0:
+            raise ValueError(f"the backlash search limit must be positive, got {self.max_travel:g}")
+        self.carry = CARRY_INCH * self.per_inch
+        self.found_gap: float | None = None   # screw travel from the reversal until the table moved
+        self.travel = self.max_travel         # set from the found gap before the measuring runs
         self.run_feed = 1.0 * self.per_inch                       # units/min, the sensor's runs
         self.slow_feed = self.run_feed if auto else 0.2 * self.per_inch  # the reversal a person watches
         self.watching = False                 # a person is watching this run: keep it to wall-clock pace
@@ -56,11 +64,13 @@ class BacklashWizard(Wizard):
         watch = "the sensor watches the table" if self.auto else "press M when the dial gauge needle moves"
         return [
             Step("Measure backlash",
-                 f"{a} moves +{self.travel:.4f} {u} and back -{self.travel:.4f} {u} slowly "
-                 f"({self.slow_feed:g} {u}/min back), {self.repeats} times; {watch}", self._measure),
+                 f"{a} moves slowly + and then - until the table moves each way, at most {self.max_travel:.4f} {u} "
+                 f"each way (the search limit); then {self.repeats} times + and back - by the gap found plus a "
+                 f"margin ({self.slow_feed:g} {u}/min back); {watch}", self._measure),
             Step("Check with compensation on",
-                 f"all axes home if not homed; then {a} runs a program of {2 * self.repeats + 1} slow moves of "
-                 f"{self.travel:.4f} {u} back and forth with the proposed backlash compensated", self._residual),
+                 f"all axes home if not homed; then {a} runs a program of {2 * self.repeats + 1} slow moves "
+                 f"back and forth (the travel of step 1, at most {self.max_travel:.4f} {u}) with the proposed "
+                 f"backlash compensated", self._residual),
         ]
 
     def mark(self) -> None:
@@ -71,7 +81,11 @@ class BacklashWizard(Wizard):
     def _measure(self) -> Iterator[float]:
         yield from power_on(self.client)
         self._set_comp(False, self.profile.axes[self.axis].backlash)
+        if self.auto:
+            yield from self._find_gap()
         for n in range(self.repeats):
+            if not self.auto and self.samples:      # the marks so far say how far the gap is
+                self.travel = self._travel_for(max(self.samples))
             plus = yield from self._slow_run(+self.travel, self.run_feed)
             minus = yield from self._slow_run(-self.travel, self.slow_feed)
             if self.auto:
@@ -81,6 +95,8 @@ class BacklashWizard(Wizard):
             self.samples.append(value)
             self.note(f"reversal {n + 1}: {value:.5f}")
         self.stats = backlash_stats(self.samples, self.blu)
+        if not self.auto:        # the check's moves: the gap the operator marked, and a margin
+            self.travel = self._travel_for(max(self.samples))
 
     def _slow_run(self, distance: float, feed: float) -> Iterator[float]:
         """Jog slowly by `distance`, recording screw (encoder) and table every sample.
@@ -118,6 +134,54 @@ class BacklashWizard(Wizard):
             waited += period
         self.watching = False
         return np.array(motor), np.array(table), np.array(marks)
+
+    def _find_gap(self) -> Iterator[float]:
+        """Reverse until the table moves: + first (the gap may be on either side), then - for the gap.
+
+        Sets the travel of the measuring runs: the gap, a margin to carry the
+        table (the estimate needs samples with it moving), at most the limit.
+        """
+        yield from self._search(+1)
+        gap = yield from self._search(-1)
+        self.found_gap = gap
+        self.travel = self._travel_for(gap)
+        self.note(f"table moved after {gap:.5f} {self.profile.unit_name} of reversal: "
+                  f"measuring runs of {self.travel:.5f}")
+
+    def _travel_for(self, gap: float) -> float:
+        """Runs long enough to cross the gap and then carry the table a while, within the limit."""
+        return min(gap + max(0.02 * self.per_inch, 0.5 * gap), self.max_travel)
+
+    def _search(self, direction: int) -> Iterator[float]:
+        """Jog toward `direction` until the table has come along by `carry`; the screw travel before it did."""
+        motor, table = [], []
+        command(self.client, "set_jog_feed", feed=self.run_feed)
+        command(self.client, "jog_increment", axis=self.axis, step=direction * self.max_travel)
+        limit = self.max_travel / (self.run_feed / 60.0) + 5.0
+        waited, period, stopped_at = 0.0, self.profile.period_s, None
+        while True:
+            status = self.client.status()
+            if status.fault:
+                raise WizardError(f"fault while searching for the gap: {status.fault}")
+            motor.append(status.machine_pos[self.i])
+            table.append(self._table(status))
+            if stopped_at is None and (table[-1] - table[0]) * direction >= self.carry:
+                command(self.client, "jog_stop", axis=self.axis)
+                stopped_at = len(table) - 1
+            if at_rest(status) and waited > 0.0:
+                break
+            if waited > limit:
+                raise WizardError(f"{self.axis} did not finish its move")
+            yield period
+            waited += period
+        if stopped_at is None:
+            raise WizardError(f"the table did not move within {self.max_travel:.4f} {self.profile.unit_name} of "
+                              f"reversing {self.axis.upper()}: the backlash is larger than the search limit "
+                              "(raise it), or the sensor is not on this axis")
+        yield from settle(self.client, SETTLE_S)
+        t = np.array(table)
+        start = first_motion(t, self.threshold, direction)
+        return max(0.0, lost_motion(motor[start] - motor[0], t[start] - t[0]))
 
     def _value(self, plus, minus) -> float:
         m, t, _ = minus
@@ -214,5 +278,6 @@ class BacklashWizard(Wizard):
 
     def details(self) -> dict[str, Any]:
         """More than the JSON contract: every sample, the raw counts, the mean."""
-        return {"mean": self.stats.mean if self.stats else None, "values": self.samples,
+        return {"mean": self.stats.mean if self.stats else None, "found_gap": self.found_gap,
+                "search_limit": self.max_travel, "values": self.samples,
                 "counted": self.counted, "residuals": self.residuals}

@@ -22,18 +22,25 @@ class PidWizard(Wizard):
     name = "pid"
 
     def __init__(self, client, profile, axes: tuple[str, ...] = AXES, *, ff1: bool = False,
-                 drive: dict[str, tuple[float, float]] | None = None, measure: bool = True, **kw):
+                 drive: dict[str, tuple[float, float]] | None = None, measure: bool = True,
+                 measure_drive: bool = True, **kw):
         self.axes = axes
         self.use_ff1 = ff1
         self.drive = drive or {}        # axis -> (km_rad_per_s_per_v, tau_s) from a tau run
         self.measure = measure
+        # No drive figures given: measure them first (open-loop steps), never design from the datasheet's.
+        self.tau = None
+        if not self.drive and measure_drive:
+            from console.calibration.tau import TauWizard
+            self.tau = TauWizard(client, profile, axes, save=False)
         self.designs: dict[str, PidDesign] = {}
         self.steps_seen: dict[str, dict[str, np.ndarray]] = {}
         self.per_inch = units_per_inch(profile)
         super().__init__(client, profile, **kw)
 
     def build_steps(self) -> list[Step]:
-        steps = [Step("Design the gains", "", self._design)]
+        steps = list(self.tau.steps) if self.tau is not None else []
+        steps.append(Step("Design the gains", "", self._design))
         if self.measure:
             u = self.profile.unit_name
             steps.append(Step("Measure a step on the machine",
@@ -49,6 +56,8 @@ class PidWizard(Wizard):
         return m.km_rad_per_s_per_v, m.tau_s
 
     def _design(self) -> Iterator[float]:
+        if self.tau is not None:
+            self.drive = {a: (f.km_rad_per_s_per_v, f.tau_s) for a, f in self.tau.fits.items()}
         for axis in self.axes:
             km, tau = self._model_of(axis)
             m = self.profile.axis_model(axis)

@@ -29,6 +29,7 @@ class TauWizard(Wizard):
         scale = profile.dac_max_counts / 127.0
         self.dac_steps = tuple(min(max(1, round(abs(s) * scale)), profile.dac_max_counts) for s in steps)
         self.fits: dict[str, DriveFit] = {}
+        self.card_name = ""          # the card the steps ran on: "sim" compares with the true plant
         self.traces: dict[str, list[tuple[np.ndarray, np.ndarray]]] = {}   # per step: (t_s, pos_counts)
         super().__init__(client, profile, **kw)
 
@@ -51,6 +52,7 @@ class TauWizard(Wizard):
 
     def _measure(self, axis: str) -> Iterator[float]:
         yield from power_on(self.client)
+        self.card_name = self.client.status().card
         i = axis_index(axis)
         ax = self.profile.axes[axis]
         kdac = self.profile.kdac_v_per_count
@@ -99,6 +101,7 @@ class TauWizard(Wizard):
                 "tau_s": round(fit.tau_s, 5),
                 "tau_spread_s": round(fit.tau_spread_s, 5),
                 "km_rad_per_s_per_v": round(fit.km_rad_per_s_per_v, 4),
+                "friction_v": round(fit.friction_v, 4),
                 "kt_per_s": round(self.profile.kdac_v_per_count * fit.km_rad_per_s_per_v * ke, 3),
                 "linear_steps": fit.linear_steps,
                 "steps": [{"dac_counts": s.dac_counts, "volts": round(s.volts, 3), "tau_s": round(s.tau_s, 5),
@@ -106,9 +109,19 @@ class TauWizard(Wizard):
                            "residual_counts": round(s.residual_rms_counts, 3),
                            "current_limited": s.current_limited} for s in fit.steps],
             }
-            sim = self.profile.sim.axes.get(axis) if self.profile.sim else None
+            # the true plant is known only on the simulated card; on a real one there is nothing to compare
+            sim = self.profile.sim.axes.get(axis) if self.profile.sim and self.card_name == "sim" else None
             if sim is not None:
                 entry["sim_tau_s"] = sim.tau_s
                 entry["tau_error_pct"] = round(100.0 * (fit.tau_s - sim.tau_s) / sim.tau_s, 3)
+                true_kt = entry["kt_per_s"] / fit.km_rad_per_s_per_v * _km_of(self.profile, axis, sim)
+                entry["sim_kt_per_s"] = round(true_kt, 3)
+                entry["kt_error_pct"] = round(100.0 * (entry["kt_per_s"] - true_kt) / true_kt, 3)
+                entry["sim_friction_v"] = sim.friction_v
             out[axis] = entry
         return out
+
+
+def _km_of(profile, axis: str, sim) -> float:
+    """The simulated drive's true Km, rad/s per volt at the motor."""
+    return sim.rpm_at_full_scale * 2.0 * math.pi / 60.0 / profile.dac_full_scale_v

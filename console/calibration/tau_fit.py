@@ -104,6 +104,7 @@ class DriveFit:
     tau_spread_s: float
     km_rad_per_s_per_v: float
     steps: tuple[StepFit, ...]
+    friction_v: float = 0.0       # volts the drive takes before the motor turns (static friction)
 
     @property
     def linear_steps(self) -> int:
@@ -114,7 +115,10 @@ def combine_steps(fits: list[StepFit], ke_counts_per_rad: float) -> DriveFit:
     """Mean tau of the linear steps weighted by speed; Km as the least-squares slope of speed on volts.
 
     A small step moves few counts per sample, so quantisation weighs more on its
-    tau: weighting by speed gives each step the say its signal earns.
+    tau: weighting by speed gives each step the say its signal earns. The line
+    speed = Km (V - V0) has an intercept: the friction deadband V0 takes the
+    first volts of every step, and a slope through the origin would read it as
+    a lower Km.
     """
     flagged = flag_current_limit(fits)
     good = [f for f in flagged if not f.current_limited] or flagged
@@ -122,5 +126,14 @@ def combine_steps(fits: list[StepFit], ke_counts_per_rad: float) -> DriveFit:
     weights = np.array([abs(f.speed_counts_per_s) for f in good])
     volts = np.array([f.volts for f in good])
     speed_rad_s = np.array([f.speed_counts_per_s for f in good]) / ke_counts_per_rad
-    km = float(np.dot(volts, speed_rad_s) / np.dot(volts, volts))
-    return DriveFit(float(np.average(taus, weights=weights)), float(taus.max() - taus.min()), km, tuple(flagged))
+    km, friction = speed_line(volts, speed_rad_s)
+    return DriveFit(float(np.average(taus, weights=weights)), float(taus.max() - taus.min()), km, tuple(flagged),
+                    friction)
+
+
+def speed_line(volts: np.ndarray, speed: np.ndarray) -> tuple[float, float]:
+    """(slope, deadband) of speed = slope * (volts - deadband); through the origin with one voltage."""
+    if len(set(np.round(volts, 9))) < 2:
+        return float(np.dot(volts, speed) / np.dot(volts, volts)), 0.0
+    slope, intercept = np.polyfit(volts, speed, 1)
+    return float(slope), max(0.0, float(-intercept / slope))

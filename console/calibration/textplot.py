@@ -45,3 +45,36 @@ def plot_lines(xs: Sequence[float], series: dict[str, Sequence[float]], *, width
 
 def _fmt(value: float) -> str:
     return f"{value:.4g}"
+
+
+def polar_plot(series: dict[str, tuple[Sequence[float], Sequence[float]]], *, width: int = 61, height: int = 25,
+               unit: str = "") -> list[str]:
+    """Radial deviation about a circle, magnified: name -> (theta rad, deviation); a ballbar's polar plot.
+
+    The reference circle (deviation 0) is drawn with dots at half the plot's
+    radius; the band of +-scale fills the rest. A terminal cell is about twice
+    as tall as wide, so x is stretched by two.
+    """
+    devs = [abs(float(v)) for _, dr in series.values() for v in dr if math.isfinite(v)]
+    if not devs:
+        return ["(no data)"]
+    scale = max(devs) or 1.0
+    grid = [[" "] * width for _ in range(height)]
+    cx, cy = (width - 1) / 2.0, (height - 1) / 2.0
+    ry = cy                                # plot radius in rows
+    for k in range(360):
+        a = math.radians(k)
+        _put(grid, cx + 2.0 * 0.5 * ry * math.cos(a), cy - 0.5 * ry * math.sin(a), ".")
+    for mark, (theta, dr) in reversed(list(zip(MARKS, series.values()))):
+        for a, d in zip(theta, dr):
+            rho = ry * (0.5 + 0.5 * float(d) / scale)
+            _put(grid, cx + 2.0 * rho * math.cos(a), cy - rho * math.sin(a), mark)
+    legend = "  ".join(f"{m} {name}" for m, name in zip(MARKS, series))
+    head = f"radial deviation, {_fmt(scale)} {unit} from the dotted circle to the edge".strip()
+    return [head, legend + "  . nominal"] + ["".join(row).rstrip() for row in grid]
+
+
+def _put(grid, x: float, y: float, mark: str) -> None:
+    col, row = round(x), round(y)
+    if 0 <= row < len(grid) and 0 <= col < len(grid[0]):
+        grid[row][col] = mark

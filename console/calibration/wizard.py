@@ -26,6 +26,7 @@ class Step:
     title: str
     moves: str            # what will move when the operator confirms ("" when nothing moves)
     body: StepBody
+    skip: Callable[[], None] | None = None   # a step the operator may decline and go on (the answer "no")
 
 
 class Wizard:
@@ -74,6 +75,14 @@ class Wizard:
             return
         self._gen = self.step.body()
         self.state = "running"
+
+    def decline(self) -> None:
+        """The operator said no to a step that may be skipped: undo what it offered and go on."""
+        if self.state != "waiting" or self.step is None or self.step.skip is None:
+            return
+        self.step.skip()
+        self.index += 1
+        self.state = "waiting" if self.index < len(self.steps) else "done"
 
     def pump(self) -> float | None:
         """Advance the running step to its next wait; None when it is not running any more."""

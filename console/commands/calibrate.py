@@ -1,4 +1,4 @@
-"""`mill-console calibrate backlash|tau|gains|pid|pitch`: run a calibration wizard on the simulated card."""
+"""`mill-console calibrate WIZARD`: run a calibration wizard (or the commissioning sequence) on the simulated card."""
 
 from __future__ import annotations
 
@@ -22,7 +22,11 @@ def add_arguments(parser) -> None:
     parser.add_argument("--repeats", type=int, default=5, help="backlash: measurements to average (default 5)")
     parser.add_argument("--ff1", action="store_true", help="pid: also propose velocity feedforward FF1")
     parser.add_argument("--measured", action="store_true",
-                        help="pid: run the tau wizard first and design from the measured Km and tau_m")
+                        help="pid: design from the drive measured by open-loop steps (the default)")
+    parser.add_argument("--max-travel", type=float, default=None,
+                        help="backlash: the furthest the search for the gap reverses (default 0.25 in / 6.35 mm)")
+    from console.commands.calibrate_ballbar import add_ballbar_arguments
+    add_ballbar_arguments(parser)
     parser.add_argument("--start", type=finite_float, default=None, help="pitch: first map position")
     parser.add_argument("--end", type=finite_float, default=None, help="pitch: last map position")
     parser.add_argument("--spacing", type=finite_float, default=None, help="pitch: distance between map points")
@@ -35,6 +39,8 @@ def run(args) -> int:
         raise CliError("--repeats must be 1..100")
     if args.spacing is not None and args.spacing <= 0:
         raise CliError("--spacing must be positive")
+    if args.max_travel is not None and not args.max_travel > 0:
+        raise CliError("--max-travel must be positive")
     profile = profile_or_exit(args.profile)
     manual = args.wizard == "backlash" and not args.auto
     if manual and not sys.stdin.isatty():
@@ -46,11 +52,17 @@ def run(args) -> int:
     except (OSError, RuntimeError, ValueError) as exc:   # ValueError: the engine refused a profile value
         raise CliError(f"cannot start the engine: {exc}", EXIT_USAGE) from None
     try:
-        drive = _measure_drive(client, profile, args.axis) if args.wizard == "pid" and args.measured else None
+        from console.commands.calibrate_ballbar import ballbar_options
+        from console.commands.calibrate_commission import commission_options, drive_commission
         wizard = make_wizard(args.wizard, client, profile, axis=args.axis, save=args.save, auto=not manual,
                              repeats=args.repeats, ff1=args.ff1, start=args.start, end=args.end,
-                             spacing=args.spacing, drive=drive)
-        state = _drive_manual(wizard) if manual else wizard.run_to_end(confirm=_announce)
+                             spacing=args.spacing, max_travel=args.max_travel,
+                             ballbar=ballbar_options(args) if args.wizard == "ballbar" else None,
+                             commission=commission_options(args) if args.wizard == "commission" else None)
+        if args.wizard == "commission":
+            state = drive_commission(wizard, args)
+        else:
+            state = _drive_manual(wizard) if manual else wizard.run_to_end(confirm=_announce)
     except ValueError as exc:
         raise CliError(str(exc), EXIT_USAGE) from None
     finally:
@@ -58,7 +70,7 @@ def run(args) -> int:
     if state != "done":
         raise CliError(wizard.error or f"wizard {state}", EXIT_REFUSED)
     out = wizard.result()
-    if args.save:
+    if args.save and args.wizard not in ("commission", "ballbar"):
         out["saved"] = str(wizard.saved_path)
     if args.json:
         emit_json(out)
@@ -66,15 +78,6 @@ def run(args) -> int:
         from console.commands.calibrate_text import print_result
         print_result(wizard, out)
     return EXIT_OK
-
-
-def _measure_drive(client, profile, axis) -> dict:
-    """Run the tau wizard (nothing saved) and return {axis: (Km, tau_m)} for the PID design."""
-    from console.calibration.tau import TauWizard
-    tau = TauWizard(client, profile, ("x", "y", "z") if axis is None else (axis,), save=False)
-    if tau.run_to_end(confirm=_announce) != "done":
-        raise CliError(f"measuring the drives failed: {tau.error}", EXIT_REFUSED)
-    return {a: (f.km_rad_per_s_per_v, f.tau_s) for a, f in tau.fits.items()}
 
 
 def _announce(step) -> bool:

@@ -9,6 +9,14 @@ def print_result(wizard, result: dict) -> None:
     name = wizard.name
     for line in wizard.log:
         print(line)
+    if name == "ballbar":
+        from console.commands.calibrate_ballbar import print_ballbar
+        print_ballbar(wizard, result)
+        return
+    if name == "commission":
+        from console.commands.calibrate_commission import print_commission
+        print_commission(wizard, result)
+        return
     if name == "pid":
         for axis, entry in result.items():
             print(f"\n{axis.upper()}: Kt {entry['kt_per_s']:.2f} 1/s, crossover {entry['crossover_rad_s']:.1f} rad/s "

@@ -75,7 +75,7 @@ class MachineUsers:
         from asyncua.crypto.permission_rules import User, UserRole
         if username is None:
             return User(role=UserRole.Anonymous)
-        if certificate is None:
+        if not certificate:                 # asyncua passes b"" for a channel without security
             log.warning("refused user %r: a password is accepted only over Basic256Sha256 SignAndEncrypt", username)
             return None
         stored = self.users.get(username)

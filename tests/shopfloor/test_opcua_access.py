@@ -54,6 +54,7 @@ def test_a_password_counts_only_on_a_secured_channel():
     users = _users()
     assert users.get_user(None).role == UserRole.Anonymous
     assert users.get_user(None, "op", "pw", certificate=None) is None           # plain channel: refused
+    assert users.get_user(None, "op", "pw", certificate=b"") is None            # (as asyncua passes it)
     assert users.get_user(None, "op", "bad", certificate=b"cert") is None        # wrong password
     assert users.get_user(None, "eve", "pw", certificate=b"cert") is None        # not listed
     user = users.get_user(None, "op", "pw", certificate=b"cert")

@@ -90,8 +90,9 @@ def test_subscriber_sees_the_logo_run_started_by_a_listed_user(tmp_path):
     assert proc.returncode == 0, err
     result = json.loads(out)
     assert result["ok"], result
-    # an anonymous call, a wrong password and an untrusted certificate: all refused
-    assert refusals == {"anonymous": "BadUserAccessDenied", "password": "refused", "certificate": "refused"}
+    # an anonymous call, a wrong password, an untrusted certificate, a password in the clear: all refused
+    assert refusals == {"anonymous": "BadUserAccessDenied", "password": "refused", "certificate": "refused",
+                        "plain": "refused"}
     states = [v for n, v in seen if n == "TaskState"]
     lines = [v for n, v in seen if n == "Line"]
     xs = [v for n, v in seen if n == "X"]
@@ -140,6 +141,22 @@ async def _session(url, tmp, proc, machine_name):
             refusals[what] = "accepted"
         except Exception:
             refusals[what] = "refused"
+    from asyncua import Client
+    plain = Client(url)                    # the right password, but no security: no right to call
+    plain.set_user("operator")
+    plain.set_password("chips")
+    try:
+        await plain.connect()
+        plain_control = await plain.nodes.objects.get_child(machine + [f"{idx}:Control"])
+        await plain_control.call_method(f"{idx}:Start")
+        refusals["plain"] = "accepted"
+    except Exception:
+        refusals["plain"] = "refused"
+    finally:
+        try:
+            await plain.disconnect()
+        except Exception:
+            pass
     writer = await _signed(url, key, cert, "operator", "chips")
     while not await armed.read_value():              # the run arms remote operation once homed and loaded
         assert time.monotonic() < deadline, "remote operation never armed"

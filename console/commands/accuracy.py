@@ -4,8 +4,7 @@ from __future__ import annotations
 
 import sys
 
-from console.commands.common import (EXIT_OK, EXIT_USAGE, CliError, add_json_option, add_profile_option,
-                                     emit_json, guarded, profile_or_exit)
+from console.commands.common import EXIT_OK, add_json_option, add_profile_option, emit_json, guarded, profile_or_exit
 
 
 def add_arguments(parser) -> None:
@@ -20,12 +19,8 @@ def add_arguments(parser) -> None:
 @guarded
 def run(args) -> int:
     profile = profile_or_exit(args.profile)
-    try:
-        import console.motion  # noqa: F401  (the tests need the planner)
-        from console.offline.accuracy import run_accuracy
-        from console.offline.accuracy_table import format_report
-    except ImportError as exc:
-        raise CliError(f"cannot run the accuracy tests yet: {exc}", EXIT_USAGE) from None
+    from console.offline.accuracy import run_accuracy
+    from console.offline.accuracy_table import format_report
     report = run_accuracy(profile, ff=args.ff, dac_error_feedback=not args.plain_dac,
                           progress=lambda what: print(f"  {what}", file=sys.stderr))
     if args.json:

@@ -1,4 +1,4 @@
-"""The layer rules of DESIGN.md, enforced by reading every module's imports."""
+"""The layer rules (docs/ARCHITECTURE.md), enforced by reading every module's imports."""
 
 import ast
 from pathlib import Path
@@ -62,6 +62,16 @@ def test_control_only_in_calibration():
             assert name.split(".")[0] != "control", f"{path}: imports {name}"
 
 
+def test_asyncua_only_in_shopfloor_and_the_engine_never_imports_it():
+    for path in _modules():
+        if _area(path) == "shopfloor":
+            continue
+        for name in _imports(path):
+            assert name.split(".")[0] != "asyncua", f"{path}: imports {name}"
+            if _area(path) in ("engine", "cards", "servo", "motion", "gcode"):
+                assert not name.startswith("console.shopfloor"), f"{path}: imports {name}"
+
+
 def test_only_engine_and_card_tools_touch_cards():
     allowed = {"engine", "cards", "offline", "commands"}
     # offline = the virtual-clock simulator; commands = CLI wiring (card-emulator, ui --card);
@@ -78,8 +88,5 @@ def test_engine_process_never_loads_control_or_textual():
     code = ("import sys, console.engine; "
             "bad = [m for m in ('control', 'textual', 'scipy', 'matplotlib') if m in sys.modules]; "
             "print(','.join(bad))")
-    engine = ROOT / "engine" / "__init__.py"
-    if not engine.exists():
-        pytest.skip("engine not built yet")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == ""

@@ -18,7 +18,8 @@ def add_arguments(parser) -> None:
     where = parser.add_mutually_exclusive_group(required=True)
     where.add_argument("--pty", action="store_true", help="serve on a new pseudo-terminal (prints its path)")
     where.add_argument("--tcp", type=int, metavar="PORT",
-                       help="serve on 127.0.0.1:PORT, 0 = any free port (prints socket://127.0.0.1:PORT)")
+                       help="serve on 127.0.0.1:PORT, 0 = any free port (prints socket://127.0.0.1:PORT); "
+                            "for local testing only: loopback, no authentication")
     parser.add_argument("--drop-rate", type=float, default=0.0, metavar="F",
                         help="fraction of frames lost, each direction (seeded), 0..1")
     parser.add_argument("--corrupt-rate", type=float, default=0.0, metavar="F",
@@ -80,6 +81,9 @@ def run(args) -> int:
     print(link.path, flush=True)
     print(f"card-emulator: {profile.name} at {profile.sample_hz:g} Hz on {link.path}; "
           f"{policy}; Ctrl-C or SIGTERM to stop", file=sys.stderr, flush=True)
+    if not args.pty:
+        print("card-emulator: TCP is for local testing: it listens on loopback only and has no "
+              "authentication", file=sys.stderr, flush=True)
     try:
         emulator.serve()
     finally:

@@ -53,6 +53,8 @@ class SerialCard:
         self._t0 = time.monotonic()
         self.good_frames = 0
         self.missing_frames = 0
+        self.stale_frames = 0               # discarded: not the answer to the tick awaited (decisions-serial)
+        self._last_card_seq: int | None = None
 
     # --- Card interface -------------------------------------------------
     def open(self) -> None:
@@ -144,7 +146,8 @@ class SerialCard:
     def stats(self) -> dict:
         """The host's link counters."""
         c = self.decoder.counts
-        return {"good": self.good_frames, "missing": self.missing_frames, "bad": c.bad, "crc": c.crc,
+        return {"good": self.good_frames, "missing": self.missing_frames, "stale": self.stale_frames,
+                "bad": c.bad, "crc": c.crc,
                 "cobs": c.cobs, "bad_length": c.bad_length, "unknown_type": c.unknown_type,
                 "overlong": c.overlong, "error_counter": self.errors.value, "tx_timeouts": self.port.tx_timeouts,
                 "lost": self._lost}
@@ -181,6 +184,7 @@ class SerialCard:
         if reply is None or reply.payload[0] != fr.OK:
             raise SerialCardError(f"card on {self.path} did not accept a reset")
         self._latest_seen = False
+        self._last_card_seq = None          # a new session: the card's frame numbering starts again
         reply = self._request(fr.START, b"")
         deadline = time.monotonic() + REQUEST_TIMEOUT_S * REQUEST_TRIES
         while not self._latest_seen and time.monotonic() < deadline:
@@ -212,10 +216,20 @@ class SerialCard:
                 self._replies[frame.seq] = frame
 
     def _on_cyclic(self, frame: fr.Frame) -> None:
-        self._latest = self._codec.unpack(frame.payload)
+        """Taken: the answer to the tick we wait for, or, while we wait for none, the card's own frames
+        about the last tick it answered (a watchdog trip). Discarded and counted: a frame older than
+        the last one taken (a replay, a duplicate) or answering another tick (late, out of order):
+        its counters are old, and taking them makes a following error out of the link's delay."""
+        reading = self._codec.unpack(frame.payload)
+        answer = self._awaiting is not None and not self._fresh and reading.echo == self._awaiting
+        own = self._awaiting is None and reading.echo == self._latest.echo
+        if not fr.seq_after(frame.seq, self._last_card_seq) or (self._latest_seen and not (answer or own)):
+            self.stale_frames += 1
+            return
+        self._last_card_seq = frame.seq
+        self._latest = reading
         self._latest_seen = True
-        if self._awaiting is not None and self._latest.echo == self._awaiting:
-            self._fresh = True
+        self._fresh = answer or self._fresh
 
     def _await_reply(self) -> None:
         deadline = self._write_time + self.reply_timeout_s
@@ -262,7 +276,7 @@ class SerialCard:
         else:
             ok, reason = True, ""
         status = CardStatus(ok=ok, reason=reason, estop_input=c.estop_input,
-                            link_errors=self.decoder.counts.bad + self.missing_frames)
+                            link_errors=self.decoder.counts.bad + self.missing_frames + self.stale_frames)
         return CardReading(counters=list(c.counters), index_latched=list(c.index_latched),
                            index_counts=list(c.index_counts), home_switch=list(c.home_switch),
                            limit_min=list(c.limit_min), limit_max=list(c.limit_max),

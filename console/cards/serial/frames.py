@@ -64,6 +64,11 @@ def pack(frame_type: int, seq: int, clock_us: int, payload: bytes = b"") -> byte
     return cobs.encode(body) + b"\x00"
 
 
+def seq_after(seq: int, last: int | None) -> bool:
+    """True when 16-bit frame number `seq` comes after `last` (None: nothing seen yet), within half the range."""
+    return last is None or 0 < ((seq - last) & SEQ_MASK) < 0x8000
+
+
 def crc_ok(body: bytes) -> bool:
     """True when the last two bytes of a decoded body are the CRC-16 of the rest."""
     if len(body) < HEADER.size + CRC.size:

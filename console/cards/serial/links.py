@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import errno
+import ipaddress
 import os
 import socket
 import tty
@@ -57,9 +58,16 @@ class PtyLink:
 
 
 class TcpLink:
-    """Listens on 127.0.0.1:port (0 = any free port); serves one host connection at a time."""
+    """Listens on 127.0.0.1:port (0 = any free port); serves one host connection at a time.
+
+    For local testing only: the protocol has no authentication, so anyone who can
+    connect could drive the (simulated) machine. Only a loopback address is accepted.
+    """
 
     def __init__(self, port: int, host: str = "127.0.0.1"):
+        if not ipaddress.ip_address(host).is_loopback:
+            raise ValueError(f"the emulator listens on loopback only (for local testing; no authentication), "
+                             f"not {host}")
         self._server = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
         self._server.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
         self._server.bind((host, port))

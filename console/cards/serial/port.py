@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import errno
 import select
 import time
 
 import serial
+
+from console.cards.serial.holders import holder_text
 
 DEFAULT_BAUD = 921600
 READ_CHUNK = 4096
@@ -13,6 +16,14 @@ READ_CHUNK = 4096
 
 class LinkLost(ConnectionError):
     """The port is gone (device unplugged, pty closed, socket reset)."""
+
+
+class PortBusy(LinkLost):
+    """Another process holds the device (its exclusive lock)."""
+
+
+def _lock_refused(exc) -> bool:
+    return "exclusively lock" in str(exc) or getattr(exc, "errno", None) in (errno.EAGAIN, errno.EWOULDBLOCK)
 
 
 class Port:
@@ -27,12 +38,18 @@ class Port:
         self._fd: int | None = None
 
     def open(self) -> None:
+        device = "://" not in self.path
         try:
             # serial_for_url takes plain device paths as well as socket://, loop://, rfc2217://.
+            # A device is locked (flock, as pyserial's exclusive does): a second console on the
+            # same card would send its own setpoints between ours.
+            extra = {"exclusive": True} if device else {}
             self._serial = serial.serial_for_url(self.path, baudrate=self.baudrate, timeout=0,
-                                                 write_timeout=self.write_timeout_s)
+                                                 write_timeout=self.write_timeout_s, **extra)
             self._serial.reset_input_buffer()          # stale frames from before we opened
         except (serial.SerialException, OSError, ValueError) as exc:
+            if device and _lock_refused(exc):
+                raise PortBusy(f"cannot open {self.path}: port busy ({holder_text(self.path)})") from None
             raise LinkLost(f"cannot open {self.path}: {exc}") from None
         try:
             self._fd = self._serial.fileno()

@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 
 from console.gcode.errors import BlockError
 from console.gcode.lexer import clean
-from console.gcode.owords import FanucCall, OLine, might_be_control, parse_control
+from console.gcode.owords import M98_TAIL, FanucCall, OLine, might_be_control, parse_control
 
 LOOPS = ("while", "do", "repeat")
 _CLOSES = {"endsub": "sub", "endif": "if", "endwhile": "while", "endrepeat": "repeat"}
@@ -43,15 +43,34 @@ class Structure:
 
 
 def uses_control(lines: list[str]) -> bool:
-    """Does any line hold an O-word or M98/M99 (the program then needs the flow, not plain sequence)?"""
-    for raw in lines:
-        if might_be_control(raw):
-            try:
-                if parse_control(raw) is not None:
-                    return True
-            except BlockError:
+    """Does any line hold an O-word or M98/M99 (the program then needs the flow, not plain sequence)?
+
+    str.find over the whole text finds the candidate lines: a Python loop over 170k lines, or one regex over
+    the text, costs 0.2-0.8 s; this costs a few ms when the file has no O and no M9x.
+    """
+    text = "\n".join(lines)
+    checked: set[int] = set()
+    for k in _candidates(text):
+        start = text.rfind("\n", 0, k) + 1
+        if start in checked:
+            continue
+        checked.add(start)
+        end = text.find("\n", k)
+        try:
+            if parse_control(text[start:end if end >= 0 else len(text)]) is not None:
                 return True
+        except BlockError:
+            return True
     return False
+
+
+def _candidates(text: str):
+    for ch in "oOmM":
+        k = text.find(ch)
+        while k >= 0:
+            if ch in "oO" or M98_TAIL.match(text, k + 1):
+                yield k
+            k = text.find(ch, k + 1)
 
 
 def scan(lines: list[str]) -> Structure:

@@ -21,7 +21,8 @@ _N_WORD = re.compile(r"N[0-9]+(?:\.[0-9]*)?")
 _O_NUMBER = re.compile(r"[0-9]+")
 _M98_99 = re.compile(r"M0*9[89](?![0-9.])")
 _FANUC_WORD = re.compile(r"([A-Z])([+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+))")
-_MAYBE = re.compile(r"[oO]|[mM][ \t0]*9[ \t]*[89]")
+CANDIDATE = re.compile(r"[oO]|[mM][ \t0]*9[ \t]*[89]")     # where an O-word or M98/M99 may be
+M98_TAIL = re.compile(r"[ \t0]*9[ \t]*[89]")                # after the M of M98 / M99
 
 
 @dataclass(frozen=True)
@@ -50,7 +51,7 @@ class FanucCall:
 
 def might_be_control(raw: str) -> bool:
     """Cheap test on the raw line before cleaning it: could it be an O-word or an M98/M99 line?"""
-    return _MAYBE.search(raw) is not None
+    return CANDIDATE.search(raw) is not None
 
 
 def parse_control(raw: str) -> OLine | FanucCall | None:

@@ -126,7 +126,7 @@ def _value(text: str, pos: int, cols: list[int], letter: str, dialect: str, impl
     if pos >= len(text):
         raise BlockError("E002", col, f"{letter} has no number after it")
     start = pos
-    if _computed(text, pos):
+    if text[pos] not in _PLAIN_START and _computed(text, pos):
         return read_real_value(text, pos, cols, params)
     m = _NUMBER.match(text, start)
     if m is None:
@@ -159,4 +159,5 @@ def _computed(text: str, pos: int) -> bool:
     return ch in "[#" or (ch.isalpha() and _FUNCTION.match(text, pos) is not None)
 
 
+_PLAIN_START = frozenset("0123456789.")     # a value starting so is a plain number (the common case, no call)
 _FUNCTION = re.compile(r"(?:ABS|ACOS|ASIN|ATAN|COS|EXP|FIX|FUP|LN|ROUND|SIN|SQRT|TAN|EXISTS)\[")

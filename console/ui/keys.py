@@ -16,23 +16,25 @@ def main_bindings() -> list[Binding]:
         Binding("f1", "app.estop_toggle", "E-stop", id="estop_footer"),
         Binding("f2", "app.machine_toggle", "On/Off", id="machine_footer"),
         Binding("f3", "reset_fault", "Reset", id="reset"),
-        Binding("ctrl+home", "home_all", "Home", id="home_all"),
+        Binding("question_mark", "help", "Help", key_display="?", id="help"),
+        Binding("H", "home_all", "Home", key_display="H", id="home_all_alt"),
         Binding("o", "open_program", "Open", id="open"),
-        Binding("ctrl+r", "reload_program", "Reload", show=False, id="reload"),
+        Binding("ctrl+r", "reload_program", "Reload", key_display="^R", id="reload"),
         Binding("r", "run", "Run", id="run"),
         Binding("t", "step", "Step", id="step"),
         Binding("p", "pause", "Pause", id="pause"),
         Binding("s", "resume", "Resume", id="resume"),
         Binding("escape", "stop", "Stop", id="stop"),
-        Binding("H", "home_all", "Home all", show=False, id="home_all_alt"),
-        Binding("home", "home_selected", "Home axis", show=False, id="home_axis"),
         Binding("f5", "mdi", "MDI", id="mdi"),
+        Binding("ctrl+home", "home_all", "Home all", show=False, id="home_all"),
+        Binding("home", "home_selected", "Home axis", show=False, id="home_axis"),
         Binding("end", "touch_off", "Touch off", show=False, id="touch_off"),
-        Binding("i", "cycle_increment", "Incr", id="increment"),
+        Binding("e", "predict", "Predict", show=False, id="predict"),
+        Binding("i", "cycle_increment", "Incr", show=False, id="increment"),
         Binding("c", "continuous", "Continuous", show=False, id="continuous"),
         Binding("left_square_bracket", "jog_slower", "Jog slower", show=False, id="jog_slower"),
         Binding("right_square_bracket", "jog_faster", "Jog faster", show=False, id="jog_faster"),
-        Binding("v", "cycle_view", "View", id="view"),
+        Binding("v", "cycle_view", "View", show=False, id="view"),
         Binding("number_sign", "toggle_coords", "Work/mach", show=False, id="coords"),
         Binding("at", "toggle_commanded", "Act/cmd", show=False, id="commanded"),
         Binding("equals_sign,plus", "override_up", "Feed +10%", show=False, id="override_up"),
@@ -45,8 +47,9 @@ def main_bindings() -> list[Binding]:
     for key, axis, direction in _JOG:
         keys.append(Binding(key, f"jog('{axis}', {direction})", f"Jog {axis.upper()}{'+' if direction > 0 else '-'}",
                             show=False, id=f"jog_{key}"))
-        keys.append(Binding(f"shift+{key}", f"jog_rapid('{axis}', {direction})", f"Rapid jog {axis.upper()}",
-                            show=False, id=f"rapid_{key}"))
+        keys.append(Binding(f"shift+{key}", f"jog_rapid('{axis}', {direction})",
+                            f"Rapid jog {axis.upper()}{'+' if direction > 0 else '-'}", show=False,
+                            id=f"rapid_{key}"))
     for key, value in OVERRIDE_KEYS.items():
         keys.append(Binding(key, f"feed_override({value})", f"Feed {value * 100:.0f}%", show=False,
                             id=f"override_{key}"))
@@ -58,5 +61,5 @@ ACTION_RULES = {
     "open_program": "open_program", "reload_program": "reload_program", "run": "run", "step": "step",
     "pause": "pause", "resume": "resume", "home_all": "home_all", "home_selected": "home_selected",
     "reset_fault": "reset_fault", "mdi": "mdi", "touch_off": "touch_off", "jog": "jog",
-    "jog_rapid": "jog_rapid",
+    "jog_rapid": "jog_rapid", "predict": "predict", "calibrate": "calibrate",
 }

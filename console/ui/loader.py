@@ -30,6 +30,25 @@ class LoadResult:
     problem: str = ""
     failure: str = ""          # I/O or verifier crash: nothing to show but this
     toolpath: Any = None       # preview polylines, built here so the UI thread only draws
+    modal: Any = None          # modal_text.ModalTimeline: the codes in effect at each line
+
+
+BINARY_PROBE_BYTES = 8192
+
+
+def not_a_program(path: str) -> str:
+    """Why `path` cannot be a part program ("" when it may be one): a directory, unreadable, binary."""
+    import os
+    if os.path.isdir(path):
+        return f"{path} is a directory"
+    try:
+        with open(path, "rb") as handle:
+            head = handle.read(BINARY_PROBE_BYTES)
+    except OSError as exc:
+        return f"cannot read {path}: {exc.strerror or exc}"
+    if b"\0" in head:
+        return f"not a program: {path} is a binary file"
+    return ""
 
 
 def load_and_verify(path: str, profile, dialect, verifier: Callable, progress: Callable,
@@ -38,6 +57,9 @@ def load_and_verify(path: str, profile, dialect, verifier: Callable, progress: C
 
     context: work_offset and start for the default verifier (other verifiers get none).
     """
+    refused = not_a_program(path)
+    if refused:
+        return LoadResult(path, [], failure=refused)
     try:
         with open(path, encoding="utf-8", errors="replace") as handle:
             lines = handle.read().splitlines()
@@ -54,7 +76,11 @@ def load_and_verify(path: str, profile, dialect, verifier: Callable, progress: C
     blocks = report.program.blocks
     toolpath = build_toolpath(blocks, context.get("start", (0, 0, 0)) if context else (0, 0, 0)) \
         if len(blocks) else None
-    return LoadResult(path, lines, report, program_problem(report), toolpath=toolpath)
+    modal = None
+    if not report.program.errors and context:
+        from console.ui.modal_text import modal_timeline
+        modal = modal_timeline(lines, profile, dialect, [tuple(context["work_offset"])], context.get("start"))
+    return LoadResult(path, lines, report, program_problem(report), toolpath=toolpath, modal=modal)
 
 
 def verify_in_subprocess(path: str, profile, dialect, verifier: Callable, progress: Callable,

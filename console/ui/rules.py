@@ -17,7 +17,8 @@ class LoadedProgram:
     report: Any = None                 # console.gcode.verify.VerifyReport once verified
     phase: str = "none"                # none | verifying | verified | refused | failed
     problem: str = ""                  # why it may not run (first error, soft limits, I/O)
-    in_engine: bool = False            # load_program was acknowledged
+    in_engine: bool = False            # load_program was acknowledged (and no wizard replaced it since)
+    modal: Any = None                  # console.ui.modal_text.ModalTimeline of the program, when built
 
     @property
     def runnable(self) -> bool:
@@ -32,6 +33,11 @@ def program_problem(report) -> str:
         more = f" (+{len(errors) - 1} more)" if len(errors) > 1 else ""
         return f"{len(errors)} error(s): line {first.line}: {first.code} {first.message}{more}"
     if not report.within_soft_limits:
+        hits = [w for w in getattr(report, "limit_warnings", ()) if w.code == "W005"]
+        if hits:   # name the axis and the line: the machinist knows which offset to fix
+            first = hits[0]
+            more = f" (+{len(hits) - 1} more)" if len(hits) > 1 else ""
+            return f"leaves the soft limits: line {first.line}: {first.message.split(' (machine')[0]}{more}"
         return "program leaves the soft limits"
     if not report.ok:
         return "verify refused the program"
@@ -131,7 +137,24 @@ def _reload(status: Status, program: LoadedProgram) -> str:
 
 
 def _reset(status: Status, _p) -> str:
-    return "" if status.state == TaskState.FAULT else "no fault to reset"
+    if status.state == TaskState.FAULT:
+        return ""
+    if status.state == TaskState.ESTOP:
+        return "E-stop is latched: F1 resets it (F3 resets faults)"
+    return "no fault to reset"
+
+
+def _predict(status: Status, program: LoadedProgram) -> str:
+    if program.phase != "verified":
+        return "verify a program first (O opens one)" if program.phase != "verifying" else \
+            "the program is still being verified"
+    return ""
+
+
+def _calibrate(status: Status, _p) -> str:
+    if _running(status) or status.state == TaskState.JOG:
+        return f"busy: {status.state.value.lower()} (Esc stops)"
+    return ""
 
 
 def _always(_s, _p) -> str:
@@ -142,6 +165,7 @@ _RULES = {
     "jog": _manual, "jog_rapid": _manual, "home_all": _manual, "home_selected": _manual,
     "mdi": _manual, "touch_off": _manual,
     "run": _run, "step": _step, "pause": _pause, "resume": _resume,
-    "open_program": _load, "reload_program": _reload, "reset_fault": _reset,
+    "open_program": _load, "reload_program": _reload, "reset_fault": _reset, "predict": _predict,
+    "calibrate": _calibrate,
     "stop": _always,
 }

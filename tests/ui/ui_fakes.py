@@ -31,6 +31,7 @@ class FakeEngineClient:
         self.jog_feed = profile.jog_feed
         self.offset = np.zeros(3)
         self.blocks = np.zeros(0, BLOCK_DTYPE)
+        self.program_name = ""
         self.index = 0
         self.single = False
         self.feed_override = 1.0
@@ -71,7 +72,8 @@ class FakeEngineClient:
                       blocks_total=len(self.blocks), fault=self.fault,
                       homing_axis=self.homing[0] if self.homing else "",
                       homing_phase="search" if self.homing else "",
-                      loop=LoopStats(rate_hz=150.0, policy="virtual"), card="fake")
+                      loop=LoopStats(rate_hz=150.0, policy="virtual"), card="fake",
+                      program_name=self.program_name)
 
     def events(self) -> list[Event]:
         out, self._events = self._events, []
@@ -146,7 +148,7 @@ class FakeEngineClient:
         self.jog_feed = feed
 
     def _c_program(self, blocks, program_name):
-        self.blocks, self.index = blocks, 0
+        self.blocks, self.index, self.program_name = blocks, 0, program_name
 
     def _c_mdi_blocks(self, blocks):
         if why := self._idle():
@@ -290,10 +292,13 @@ def fake_verifier(path, profile, dialect=None, *, progress=None) -> FakeReport:
                 pos[i] = float(words[a])
         feed = float(words.get("F", feed))
         kind = Kind.RAPID if words["G"] in ("0", "00") else Kind.LINE
-        rows.append((kind, 17, 0, 0, number, tuple(pos), (0, 0, 0), feed if kind else 24.0, 0.0))
+        rows.append((kind, number, tuple(pos), feed if kind else 24.0))
         if progress:
             progress(number, len(text))
-    blocks = np.array(rows, dtype=BLOCK_DTYPE)
+    blocks = np.zeros(len(rows), dtype=BLOCK_DTYPE)    # fields a row does not set stay zero
+    for i, (kind, number, end, block_feed) in enumerate(rows):
+        blocks[i]["kind"], blocks[i]["plane"], blocks[i]["line"] = kind, 17, number
+        blocks[i]["end"], blocks[i]["feed"] = end, block_feed
     ends = blocks["end"] if len(blocks) else np.zeros((1, 3))
     return FakeReport(FakeProgram(blocks, errors), tuple(ends.min(axis=0)), tuple(ends.max(axis=0)))
 

@@ -8,6 +8,7 @@ from console.ui.link import SyncLink
 
 def make_app(client, profile, **kwargs) -> MillApp:
     kwargs.setdefault("verify_in_process", False)
+    kwargs.setdefault("predict", False)        # a test that wants the prediction asks for it
     return MillApp(SyncLink(client), profile, poll=False, **kwargs)
 
 

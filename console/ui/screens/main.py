@@ -4,19 +4,20 @@ from __future__ import annotations
 
 import os
 
-from textual import events, work
+from textual import events
 from textual.app import ComposeResult
 from textual.containers import Horizontal, Vertical
-from textual.message import Message
 from textual.screen import Screen
 from textual.widgets import Footer, RichLog
 
-from console.engine.api import TaskState
+from console.engine.api import AutoState, TaskState
+from console.ui.engine_notes import EngineNotes
 from console.ui.jog_settings import JogSettings
 from console.ui.keys import main_bindings
-from console.ui.loader import LoadResult, load_and_verify, verify_in_subprocess
 from console.ui.rules import LoadedProgram
 from console.ui.screens.main_actions import MainActions
+from console.ui.screens.main_program import MainProgram
+from console.ui.session_state import SessionState, load_state
 from console.ui.widgets.dro import Dro
 from console.ui.widgets.ferror_plot import FerrorPlot
 from console.ui.widgets.listing import ProgramListing
@@ -33,19 +34,14 @@ class MessageLog(RichLog):
     can_focus = False
 
 
-class MainScreen(MainActions, Screen):
+class MainScreen(MainActions, MainProgram, Screen):
     """Everything the machinist needs at the machine on one screen."""
 
     BINDINGS = main_bindings()
     AUTO_FOCUS = ""  # nothing focused: arrows and PgUp/PgDn jog; Tab reaches the error table
 
-    class Loaded(Message):
-        def __init__(self, result: LoadResult) -> None:
-            super().__init__()
-            self.result = result
-
     def __init__(self, link, profile, *, verifier, dialect=None, program_path: str | None = None,
-                 poll: bool = True):
+                 poll: bool = True, persist: bool = True, predict: bool = True):
         super().__init__()
         self.link = link
         self.profile = profile
@@ -53,15 +49,21 @@ class MainScreen(MainActions, Screen):
         self.dialect = dialect
         self.program = LoadedProgram()
         self.jog = JogSettings.for_profile(profile)
+        self.persist = persist
+        self.session = load_state(profile.name) if persist else SessionState()
+        self.predict_enabled = predict
+        self.prediction = None
         self._preload = program_path
         self._poll = poll
         self._polls = 0
         self._generation = -1
         self._trace_generation = -1
         self._last_state = None
-        self._blocks = None
+        self.notes = EngineNotes(profile)
         self.mdi_history: list[str] = []
         self.mdi_session = None
+        self._offset_pending = self.session.work_offset is not None
+        self._verified_offset = None
 
     def compose(self) -> ComposeResult:
         p = self.profile
@@ -78,19 +80,24 @@ class MainScreen(MainActions, Screen):
                                    id="preview")
                 yield VerifyReport(id="report")
         yield MessageLog(id="log", max_lines=500, markup=False, wrap=False)
-        yield Footer(compact=True)
+        yield Footer(compact=True, show_command_palette=False)
 
     def on_mount(self) -> None:
         self.query_one("#report").display = False
         self.set_focus(None)
         self._update_jog_text()
-        self.say(f"{self.profile.name} ({self.profile.units}); F1 E-stop reset, F2 machine on, "
-                 "Ctrl-Home/H home all, O open")
+        self.say(f"{self.profile.name} ({self.profile.units}): F1 resets E-stop, F2 machine on, H homes, "
+                 "O opens, ? help")
+        if self.session.problem:
+            self.say(self.session.problem, "warning")
         if self._poll:
             self.set_interval(STATUS_POLL_S, self.poll_engine)
         self.poll_engine()
-        if self._preload:
-            self.load_program(self._preload)
+        preload = self._preload or self.session.last_program
+        if preload and (self._preload or os.path.isfile(preload)):
+            if not self._preload:
+                self.say(f"reopening the last program {preload}")
+            self.load_program(preload)
 
     # --- engine polling (UI thread; reads the link's snapshot, never the client) ---
 
@@ -103,17 +110,15 @@ class MainScreen(MainActions, Screen):
         for event in events_:
             self._on_engine_event(event)
         for reply in replies:
-            if not reply.ack.ok:
-                self.say(f"{reply.name} refused: {reply.ack.reason}", "error")
-            elif reply.name == "load_program":
-                self.program.in_engine = True
-                self.say(f"engine accepted {os.path.basename(self.program.path)}")
-                self.refresh_bindings()
+            self._on_reply(reply)
         if snap.generation == self._generation:
             return
         self._generation = snap.generation
         status = snap.status
-        self.query_one(StatusLine).show(status, os.path.basename(self.program.path))
+        self._sync_engine_program(status)
+        self._restore_offset(status)
+        self._reverify_on_offset_change(status)
+        self.query_one(StatusLine).show(status, self.program_label(status))
         self.query_one(Dro).show(status)
         listing = self.query_one(ProgramListing)
         if status.state == TaskState.AUTO or status.line:
@@ -124,17 +129,54 @@ class MainScreen(MainActions, Screen):
         if snap.trace_generation != self._trace_generation:
             self._trace_generation = snap.trace_generation
             self.query_one(FerrorPlot).show(snap.trace)
-        key = (status.state, status.auto_state, status.homed, status.engine_alive)
+        for text, severity in self.notes.on_status(status):
+            self.say(text, severity)
+        key = (status.state, status.auto_state, status.homed, status.engine_alive, status.line)
         if key != self._last_state:
+            self._on_state_change(self._last_state, key, status)
             self._last_state = key
             self._update_jog_text()
             self.refresh_bindings()
 
+    def _on_state_change(self, old, new, status) -> None:
+        """Transitions get a message, so the newest line never describes a state that has passed."""
+        if old is None:
+            return
+        was_state, was_auto = old[0], old[1]
+        state, auto = new[0], new[1]
+        resumed = state == TaskState.AUTO and auto == AutoState.RUNNING and (
+            was_state != TaskState.AUTO or was_auto != AutoState.RUNNING)
+        if resumed:
+            self.say(f"running {os.path.basename(self.program.path)} from line {status.line or 1}"
+                     + (" (single block: T steps, R runs on)" if status.single_block else ""))
+        elif state == TaskState.AUTO and auto == AutoState.HELD and was_auto != AutoState.HELD:
+            self.say(f"feed hold at line {status.line}: S or R resumes, Esc stops", "warning")
+        elif state == TaskState.AUTO and auto == AutoState.STEP_WAIT and was_auto != AutoState.STEP_WAIT:
+            self.say(f"single block: next is line {status.line}; T steps, R runs on")
+
     def _on_engine_event(self, event) -> None:
-        severity = {"fault": "error", "warning": "warning"}.get(event.kind, "information")
         if event.kind in ("block", "ack"):
             return  # the status line shows the block; acks arrive as replies
-        self.say(f"{event.kind}: {event.text}", severity)
+        if event.kind == "message" and "tool" in event.data:
+            self.show_tool_change(event)
+            return
+        for text, severity in self.notes.on_event(event):
+            self.say(text, severity)
+
+    def _on_reply(self, reply) -> None:
+        if not reply.ack.ok:
+            self.say(f"{reply.name} refused: {reply.ack.reason}", "error")
+            return
+        text = {"machine_on": "machine on: amps enabled; H homes all axes",
+                "machine_off": "machine off: amps disabled",
+                "estop_reset": "E-stop reset: F2 turns the machine on",
+                "reset": "fault reset: F2 turns the machine on"}.get(reply.name)
+        if text:
+            self.say(text)
+        if reply.name == "load_program":
+            self.program.in_engine = True
+            self.say(f"engine accepted {os.path.basename(self.program.path)}")
+            self.refresh_bindings()
 
     def say(self, text: str, severity: str = "information") -> None:
         style = {"error": "bold red", "warning": "yellow"}.get(severity, "")
@@ -142,73 +184,15 @@ class MainScreen(MainActions, Screen):
         log = self.query_one(RichLog)
         log.write(Text(text, style))
 
-    # --- program load and verify (worker thread, results as messages) ---
-
-    def load_program(self, path: str) -> None:
-        path = os.path.abspath(os.path.expanduser(path))
-        self.program = LoadedProgram(path=path, phase="verifying")
-        report = self.query_one(VerifyReport)
-        report.display = True
-        report.verifying(os.path.basename(path))
-        self.refresh_bindings()
-        self._verify(path)
-
-    @work(thread=True, exclusive=True, group="verify")
-    def _verify(self, path: str) -> None:
-        last = [0.0]
-        import time
-
-        def progress(done: int, total: int) -> None:
-            now = time.monotonic()
-            if now - last[0] > 0.05 or done >= total:  # at most 20 progress updates a second
-                last[0] = now
-                self.app.call_from_thread(self.query_one(VerifyReport).progress, done, total)
-
-        status = self.link.snapshot.status
-        context = {"work_offset": status.work_offset, "start": status.machine_pos}
-        run = verify_in_subprocess if self.app.verify_in_process else load_and_verify
-        result = run(path, self.profile, self.dialect, self.verifier, progress, context)
-        self.post_message(self.Loaded(result))
-
-    def on_main_screen_loaded(self, message: "MainScreen.Loaded") -> None:
-        result = message.result
-        report_pane = self.query_one(VerifyReport)
-        listing = self.query_one(ProgramListing)
-        if result.failure:
-            self.program = LoadedProgram(path=result.path, lines=result.lines, phase="failed",
-                                         problem=result.failure)
-            listing.set_program(result.lines, set())
-            report_pane.failed(result.failure)
-            self.say(result.failure, "error")
-            self.refresh_bindings()
-            return
-        report = result.report
-        errors = {e.line for e in report.program.errors}
-        phase = "refused" if result.problem else "verified"
-        self.program = LoadedProgram(result.path, result.lines, report, phase, result.problem)
-        listing.set_program(result.lines, errors)
-        report_pane.show_report(report, result.problem, self.profile.unit_name)
-        preview = self.query_one("#preview")
-        preview.set_toolpath(result.toolpath)
-        name = os.path.basename(result.path)
-        if result.problem:
-            self.say(f"{name}: {result.problem}", "error")
-            if errors:
-                listing.select_line(min(errors))
-        else:
-            self.say(f"{name}: verified, {len(report.program.blocks)} blocks; sending to the engine")
-            self.link.send("load_program", blocks=report.program.blocks, name=name)
-        self.refresh_bindings()
-
-    def on_verify_report_jump_to_line(self, message: VerifyReport.JumpToLine) -> None:
-        self.query_one(ProgramListing).select_line(message.line)
-        self.set_focus(None)  # back to jog keys
-        self.say(f"line {message.line}")
-
     # --- a forbidden key says why (check_action already disabled its binding) ---
 
     def on_key(self, event: events.Key) -> None:
         if self._taken_by_focus(event.key):
+            if event.key == "escape":       # Esc stops the machine whatever has focus, and hands the arrows back
+                self.set_focus(None)
+                self.action_stop()
+                self.say("focus back on the machine: arrows jog")
+                event.stop()
             return  # the focused widget's own binding (e.g. the error table's arrows) comes first
         for binding in self._bindings.key_to_bindings.get(event.key, ()):
             action = binding.action.split("(")[0]
@@ -218,10 +202,14 @@ class MainScreen(MainActions, Screen):
                 event.stop()
                 return
 
+    def on_descendant_focus(self, event: events.DescendantFocus) -> None:
+        if event.widget.id == "report-errors":
+            self.say("error table has the keys: \u2191\u2193 choose, Enter jumps to the line, Esc back to jog")
+
     def _taken_by_focus(self, key: str) -> bool:
         node = self.focused
         while node is not None and node is not self:
-            if key in node._bindings.key_to_bindings or node.check_consume_key(key, None):
+            if key in node._bindings.key_to_bindings or node.check_consume_key(key, None) or key == "escape":
                 return True
             node = node.parent
         return False

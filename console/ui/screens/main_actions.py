@@ -63,13 +63,27 @@ class MainActions:
 
     def _update_jog_text(self) -> None:
         dro = self.query_one("#dro")
-        unhomed = f" (unhomed {self.profile.jog_unhomed_feed:g})" if not all(self.status.homed) else ""
-        dro.jog_text = (f"[{self.jog.axis.upper()}] jog {self.jog.increment_label(self.profile.unit_name)}"
-                        f" @{self.jog.speed_per_min:g}/min{unhomed}")
-        from console.ui.modal_text import modal_codes
-        session = self.mdi_session
-        dro.modal_text = modal_codes(getattr(getattr(session, "interp", None), "state", None), self.profile)
+        unhomed = f" (\u2264{self.profile.jog_unhomed_feed:g} unhomed)" if not all(self.status.homed) else ""
+        unit = self.profile.unit_name
+        dro.jog_text = (f"[{self.jog.axis.upper()}] jog {self.jog.increment_label(unit)}"
+                        f" @{self.jog.speed_per_min:g} {unit}/min{unhomed}")
+        dro.modal_text = self.modal_line()
         dro.refresh_text()
+
+    def modal_line(self) -> str:
+        """The running program's codes at its line while it runs; the MDI session's otherwise."""
+        from console.ui.modal_text import modal_codes
+        status = self.status
+        timeline = self.program.modal
+        if status.state == TaskState.AUTO and timeline is not None and status.line:
+            return timeline.at(status.line)
+        session = self.mdi_session
+        return modal_codes(getattr(getattr(session, "interp", None), "state", None), self.profile)
+
+    @property
+    def mdi_dialect(self) -> str:
+        """Typed lines are read as LinuxCNC reads them (decimal points), whatever the programs' dialect."""
+        return "ngc"
 
     # --- homing ---
 
@@ -85,6 +99,9 @@ class MainActions:
 
     def action_run(self) -> None:
         if self.status.state == TaskState.AUTO:
+            # R is cycle start: the program runs on; T is the key for one block at a time
+            if self.status.single_block:
+                self.link.send("set_single_block", on=False)
             self.link.send("resume")
             return
         self.query_one("#preview").clear_backplot()
@@ -124,7 +141,15 @@ class MainActions:
             if path:
                 self.load_program(path)
         start = self.program.path or self.app.start_dir
-        self.app.push_screen(OpenFileScreen(start), chosen)
+        self.app.push_screen(OpenFileScreen(start, self.session.recent), chosen)
+
+    def action_predict(self) -> None:
+        self.say("predicting: the program runs on the simulated mill in the background")
+        self.start_prediction()
+
+    def action_help(self) -> None:
+        from console.ui.screens.help import HelpScreen
+        self.app.push_screen(HelpScreen(self.app.all_bindings()))
 
     def action_reload_program(self) -> None:
         self.load_program(self.program.path)
@@ -142,7 +167,7 @@ class MainActions:
             if value is not None:
                 self.link.send("touch_off", axis=self.jog.axis, value=value)
                 self.mdi_session = None  # MDI restarts from the new offset
-                self.say(f"touch off {self.jog.axis.upper()} = {value:g}")
+                self.say(f"touch off {self.jog.axis.upper()} = {value:g}")  # a loaded program is verified again
         self.app.push_screen(TouchOffScreen(self.jog.axis, self.profile.unit_name), chosen)
 
     def action_calibrate(self) -> None:
@@ -151,6 +176,7 @@ class MainActions:
         except Exception as exc:  # not built yet, or broken: say so, never crash
             self.say(f"calibration not available: {type(exc).__name__}: {exc}", "warning")
             return
+        self._from_calibrate = True     # on return: the jog speed and the part program go back to the engine
         self.app.push_screen(CalibrateScreen(self.link.shared_client(), self.profile))
 
     # --- views ---

@@ -23,7 +23,8 @@ class MdiScreen(ModalScreen[None]):
 
     def compose(self) -> ComposeResult:
         with Vertical(id="dialog"):
-            yield Label("MDI: type a line, Enter sends it; Up/Down history; Esc closes")
+            yield Label(f"MDI ({self.main.mdi_dialect} dialect: decimal points, X1 = 1 {self.main.profile.unit_name})")
+            yield Label("Enter sends the line; \u2191\u2193 history; Esc closes", id="hint")
             yield Input(placeholder="G1 X1 F10", id="mdi-line")
             yield Label("", id="problem")
             yield OptionList(*self.main.mdi_history[-50:], id="history")
@@ -54,7 +55,7 @@ class MdiScreen(ModalScreen[None]):
             if session is None:
                 from console.gcode import MdiSession
                 session = self.main.mdi_session = MdiSession(
-                    self.main.profile, self.main.dialect, work_offsets=[self.main.status.work_offset])
+                    self.main.profile, self.main.mdi_dialect, work_offsets=[self.main.status.work_offset])
             program = session.execute(text, self.main.status.commanded_pos)
         except Exception as exc:  # a decoder problem is shown, never raised
             self.app.call_from_thread(self._problem, f"MDI unavailable: {type(exc).__name__}: {exc}")

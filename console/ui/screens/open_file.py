@@ -1,4 +1,4 @@
-"""File picker for part programs: a path field and a directory tree (Enter or select opens)."""
+"""Open a part program: a path field, recent files and a directory browser (Enter on a directory opens it)."""
 
 from __future__ import annotations
 
@@ -9,7 +9,10 @@ from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import Vertical
 from textual.screen import ModalScreen
-from textual.widgets import DirectoryTree, Input, Label
+from textual.widgets import DirectoryTree, Input, Label, OptionList
+from textual.widgets.option_list import Option
+
+from console.ui.loader import not_a_program
 
 PROGRAM_SUFFIXES = {".nc", ".ngc", ".tap", ".gcode", ".cnc", ".txt", ""}
 
@@ -21,35 +24,59 @@ class ProgramTree(DirectoryTree):
 
 
 class OpenFileScreen(ModalScreen[str | None]):
-    """Type a path or pick one; Esc cancels."""
+    """Type a path (a directory browses into it) or pick a recent file or one from the tree; Esc cancels."""
 
-    BINDINGS = [Binding("escape", "cancel", "Cancel")]
+    BINDINGS = [Binding("escape", "cancel", "Cancel"), Binding("backspace", "up_dir", "Up", show=False)]
 
-    def __init__(self, start: str):
+    def __init__(self, start: str, recent: list[str] | None = None):
         super().__init__()
         start_path = Path(start)
         self.start_dir = str(start_path if start_path.is_dir() else start_path.parent)
         self.start_file = "" if start_path.is_dir() else str(start_path)
+        self.recent = [p for p in (recent or []) if os.path.isfile(p)]
 
     def compose(self) -> ComposeResult:
         with Vertical(id="dialog"):
-            yield Label("Open program: type a path and Enter, or pick below (Tab moves, Esc cancels)")
+            yield Label("Open program: Enter opens a file or browses a directory; Tab moves; Esc cancels")
             yield Input(value=self.start_file or self.start_dir + os.sep, id="path")
+            if self.recent:
+                yield Label("Recent:", classes="dim")
+                yield OptionList(*[Option(p, id=p) for p in self.recent], id="recent")
+            yield Label(self.start_dir, id="tree-root")
             yield ProgramTree(self.start_dir, id="tree")
             yield Label("", id="problem")
 
     def on_input_submitted(self, event: Input.Submitted) -> None:
         self._choose(event.value.strip())
 
+    def on_option_list_option_selected(self, event: OptionList.OptionSelected) -> None:
+        self._choose(str(event.option.id))
+
     def on_directory_tree_file_selected(self, event: DirectoryTree.FileSelected) -> None:
         self._choose(str(event.path))
 
     def _choose(self, path: str) -> None:
-        path = os.path.expanduser(path)
-        if os.path.isfile(path):
-            self.dismiss(path)
-        else:
-            self.query_one("#problem", Label).update(f"not a file: {path}")
+        path = os.path.abspath(os.path.expanduser(path)) if path else self.start_dir
+        if os.path.isdir(path):
+            self._browse(path)
+            return
+        problem = not_a_program(path)
+        if problem:
+            self.query_one("#problem", Label).update(problem)
+            return
+        self.dismiss(path)
+
+    def _browse(self, directory: str) -> None:
+        tree = self.query_one(ProgramTree)
+        tree.path = directory
+        self.query_one("#tree-root", Label).update(directory)
+        self.query_one("#path", Input).value = directory.rstrip(os.sep) + os.sep
+        self.query_one("#problem", Label).update("")
+        tree.focus()
+
+    def action_up_dir(self) -> None:
+        if not isinstance(self.focused, Input):
+            self._browse(str(Path(str(self.query_one(ProgramTree).path)).parent))
 
     def action_cancel(self) -> None:
         self.dismiss(None)

@@ -19,8 +19,8 @@ class TouchOffScreen(ModalScreen[float | None]):
 
     def compose(self) -> ComposeResult:
         with Vertical(id="dialog"):
-            yield Label(f"Touch off {self.axis.upper()}: work position the axis reads now "
-                        f"({self.unit_name}); Enter sets, Esc cancels")
+            yield Label(f"Touch off {self.axis.upper()}: the work position it reads now ({self.unit_name})")
+            yield Label("Enter sets G54; Esc cancels; X Y Z in the main screen pick the axis", id="hint")
             yield Input(value="0", id="value")
             yield Label("", id="problem")
 

@@ -18,7 +18,8 @@ def format_duration(seconds: float | None) -> str:
 
 
 def summary_text(report, problem: str, unit: str) -> Text:
-    out = Text(no_wrap=False)
+    """Three short lines, each cut at the pane's edge (the error table below has the details)."""
+    out = Text(no_wrap=True, overflow="ellipsis")
     prog = report.program
     if problem:
         out.append("REFUSED ", "bold white on red")
@@ -26,14 +27,33 @@ def summary_text(report, problem: str, unit: str) -> Text:
     else:
         out.append("VERIFIED ", "bold black on green")
         out.append(f"{len(prog.blocks)} blocks", "green")
-    lo = " ".join(f"{v:.4f}" for v in report.extents_min)
-    hi = " ".join(f"{v:.4f}" for v in report.extents_max)
-    limits = "within soft limits" if report.within_soft_limits else "OUTSIDE soft limits"
-    out.append(f"\nextents [{lo}] .. [{hi}] {unit}: ")
-    out.append(limits, "green" if report.within_soft_limits else "bold red")
-    out.append(f"\nest. time {format_duration(report.estimated_time_s)}")
+    dialect = getattr(prog, "dialect", "")
+    out.append(f"\n{dialect + ' ' if dialect else ''}est. {format_duration(report.estimated_time_s)}")
     if prog.warnings:
         out.append(f"  {len(prog.warnings)} warning(s)", "yellow")
+    limits = "within soft limits" if report.within_soft_limits else "OUTSIDE soft limits"
+    out.append("  ")
+    out.append(limits, "green" if report.within_soft_limits else "bold red")
+    lo = " ".join(f"{v:.4f}" for v in report.extents_min)
+    hi = " ".join(f"{v:.4f}" for v in report.extents_max)
+    out.append(f"\nextents [{lo}]..[{hi}] {unit}", "dim")
+    return out
+
+
+def prediction_text(pred, unit: str) -> Text:
+    out = Text(no_wrap=True, overflow="ellipsis")
+    if pred is None:
+        out.append("predicting: the program runs on the simulated mill (E runs it again)...", "dim")
+        return out
+    if pred.failure:
+        out.append(f"prediction failed: {pred.failure}", "yellow")
+        return out
+    over = pred.lines_over
+    out.append("PREDICTED ", "bold black on yellow" if over else "bold black on green")
+    out.append(f"max contour error {pred.max_error:.4f} {unit} (tol {pred.tolerance:g})")
+    if over:
+        out.append(f"; over tol: line {', '.join(map(str, over[:12]))}" + (" ..." if len(over) > 12 else ""),
+                   "yellow")
     return out
 
 
@@ -47,6 +67,7 @@ class VerifyReport(Vertical):
 
     def compose(self) -> ComposeResult:
         yield Static("", id="report-summary")
+        yield Static("", id="report-predict")
         yield ProgressBar(total=100, show_eta=False, id="verify-progress")
         yield DataTable(id="report-errors", cursor_type="row", zebra_stripes=False)
 
@@ -62,6 +83,13 @@ class VerifyReport(Vertical):
         bar.display = True
         bar.update(total=100, progress=0)
         self.query_one(DataTable).display = False
+        self.query_one("#report-predict", Static).update("")
+
+    def predicting(self) -> None:
+        self.query_one("#report-predict", Static).update(prediction_text(None, ""))
+
+    def show_prediction(self, pred, unit: str) -> None:
+        self.query_one("#report-predict", Static).update(prediction_text(pred, unit))
 
     def progress(self, done: int, total: int) -> None:
         self.query_one(ProgressBar).update(total=max(total, 1), progress=done)

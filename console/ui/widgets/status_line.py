@@ -32,10 +32,13 @@ class StatusLine(Widget):
         super().__init__(**kwargs)
         self._status = Status()
         self._program = ""
+        self._counted = True
         self._text: Text | None = None
 
-    def show(self, status: Status, program_name: str) -> None:
-        self._status, self._program = status, program_name
+    def show(self, status: Status, program: tuple[str, bool] | str) -> None:
+        """program: (name, whether the engine's block counts are this program's) or just the name."""
+        name, counted = (program, True) if isinstance(program, str) else program
+        self._status, self._program, self._counted = status, name, counted
         text = self._build_text()
         if text != self._text:
             self._text = text
@@ -70,13 +73,16 @@ class StatusLine(Widget):
             line.append("  E-STOP INPUT OPEN", "bold white on red")
         line.append("\n")
         if s.fault or not s.engine_alive:
-            line.append(f" {s.fault or 'engine not answering'}", "bold red")
+            fix = {TaskState.ESTOP: " (F1 resets)", TaskState.FAULT: " (F3 resets)"}.get(s.state, "")
+            line.append(f" {s.fault or 'engine not answering'}{fix}", "bold red")
         else:
             where = f"line {s.line}" if s.line else "line -"
-            if s.blocks_total:
+            if s.blocks_total and self._counted:   # another program's counts (a wizard's) are not shown
                 where += f" blk {s.block_index}/{s.blocks_total}"
             line.append(f" {where} {self._program}"[:40], "cyan")
             lp = s.loop
-            line.append(f"  {lp.rate_hz:.0f} Hz late p99 {lp.lateness_p99_us:.0f}us ovr {lp.overruns}")
+            late = "yellow" if lp.overruns else ""
+            line.append(f"  {lp.rate_hz:.0f} Hz")
+            line.append(f" late p99 {lp.lateness_p99_us / 1000:.1f}ms ovr {lp.overruns}", late)
             line.append(f"  card {s.card or '?'}")
         return line

@@ -12,6 +12,8 @@ from console.ui.widgets.canvas_widget import CanvasWidget
 from console.ui.toolpath_geometry import VIEWS, Toolpath, project
 
 _FEED, _RAPID, _BACK, _TOOL, _LIMIT, _EXTENT = "green", "grey50", "cyan", "bold red", "magenta", "blue"
+# predicted contour error classes: within half the tolerance, within it, over it
+_PRED = (("green", 0.0), ("yellow", 0.5), ("red", 1.0))
 BACKPLOT_POINTS = 20_000
 PREVIEW_PERIOD_S = 0.1
 
@@ -25,6 +27,7 @@ class ToolpathView(CanvasWidget):
         self.soft_max = np.array(soft_max, float)
         self.view = "XY"
         self.toolpath: Toolpath | None = None
+        self.prediction = None            # console.ui.prediction.Prediction: colours the feed path
         self.tool = np.zeros(3)
         self._back = np.zeros((0, 3))
         self._static_key = None
@@ -34,6 +37,10 @@ class ToolpathView(CanvasWidget):
     def set_toolpath(self, toolpath: Toolpath | None) -> None:
         self.toolpath = toolpath
         self.clear_backplot()
+
+    def set_prediction(self, prediction) -> None:
+        self.prediction = prediction if prediction is not None and len(prediction.points) else None
+        self.update_picture(force=True)
 
     def clear_backplot(self) -> None:
         self._back = np.zeros((0, 3))
@@ -61,7 +68,7 @@ class ToolpathView(CanvasWidget):
         canvas = BrailleCanvas(width, height)
         h, v = VIEWS[self.view]
         to_dots = self._transform(canvas, h, v)
-        key = (self.view, width, height, id(self.toolpath))
+        key = (self.view, width, height, id(self.toolpath), id(self.prediction))
         if self._static_key != key:   # the path, extents and limits only change with view, size, program
             self._static = self._static_layers(width, height, to_dots, h, v)
             self._static_key = key
@@ -78,6 +85,10 @@ class ToolpathView(CanvasWidget):
         out.append(" back", _BACK)
         out.append(" tool", _TOOL)
         out.append(" limits", _LIMIT)
+        if self.prediction is not None:
+            out.append(" err<\u00bdtol", "green")
+            out.append(" <tol", "yellow")
+            out.append(" >tol", "red")
         if self.toolpath and self.toolpath.decimated:
             out.append(" decimated", "dim")
         if not (0 <= tx < canvas.dots_x and 0 <= ty < canvas.dots_y):
@@ -112,9 +123,26 @@ class ToolpathView(CanvasWidget):
                             [emin[h], emax[v]], [emin[h], emin[v]]])
             canvas.polyline(*to_dots(box[:, 0], box[:, 1]), _EXTENT)
             canvas.polyline(*to_dots(*project(tp.rapid, self.view)), _RAPID)
-            canvas.polyline(*to_dots(*project(tp.feed, self.view)), _FEED)
-            styles += [_EXTENT, _RAPID, _FEED]
+            styles += [_EXTENT, _RAPID]
+            if self.prediction is None:
+                canvas.polyline(*to_dots(*project(tp.feed, self.view)), _FEED)
+                styles.append(_FEED)
+            else:
+                styles += self._prediction_layer(canvas, to_dots)
         return [(canvas.mask_of(i), style) for i, style in enumerate(styles)]
+
+    def _prediction_layer(self, canvas, to_dots) -> list[str]:
+        """The simulated table path, each point in the colour of its predicted contour error."""
+        pred = self.prediction
+        ratio = pred.errors / pred.tolerance
+        styles = []
+        for k, (style, low) in enumerate(_PRED):
+            high = _PRED[k + 1][1] if k + 1 < len(_PRED) else np.inf
+            pick = (ratio >= low) & (ratio < high) if k else ratio < high
+            xs, ys = to_dots(*project(pred.points[pick], self.view))
+            canvas.points(np.rint(xs), np.rint(ys), style)
+            styles.append(style)
+        return styles
 
     def _limits(self, canvas, to_dots, h, v) -> None:
         big = 1e6

@@ -1,0 +1,77 @@
+"""Engine events and status changes as messages for the operator: severity, summaries, explanations.
+
+No Textual here. Homing reports are gathered into one line when homing ends
+(at 80x24 the log shows the newest lines only); a jog that a soft limit stops
+says so; loop overruns are explained once and again only when they climb.
+"""
+
+from __future__ import annotations
+
+from console.engine.api import Status, TaskState
+from console.profile import AXES
+
+OVERRUN_NOTE_STEP = 10      # explain again after this many more overruns
+
+
+class EngineNotes:
+    def __init__(self, profile):
+        self.profile = profile
+        self.homed_reports: list[str] = []
+        self.at_limit = [False, False, False]
+        self.overruns_noted = 0
+
+    def on_event(self, event) -> list[tuple[str, str]]:
+        severity = {"fault": "error", "warning": "warning"}.get(event.kind, "information")
+        if event.kind == "homed":
+            self.homed_reports.append(event.text)
+        return [(f"{event.kind}: {event.text}", severity)]
+
+    def on_status(self, status: Status) -> list[tuple[str, str]]:
+        out = []
+        homing = status.state == TaskState.HOMING
+        if not homing and self.homed_reports:
+            done = [a.upper() for a, h in zip(AXES, status.homed) if h]
+            out.append((f"homing done ({' '.join(done) or 'none'} homed): " + "; ".join(self.homed_reports),
+                        "information"))
+            self.homed_reports = []
+        out += self._soft_limit_stops(status)
+        out += self._overruns(status)
+        return out
+
+    def _soft_limit_stops(self, status: Status) -> list[tuple[str, str]]:
+        out = []
+        near = 2 * self.profile.blu
+        for i, axis in enumerate(AXES):
+            if not status.homed[i]:
+                self.at_limit[i] = False
+                continue
+            a = self.profile.axes[axis]
+            pos = status.commanded_pos[i]
+            side = "+" if pos >= a.soft_max - near else "-" if pos <= a.soft_min + near else ""
+            if side and not self.at_limit[i] and status.state == TaskState.JOG:
+                limit = a.soft_max if side == "+" else a.soft_min
+                out.append((f"{axis.upper()} jog stopped at the soft limit {limit:+.4f} "
+                            f"{self.profile.unit_name} (machine)", "warning"))
+            self.at_limit[i] = bool(side) and (self.at_limit[i] or status.state == TaskState.JOG)
+        return out
+
+    def _overruns(self, status: Status) -> list[tuple[str, str]]:
+        count = status.loop.overruns
+        if count < self.overruns_noted + (1 if not self.overruns_noted else OVERRUN_NOTE_STEP):
+            return []
+        self.overruns_noted = count
+        return [(overrun_note(count, self.profile), "warning")]
+
+
+def overrun_note(count: int, profile) -> str:
+    """One line for the log; the help screen (?) has the whole explanation (OVERRUN_HELP)."""
+    return (f"engine: {count} late sample(s) (ovr; the PC was busy): still checked every sample, "
+            f"{profile.max_overruns} in a row stop it; ? explains")
+
+
+OVERRUN_HELP = (
+    "Status line 'late p99' and 'ovr': the engine closes the servo loops once a sample period. 'late p99' is "
+    "how late 99 of 100 samples started; 'ovr' counts samples that missed their deadline (the PC was busy). "
+    "During a missed sample the DAC holds its last output. Following error is still checked every sample and "
+    "the profile's max_overruns in a row stop the machine, so a run that goes on stayed within the FERROR "
+    "limit; many overruns mean a rougher surface: close other programs.")

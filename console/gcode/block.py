@@ -9,7 +9,10 @@ from console.gcode.errors import BlockError
 from console.gcode.lexer import Word
 
 AXIS_LETTERS = ("X", "Y", "Z")
-CYCLES = (810, 820, 830)
+CYCLES = (730, 810, 820, 830, 850, 890)
+AXIS_NONMODAL = (100, 280, 300, 920)      # G10, G28, G30, G92 take the axis words for themselves
+DWELL_CYCLES = (820, 890)                 # P is the dwell at the bottom
+PECK_CYCLES = (730, 830)                  # Q is the peck depth
 
 
 @dataclass
@@ -33,6 +36,10 @@ class Block:
         """Column of the block's motion G code (errors about the motion point there), else its first word."""
         entry = self.g.get(MOTION)
         return entry[1] if entry else self.first_col
+
+    def axes_taken(self) -> bool:
+        """The axis words belong to a non-motion code of the block (G10, G28, G30, G92, G43.1, G43.2)."""
+        return self.gcode(NON_MODAL) in AXIS_NONMODAL or self.gcode(8) in (431, 432)
 
     def col_of(self, letter: str, default: int | None = None) -> int:
         word = self.w.get(letter)
@@ -101,25 +108,32 @@ def _check_values(block: Block) -> None:
             if value < 0 or value != int(value) or value > 1e9:
                 raise BlockError("E027", w[letter].col, f"{letter} must be a whole number, 0 or more "
                                                         f"({letter}{value:g})")
-    if block.has_axes() and block.gcode(NON_MODAL) == 920 and MOTION in block.g:
-        raise BlockError("E025", block.g[MOTION][1], f"{g_name(block.g[MOTION][0])} and G92 both use the axis "
-                                                     "words: put them in separate blocks")
+    if block.has_axes() and block.axes_taken() and MOTION in block.g and block.g[MOTION][0] != 800:
+        other = block.gcode(NON_MODAL) if block.gcode(NON_MODAL) in AXIS_NONMODAL else block.gcode(8)
+        raise BlockError("E025", block.g[MOTION][1], f"{g_name(block.g[MOTION][0])} and {g_name(other)} both use "
+                                                     "the axis words: put them in separate blocks")
 
 
 def uses(block: Block, motion: int) -> None:
-    """Reject I/J/K/R/P/Q/L words that no code of the block (or the modal motion) uses."""
+    """Reject I/J/K/R/P/Q/L/H/D words that no code of the block (or the modal motion) uses."""
     w = block.w
     nonmodal = block.gcode(NON_MODAL)
-    arc = motion in (20, 30) and nonmodal != 920
-    cycle = motion in CYCLES and nonmodal != 920
+    free = nonmodal not in AXIS_NONMODAL
+    arc = motion in (20, 30) and free
+    cycle = motion in CYCLES and free
+    g10 = nonmodal == 100
     for letter in ("I", "J", "K"):
         if letter in w and not arc:
             raise BlockError("E033", w[letter].col, f"{letter} word with no G2 or G3 to use it")
-    if "R" in w and not (arc or cycle):
-        raise BlockError("E033", w["R"].col, "R word with no G2, G3 or canned cycle to use it")
-    if "P" in w and not (arc or nonmodal == 40 or motion == 820 and cycle or block.gcode(13) == 640):
-        raise BlockError("E033", w["P"].col, "P word with no G2, G3, G4, G64 or G82 to use it")
-    if "Q" in w and not ((motion == 830 and cycle) or block.gcode(13) == 640):
-        raise BlockError("E033", w["Q"].col, "Q word with no G83 or G64 to use it")
-    if "L" in w and not cycle:
-        raise BlockError("E033", w["L"].col, "L word with no canned cycle to use it")
+    if "R" in w and not (arc or cycle or g10):
+        raise BlockError("E033", w["R"].col, "R word with no G2, G3, G10 or canned cycle to use it")
+    if "P" in w and not (arc or nonmodal == 40 or g10 or motion in DWELL_CYCLES and cycle or block.gcode(13) == 640):
+        raise BlockError("E033", w["P"].col, "P word with no G2, G3, G4, G10, G64, G82 or G89 to use it")
+    if "Q" in w and not ((motion in PECK_CYCLES and cycle) or block.gcode(13) == 640 or block.m.get(6, (0,))[0] == 61):
+        raise BlockError("E033", w["Q"].col, "Q word with no G73, G83, G64 or M61 to use it")
+    if "L" in w and not (cycle or g10):
+        raise BlockError("E033", w["L"].col, "L word with no G10 or canned cycle to use it")
+    if "H" in w and block.gcode(8) not in (430, 432):
+        raise BlockError("E033", w["H"].col, "H word with no G43 or G43.2 to use it")
+    if "D" in w and block.gcode(7) not in (410, 420, 411, 421):
+        raise BlockError("E033", w["D"].col, "D word with no G41, G42, G41.1 or G42.1 to use it")

@@ -26,7 +26,8 @@ class Kind(IntEnum):
     STOP = 7         # M0 program stop
     OPTIONAL_STOP = 8  # M1
     END = 9          # M2 / M30
-    OFFSETS = 10     # work offset changed: center field holds the new offset (x, y, z); p = 54..59 or 92
+    OFFSETS = 10     # work offset changed: center field holds the new offset (x, y, z); p = 54..59.3 or 92
+    TOOL_OFFSET = 11  # tool length offset changed (G43/G43.1/G43.2/G49): center holds it (x, y, z); p = tool
     PATH_MODE = 12   # G61.1 / G61 / G64: p = 61.1, 61 or 64; center = (P, Q, 0) in machine units, -1 where not given
 
 
@@ -46,6 +47,10 @@ BLOCK_DTYPE = np.dtype([
     ("center", np.float64, 3),  # arc centre x, y, z (the component normal to the plane is ignored)
     ("feed", np.float64),    # units/min for RAPID/LINE/ARC
     ("p", np.float64),       # dwell seconds, spindle rpm, coolant code, tool number, offset code
+    # modal machine state in effect after this block, carried by every block (the display follows it)
+    ("spindle_rpm", np.float64),  # S in effect (rpm, >= 0), also while the spindle is off
+    ("spindle_dir", np.int8),     # +1 M3, -1 M4, 0 stopped
+    ("coolant", np.uint8),        # bits: 1 flood (M8), 2 mist (M7); 0 off (M9)
 ])
 
 
@@ -62,18 +67,22 @@ class Block:
     turns: int = 0
     feed: float = 0.0
     p: float = 0.0
+    spindle_rpm: float = 0.0
+    spindle_dir: int = 0
+    coolant: int = 0
 
     @classmethod
     def from_record(cls, rec) -> "Block":
         return cls(kind=Kind(int(rec["kind"])), line=int(rec["line"]), end=tuple(float(v) for v in rec["end"]),
                    center=tuple(float(v) for v in rec["center"]), plane=Plane(int(rec["plane"])),
                    direction=int(rec["direction"]), turns=int(rec["turns"]), feed=float(rec["feed"]),
-                   p=float(rec["p"]))
+                   p=float(rec["p"]), spindle_rpm=float(rec["spindle_rpm"]),
+                   spindle_dir=int(rec["spindle_dir"]), coolant=int(rec["coolant"]))
 
     def to_tuple(self) -> tuple:
         """The record layout of BLOCK_DTYPE, for building arrays."""
         return (int(self.kind), int(self.plane), self.direction, self.turns, self.line, self.end,
-                self.center, self.feed, self.p)
+                self.center, self.feed, self.p, self.spindle_rpm, self.spindle_dir, self.coolant)
 
 
 def blocks_to_array(blocks: list[Block]) -> np.ndarray:

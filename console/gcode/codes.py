@@ -5,36 +5,34 @@ from __future__ import annotations
 # G codes are kept as ten times their number (G90.1 -> 901), as LinuxCNC does.
 G_GROUPS: dict[int, int] = {
     0: 1, 10: 1, 20: 1, 30: 1, 800: 1, 810: 1, 820: 1, 830: 1,   # motion
+    730: 1, 850: 1, 890: 1,                                       # canned cycles G73, G85, G89
     170: 2, 180: 2, 190: 2,                                       # plane
     900: 3, 910: 3,                                               # distance mode
     901: 4, 911: 4,                                               # arc centre (IJK) distance mode
     940: 5,                                                       # feed rate mode
     200: 6, 210: 6,                                               # units
-    400: 7,                                                       # cutter compensation (off only)
-    490: 8,                                                       # tool length offset (cancel only)
+    400: 7, 410: 7, 420: 7, 411: 7, 421: 7,                       # cutter radius compensation
+    430: 8, 431: 8, 432: 8, 490: 8,                               # tool length offset
     980: 10, 990: 10,                                             # canned cycle return level
     540: 12, 550: 12, 560: 12, 570: 12, 580: 12, 590: 12,         # work coordinate system
+    591: 12, 592: 12, 593: 12,
     610: 13, 611: 13, 640: 13,                                    # path control
-    40: 0, 530: 0, 920: 0,                                        # non-modal: dwell, machine coords, G92
+    40: 0, 530: 0, 920: 0, 921: 0, 922: 0, 923: 0,                # non-modal: dwell, machine coords, G92 family
+    100: 0, 280: 0, 281: 0, 300: 0, 301: 0,                       # G10, G28/G28.1, G30/G30.1
+    970: 14,                                                      # spindle RPM mode (the only one: a no-op)
 }
 
 # Known to RS274NGC / LinuxCNC but refused here: code -> what it is (named in the error message)
 G_REFUSED: dict[int, str] = {
     50: "cubic spline", 51: "quadratic spline", 52: "NURBS", 70: "lathe diameter mode",
-    80: "lathe radius mode", 100: "G10 offset and tool table setting", 280: "G28 return to home",
-    281: "G28.1 home position setting", 300: "G30 return to secondary home", 301: "G30.1 position setting",
-    330: "spindle-synchronised motion", 331: "rigid tapping", 382: "probing", 383: "probing",
-    384: "probing", 385: "probing", 410: "cutter radius compensation", 411: "dynamic cutter compensation",
-    420: "cutter radius compensation", 421: "dynamic cutter compensation", 430: "tool length offset",
-    431: "dynamic tool length offset", 432: "additional tool length offset", 521: "local coordinates",
-    591: "extended coordinate system", 592: "extended coordinate system", 593: "extended coordinate system",
+    80: "lathe radius mode", 330: "spindle-synchronised motion", 331: "rigid tapping", 382: "probing", 383: "probing",
+    384: "probing", 385: "probing", 521: "local coordinates",
     700: "lathe finishing cycle", 710: "lathe roughing cycle",
     711: "lathe roughing cycle", 712: "lathe roughing cycle", 720: "lathe roughing cycle",
-    730: "chip-break drilling cycle", 740: "left-hand tapping cycle", 760: "threading cycle",
-    840: "tapping cycle", 850: "boring cycle", 860: "boring cycle", 870: "back boring cycle",
-    880: "boring cycle", 890: "boring cycle", 921: "G92.1 offset reset", 922: "G92.2 offset reset",
-    923: "G92.3 offset restore", 930: "inverse-time feed mode", 950: "feed per revolution mode",
-    960: "constant surface speed", 970: "spindle RPM mode", 150: "polar coordinates", 160: "polar coordinates",
+    740: "left-hand tapping cycle", 760: "threading cycle",
+    840: "tapping cycle", 860: "boring cycle", 870: "back boring cycle",
+    880: "boring cycle", 930: "inverse-time feed mode", 950: "feed per revolution mode",
+    960: "constant surface speed", 150: "polar coordinates", 160: "polar coordinates",
     53: "NURBS end", 62: "NURBS (G6.2)", 171: "UVW plane", 181: "UVW plane", 191: "UVW plane", 201: "units", 801: "canned cycle",
 }
 
@@ -42,12 +40,12 @@ MOTION = 1
 NON_MODAL = 0
 
 # M codes: number -> modal group (NIST: 4 stopping, 6 tool change, 7 spindle, 8 coolant)
-M_GROUPS: dict[int, int] = {0: 4, 1: 4, 2: 4, 30: 4, 6: 6, 3: 7, 4: 7, 5: 7, 7: 8, 8: 8, 9: 8}
+M_GROUPS: dict[int, int] = {0: 4, 1: 4, 2: 4, 30: 4, 6: 6, 61: 6, 3: 7, 4: 7, 5: 7, 7: 8, 8: 8, 9: 8}
 
 M_REFUSED: dict[int, str] = {
     19: "spindle orientation", 48: "override control", 49: "override control", 50: "override control",
     51: "override control", 52: "override control", 53: "override control", 60: "pallet change stop",
-    61: "set current tool", 62: "digital output", 63: "digital output", 64: "digital output",
+62: "digital output", 63: "digital output", 64: "digital output",
     65: "digital output", 66: "wait on input", 67: "analog output", 68: "analog output",
     70: "modal state save", 71: "modal state save", 72: "modal state restore", 73: "modal state autorestore",
     98: "subroutine call", 99: "subroutine return",

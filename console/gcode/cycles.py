@@ -1,4 +1,4 @@
-"""Canned drilling cycles G81, G82, G83 (XY plane, G98/G99, L repeats) expanded into canonical moves."""
+"""Canned cycles G73, G81, G82, G83, G85, G89 (XY plane, G98/G99, L repeats) expanded into canonical moves."""
 
 from __future__ import annotations
 
@@ -7,16 +7,27 @@ from console.gcode.errors import BlockError
 from console.gcode.records import rec as _rec
 
 PECK_CLEARANCE_INCH = 0.010     # LinuxCNC G83_RAPID_DELTA: rapid back down to this far above the last peck
+CHIP_BREAK_INCH = 0.010         # LinuxCNC G73_RAPID_DELTA: G73 backs off this far between pecks
 MAX_REPEATS = 10000
 MAX_PECKS = 10000
 
 
-def run_cycle(interp, st, block, motion: int, sc: float, line: int, out: list) -> None:
-    """Expand one canned-cycle block at the programmed X/Y (LinuxCNC convert_cycle_xy's order of moves)."""
+def run_cycle(interp, st, block, motion: int, sc: float, line: int, out: list, first: bool = False) -> None:
+    """Expand one canned-cycle block at the programmed X/Y (LinuxCNC convert_cycle_xy's order of moves).
+
+    first: the block starts this cycle (the motion mode was another one), so R and Z must be given again.
+    """
     w = block.w
     col = block.motion_col()
     if st.plane != 170:
         raise BlockError("E032", col, "canned cycles work only in the XY plane: select G17 first")
+    if st.comp is not None:
+        raise BlockError("E066", col, "canned cycle with cutter radius compensation on: G40 first (as LinuxCNC)")
+    if first:
+        for letter, what in (("R", "the R plane"), ("Z", "the bottom Z")):
+            if letter not in w:
+                raise BlockError("E031", col, f"the first block of a canned cycle (after G80 or another motion "
+                                              f"mode) must give {letter}: {what} (as LinuxCNC)")
     _sticky(st, block, motion, sc, col)
     repeats = int(w["L"].value) if "L" in w else 1
     if repeats > MAX_REPEATS:
@@ -48,12 +59,17 @@ def run_cycle(interp, st, block, motion: int, sc: float, line: int, out: list) -
         move(Kind.RAPID, (x, y, old_z))
         if old_z != r:
             move(Kind.RAPID, (x, y, r))
-        if motion == 830:
-            _pecks(interp, st, block, sc, x, y, r, bottom, move, col)
+        if motion in (730, 830):
+            _pecks(interp, st, motion, x, y, r, bottom, move, col)
         move(Kind.LINE, (x, y, bottom))
-        if motion == 820 and st.cycle_p > 0:
+        if motion in (820, 890) and st.cycle_p > 0:
             out.append(_rec(Kind.DWELL, st, line, end=(x, y, bottom), p=st.cycle_p))
-        move(Kind.RAPID, (x, y, clear))
+        if motion == 850:
+            move(Kind.LINE, (x, y, r))              # bore out at the feed, then the usual rapid
+        if motion == 890:
+            move(Kind.LINE, (x, y, clear))          # G89 feeds all the way out
+        else:
+            move(Kind.RAPID, (x, y, clear))
         old_z = clear
     st.pos = (x, y, clear)
 
@@ -71,13 +87,14 @@ def _sticky(st, block, motion: int, sc: float, col: int) -> None:
         raise BlockError("E031", col, "canned cycle needs a Z word: the bottom of the hole")
     if "P" in w:
         st.cycle_p = w["P"].value
-    if motion == 830:
+    if motion in (730, 830):
+        name = "G73" if motion == 730 else "G83"
         if "Q" in w:
             if w["Q"].value <= 0:
-                raise BlockError("E031", w["Q"].col, "G83 peck depth Q must be more than zero")
+                raise BlockError("E031", w["Q"].col, f"{name} peck depth Q must be more than zero")
             st.cycle_q = w["Q"].value * sc
         elif st.cycle_q is None:
-            raise BlockError("E031", col, "G83 needs a Q word: the depth of each peck")
+            raise BlockError("E031", col, f"{name} needs a Q word: the depth of each peck")
 
 
 def _hole_xy(st, block, sc: float, off, x: float, y: float) -> tuple[float, float]:
@@ -89,14 +106,18 @@ def _hole_xy(st, block, sc: float, off, x: float, y: float) -> tuple[float, floa
     return (x + w["X"].value * sc if "X" in w else x), (y + w["Y"].value * sc if "Y" in w else y)
 
 
-def _pecks(interp, st, block, sc, x, y, r, bottom, move, col) -> None:
+def _pecks(interp, st, motion, x, y, r, bottom, move, col) -> None:
+    """G83 retracts to R after each peck and comes back near the depth; G73 only backs off to break the chip."""
     q = st.cycle_q
     if (r - bottom) / q > MAX_PECKS:
-        raise BlockError("E031", col, f"G83 would need more than {MAX_PECKS} pecks: make Q larger")
-    clearance = PECK_CLEARANCE_INCH * (25.4 if interp.machine_metric else 1.0)
+        raise BlockError("E031", col, f"G{motion // 10} would need more than {MAX_PECKS} pecks: make Q larger")
+    unit = 25.4 if interp.machine_metric else 1.0
     depth = r - q
     while depth > bottom:
         move(Kind.LINE, (x, y, depth))
-        move(Kind.RAPID, (x, y, r))
-        move(Kind.RAPID, (x, y, depth + clearance))
+        if motion == 830:
+            move(Kind.RAPID, (x, y, r))
+            move(Kind.RAPID, (x, y, depth + PECK_CLEARANCE_INCH * unit))
+        else:
+            move(Kind.RAPID, (x, y, depth + CHIP_BREAK_INCH * unit))
         depth -= q

@@ -26,6 +26,8 @@ def format_block(r) -> str:
         return f"{head}(S{float(r['p']):.1f} dir={int(r['direction'])})"
     if kind == Kind.OFFSETS:
         return f"{head}(G{float(r['p']):g} {_xyz(r['center'])})"
+    if kind == Kind.TOOL_OFFSET:
+        return f"{head}(T{int(r['p'])} {_xyz(r['center'])})"
     if kind in (Kind.DWELL, Kind.COOLANT, Kind.TOOL_CHANGE):
         return f"{head}({float(r['p']):g})"
     return head

@@ -40,8 +40,8 @@ class FastPath:
         """Decode plain lines from i on while they last; return the index of the next line to interpret."""
         st = self.interp.state
         while True:
-            if i < self.slow_until or st.ended or not st.absolute:
-                return i
+            if i < self.slow_until or st.ended or not st.absolute or st.comp is not None or st.comp_exit is not None:
+                return i                 # cutter compensation's queue and exit move are the interpreter's
             k = np.searchsorted(self.breaks, i)
             end = int(self.breaks[k]) if k < len(self.breaks) else self.n_lines
             end = min(end, i + CHUNK_LINES)
@@ -95,6 +95,7 @@ class FastPath:
             out["line"] = idx + a + 1
             out["end"] = end_m
             out["feed"] = np.where(mode_m == 0, interp.rapid_feed(st), feed[idx])
+            out["spindle_rpm"], out["spindle_dir"], out["coolant"] = st.speed_rpm, st.spindle_dir, st.coolant
             arcs = np.flatnonzero(mode_m >= 2)
             if len(arcs) and not self._arcs(out, arcs, idx[arcs], start_m[arcs], end_m[arcs], words, present, sc):
                 return False

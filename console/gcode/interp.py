@@ -5,13 +5,16 @@ from __future__ import annotations
 from console.gcode.arcs import PLANE_AXES, PLANE_OFFSETS, centre_r, centre_unsigned, check_ijk
 from console.gcode.block import CYCLES, Block, collect, uses
 from console.gcode.canon import Kind
+from console.gcode import cutter_comp, offsets, tool_words
 from console.gcode.cycles import run_cycle
 from console.gcode.errors import BlockError, GcodeError
 from console.gcode.lexer import lex_line
 from console.gcode.params import Params
 from console.gcode.records import Sink
 from console.gcode.records import rec as _rec
+from console.gcode.machine_data import MachineData
 from console.gcode.state import ModalState, initial_state
+from console.gcode.varfile import apply_params, params_of
 
 MM_PER_INCH = 25.4
 R_TOLERANCE_INCH = 0.00005      # R-format: radius shorter than half the chord by more than this is an error
@@ -20,11 +23,17 @@ R_TOLERANCE_INCH = 0.00005      # R-format: radius shorter than half the chord b
 class Interp:
     """Modal state plus the canonical blocks and diagnostics produced so far."""
 
-    def __init__(self, profile, dialect: str, start=(0.0, 0.0, 0.0), work_offsets=None):
+    def __init__(self, profile, dialect: str, start=(0.0, 0.0, 0.0), work_offsets=None, machine=None):
         self.profile = profile
         self.dialect = dialect
         self.machine_metric = profile.units == "mm"
-        self.state: ModalState = initial_state(profile, start, work_offsets)
+        self.machine: MachineData = machine or MachineData()
+        self.state: ModalState = initial_state(profile, start, None)
+        self.state.tools = self.machine.tools
+        apply_params(self.state, self.machine.params)
+        if work_offsets:                 # the command line's offsets win over the stored ones
+            given = initial_state(profile, start, work_offsets).coord_offsets[:len(work_offsets)]
+            self.state.coord_offsets = given + self.state.coord_offsets[len(given):]
         self.out = Sink()
         self.errors: list[GcodeError] = []
         self.warnings: list[GcodeError] = []
@@ -49,6 +58,14 @@ class Interp:
         if self.dialect == "rs274d" and st.feed_per_min > 0:
             return min(st.feed_per_min, self.profile.rapid_feed)
         return self.profile.rapid_feed
+
+    def finish(self) -> None:
+        """After the last line: moves that cutter compensation still holds back go out."""
+        cutter_comp.finish(self.state, self.out)
+
+    def final_params(self) -> dict[int, float]:
+        """The persistent parameters as the program leaves them (what a run writes to the .var file)."""
+        return params_of(self.state, self.machine.params)
 
     # --- one line ---
     def execute_line(self, raw: str, line_no: int) -> str:
@@ -89,8 +106,11 @@ class Interp:
             st.metric = g[6][0] == 210
         sc = self.scale(st.metric)
         motion = g[1][0] if 1 in g else st.motion
+        self.prev_motion = st.motion
         nonmodal = block.gcode(0)
         self.check(st, block, motion, nonmodal)
+        if st.comp is not None or 7 in g:  # records wait behind the move cutter compensation holds back
+            out = cutter_comp.QueueSink(st, out)
         if "F" in w:
             st.feed_per_min = w["F"].value * sc
         if "S" in w:
@@ -98,22 +118,74 @@ class Interp:
             st.speed_rpm = w["S"].value
             if changed and st.spindle_dir and 7 not in block.m:
                 out.append(_rec(Kind.SPINDLE, st, line, p=st.speed_rpm, direction=st.spindle_dir))
-        if "T" in w:
-            st.tool_selected = int(w["T"].value)
-        if 6 in block.m:
-            out.append(_rec(Kind.TOOL_CHANGE, st, line, p=float(st.tool_selected)))
+        tool_words.select_and_change(st, block, line, out)
         if 7 in block.m:
             st.spindle_dir = {3: 1, 4: -1, 5: 0}[block.m[7][0]]
             out.append(_rec(Kind.SPINDLE, st, line, p=st.speed_rpm if st.spindle_dir else 0.0,
                             direction=st.spindle_dir))
         if 8 in block.m:
-            out.append(_rec(Kind.COOLANT, st, line, p=float({7: 2, 8: 1, 9: 0}[block.m[8][0]])))
+            code = block.m[8][0]
+            st.coolant = 0 if code == 9 else st.coolant | (2 if code == 7 else 1)
+            out.append(_rec(Kind.COOLANT, st, line, p=float({7: 2, 8: 1, 9: 0}[code])))
         if nonmodal == 40:
             out.append(_rec(Kind.DWELL, st, line, p=w["P"].value))
         self.modal_codes(st, block, line, out, warns)
-        if nonmodal == 920:
-            self.set_g92(st, block, sc, line, out)
-        elif motion in (0, 10) and block.has_axes():
+        if 7 in g or 8 in g:
+            self.comp_and_length(st, block, sc, line, out)
+        if nonmodal is not None and nonmodal not in (40, 530):
+            self.nonmodal(st, block, nonmodal, sc, line, out)
+            return self.stops(st, block, line, out)
+        moved = not block.axes_taken() and self.motion(st, block, motion, nonmodal, sc, line, out, warns)
+        if moved:
+            st.comp_exit = None
+        self.stops(st, block, line, out)
+
+    def comp_and_length(self, st: ModalState, block: Block, sc: float, line: int, out) -> None:
+        """G40/G41/G42 (+ .1), then G43/G49 (LinuxCNC's order)."""
+        comp = block.g.get(7)
+        if comp is not None:
+            if comp[0] == 400:
+                cutter_comp.stop(st, getattr(out, "real", out))
+            else:
+                cutter_comp.start(self, st, block, comp[0], sc)
+        tool_words.length_offset(self, st, block, sc, line, out)
+
+    def nonmodal(self, st: ModalState, block: Block, code: int, sc: float, line: int, out) -> None:
+        """G10, G28/G30 (+ .1), G92 family: they take the axis words, nothing moves as a motion mode."""
+        if code in (920, 921, 922, 923):
+            offsets.g92_family(st, block, code, sc, line, out)
+        elif code == 100:
+            self.g10(st, block, sc, line, out)
+        elif code in (280, 300):
+            offsets.go_home(self, st, block, code, sc, line, out)
+            st.comp_exit = None
+        elif code in (281, 301):
+            offsets.store_home(st, block, code)
+
+    def g10(self, st: ModalState, block: Block, sc: float, line: int, out) -> None:
+        w, col = block.w, block.g[0][1]
+        level = w["L"].value if "L" in w else None
+        if level not in (1, 2, 10, 20):
+            shown = "no L word" if level is None else f"L{level:g}"
+            raise BlockError("E062", col, f"G10 needs L1, L10 (tool table), L2 or L20 (coordinate system): {shown}")
+        if "P" not in w:
+            raise BlockError("E062", col, f"G10 L{level:g} needs a P word")
+        if level in (1, 10):
+            tool_words.set_tool_entry(self, st, block, int(level), sc)
+        else:
+            offsets.g10_coord(st, block, int(level), sc, line, out)
+
+    def stops(self, st: ModalState, block: Block, line: int, out) -> None:
+        if 4 in block.m:
+            number = block.m[4][0]
+            kind = {0: Kind.STOP, 1: Kind.OPTIONAL_STOP}.get(number, Kind.END)
+            out.append(_rec(kind, st, line))
+            st.ended = kind == Kind.END
+
+    def motion(self, st: ModalState, block: Block, motion: int, nonmodal, sc: float, line: int, out,
+               warns: list) -> bool:
+        w, g = block.w, block.g
+        if motion in (0, 10) and block.has_axes():
             self.straight(st, block, motion, sc, line, out, nonmodal == 530)
             if motion == 0 and self.dialect == "rs274d" and st.feed_per_min > self.profile.rapid_feed:
                 warns.append(GcodeError(line, block.first_col, "W004", "G0 at the programmed feed "
@@ -121,24 +193,27 @@ class Interp:
         elif motion in (20, 30) and (1 in g or block.has_axes() or any(k in w for k in "IJKR")):   # bare G2: E017
             self.arc(st, block, motion, sc, line, out)
         elif motion in CYCLES and block.has_axes():
-            run_cycle(self, st, block, motion, sc, line, out)
-        if 4 in block.m:
-            number = block.m[4][0]
-            kind = {0: Kind.STOP, 1: Kind.OPTIONAL_STOP}.get(number, Kind.END)
-            out.append(_rec(kind, st, line))
-            st.ended = kind == Kind.END
+            run_cycle(self, st, block, motion, sc, line, out, first=self.prev_motion != motion)
+        else:
+            return False
+        return True
 
     def check(self, st: ModalState, block: Block, motion: int, nonmodal: int | None) -> None:
         w = block.w
         uses(block, motion)
-        if block.has_axes() and nonmodal != 920 and motion == 800:
+        if block.has_axes() and not block.axes_taken() and motion == 800:
             first = min((w[a].col for a in "XYZ" if a in w))
-            raise BlockError("E024", first, "X, Y, Z words need a motion code (G0, G1, G2, G3, G81-G83); "
+            if block.gcode(1) == 800:
+                raise BlockError("E024", first, "axis words with G80 in the same block: G80 ends the canned "
+                                                "cycle and moves nothing (as LinuxCNC)")
+            raise BlockError("E024", first, "X, Y, Z words need a motion code (G0-G3, G73, G81-G83, G85, G89); "
                                             "G80 or no motion mode is active")
         if nonmodal == 40 and "P" not in w:
             raise BlockError("E028", block.g[0][1], "G4 dwell needs a P word: the time in seconds")
         if nonmodal == 920 and not block.has_axes():
             raise BlockError("E029", block.g[0][1], "G92 needs at least one of X, Y, Z")
+        if nonmodal == 530 and st.comp is not None:
+            raise BlockError("E066", block.g[0][1], "G53 with cutter radius compensation on: G40 first")
         if nonmodal == 530:
             distance = block.gcode(3) or (900 if st.absolute else 910)
             if motion not in (0, 10) or distance != 900:
@@ -153,14 +228,13 @@ class Interp:
         if 2 in g:
             st.plane = g[2][0]
         if 12 in g:
-            st.coord_index = (g[12][0] - 540) // 10
-            out.append(_rec(Kind.OFFSETS, st, line, center=st.offset(), p=54.0 + st.coord_index))
+            offsets.select_system(st, g[12][0], g[12][1], line, out)
         if 13 in g:
-            st.exact_stop = g[13][0] == 610
-            if g[13][0] == 640 and ("P" in block.w or "Q" in block.w):
-                col = block.col_of("P") if "P" in block.w else block.col_of("Q")
-                warns.append(GcodeError(line, col, "W003", "G64 P/Q blend tolerance is ignored: "
-                                                           "this controller stops at every block end"))
+            code = g[13][0]
+            st.exact_stop = code != 640
+            sc = self.scale(st.metric)
+            tol = [block.w[k].value * sc if code == 640 and k in block.w else -1.0 for k in "PQ"]
+            out.append(_rec(Kind.PATH_MODE, st, line, center=(tol[0], tol[1], 0.0), p=code / 10.0))
         if 3 in g:
             st.absolute = g[3][0] == 900
         if 4 in g:
@@ -171,7 +245,7 @@ class Interp:
             st.motion = g[1][0]
 
     def target(self, st: ModalState, block: Block, sc: float, machine: bool = False) -> tuple:
-        w, pos, off = block.w, st.pos, st.offset()
+        w, pos, off = block.w, cutter_comp.base(st), st.offset()
         end = list(pos)
         for i, letter in enumerate("XYZ"):
             word = w.get(letter)
@@ -179,15 +253,6 @@ class Interp:
                 v = word.value * sc
                 end[i] = v if machine else (v + off[i] if st.absolute else pos[i] + v)
         return tuple(end)
-
-    def set_g92(self, st: ModalState, block: Block, sc: float, line: int, out: list) -> None:
-        coord = st.coord_offsets[st.coord_index]
-        g92 = list(st.g92)
-        for i, letter in enumerate("XYZ"):
-            if letter in block.w:
-                g92[i] = st.pos[i] - coord[i] - block.w[letter].value * sc
-        st.g92 = tuple(g92)
-        out.append(_rec(Kind.OFFSETS, st, line, center=st.offset(), p=92.0))
 
     def need_feed(self, st: ModalState, block: Block, motion: int) -> None:
         if st.feed_per_min <= 0.0:
@@ -198,11 +263,16 @@ class Interp:
     def straight(self, st: ModalState, block: Block, motion: int, sc: float, line: int, out: list,
                  machine: bool) -> None:
         end = self.target(st, block, sc, machine)
+        if motion != 0:
+            self.need_feed(st, block, motion)
+        if st.comp is not None:
+            feed = self.rapid_feed(st) if motion == 0 else st.feed_per_min
+            cutter_comp.straight(self, st, motion, end, feed, line, block.motion_col(), getattr(out, "real", out))
+            return
         if motion == 0:
             feed = self.rapid_feed(st)
             out.append(_rec(Kind.RAPID, st, line, end=end, feed=feed))
         else:
-            self.need_feed(st, block, motion)
             out.append(_rec(Kind.LINE, st, line, end=end, feed=st.feed_per_min))
         st.pos = end
 
@@ -219,7 +289,9 @@ class Interp:
             raise BlockError("E022", w["R"].col, "arc mixes R with I/J/K: give either the radius or the centre")
         if not has_r and not has_off:
             raise BlockError("E017", col, "arc needs R (radius) or I, J, K (centre offsets)")
-        start, end = st.pos, self.target(st, block, sc)
+        if st.comp_exit is not None:
+            raise BlockError("E066", col, "the move just after G40 must be straight, not an arc (as LinuxCNC)")
+        start, end = cutter_comp.base(st), self.target(st, block, sc)
         s1, s2, e1, e2 = start[i1], start[i2], end[i1], end[i2]
         cw = motion == 20
         unit = "mm" if st.metric else "in"
@@ -251,6 +323,9 @@ class Interp:
         self.need_feed(st, block, motion)
         centre = [0.0, 0.0, 0.0]
         centre[i1], centre[i2], centre[n] = c1, c2, start[n]
+        if st.comp is not None:
+            cutter_comp.arc(self, st, end, centre, cw, turns, st.feed_per_min, line, col, getattr(out, "real", out))
+            return
         out.append(_rec(Kind.ARC, st, line, end=end, center=tuple(centre), feed=st.feed_per_min,
                         direction=-1 if cw else 1, turns=turns))
         st.pos = end

@@ -11,7 +11,7 @@ from console.gcode.expr import read_parameter_ref, read_real_value
 
 # ngc: explicit decimals; rs274d: optional sign, digits with the decimal point implied (or explicit)
 _NUMBER = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)")
-LETTERS = frozenset("GMFSTNPQRLXYZIJK")
+LETTERS = frozenset("GMFSTNPQRLXYZIJKHD")
 OTHER_AXES = frozenset("ABCUVW")
 LENGTH_LETTERS = frozenset("XYZIJKRQ")
 

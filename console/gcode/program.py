@@ -28,6 +28,8 @@ class Program:
     units: str = "inch"
     dialect_source: str = "given"    # "given", "profile" or "detected" (console.gcode.dialect)
     dialect_reason: str = ""
+    params: dict | None = None         # persistent parameters after the program (.var: G28/G30, G92, G54-G59.3)
+    tool_comments: dict | None = None  # tool number -> its tool table comment (the M6 prompt names the tool)
 
     @property
     def ok(self) -> bool:
@@ -56,7 +58,7 @@ def split_lines(text: str) -> list[str]:
 
 
 def decode_text(text, profile, dialect: str | None = None, *, start=(0.0, 0.0, 0.0), max_errors: int = 100,
-                progress=None, work_offsets=None, fast: bool = True, program_dir=None) -> Program:
+                progress=None, work_offsets=None, fast: bool = True, program_dir=None, machine=None) -> Program:
     """Decode a part program. Never raises for any text or bytes: problems come back as errors.
 
     dialect None is the profile's; "auto" (the shipped profiles' choice) detects it (console.gcode.dialect).
@@ -67,7 +69,7 @@ def decode_text(text, profile, dialect: str | None = None, *, start=(0.0, 0.0, 0
     choice, errors, warnings = choose_dialect(lines, dialect, profile)
     marks = find_marks(source, lines)
     del source
-    interp = Interp(profile, choice.dialect, start, work_offsets)
+    interp = Interp(profile, choice.dialect, start, work_offsets, machine)   # machine: tool table, .var values
     interp.errors.extend(errors)
     interp.warnings.extend(warnings)
     checked = lines
@@ -88,15 +90,17 @@ def decode_text(text, profile, dialect: str | None = None, *, start=(0.0, 0.0, 0
 def _program(interp: Interp, n_lines: int, choice: DialectChoice, blocks=None) -> Program:
     blocks = to_array(interp.out) if blocks is None else blocks
     return Program(blocks, interp.errors, interp.warnings, n_lines, choice.dialect,
-                   interp.profile.units, choice.source, choice.reason)
+                   interp.profile.units, choice.source, choice.reason, interp.final_params(),
+                   interp.state.tools.comments())
 
 
 def decode_file(path, profile, dialect: str | None = None, *, start=(0.0, 0.0, 0.0), max_errors: int = 100,
-                progress=None, work_offsets=None, fast: bool = True) -> Program:
+                progress=None, work_offsets=None, fast: bool = True, machine=None) -> Program:
     """Decode a file; OSError (missing, unreadable) propagates for the caller to report."""
     data = read_program(path, profile)      # bounded: a FIFO, a device or an oversized file is refused
     return decode_text(data, profile, dialect, start=start, max_errors=max_errors, progress=progress,
-                       work_offsets=work_offsets, fast=fast, program_dir=Path(path).resolve().parent)
+                       work_offsets=work_offsets, fast=fast, program_dir=Path(path).resolve().parent,
+                       machine=machine)
 
 
 def run_lines(interp: Interp, lines: list[str], max_errors: int, progress, data: bytes | None,
@@ -136,6 +140,7 @@ def run_lines(interp: Interp, lines: list[str], max_errors: int, progress, data:
             break
         i = nxt
         next_report = _report(progress, i, total, next_report)
+    interp.finish()                      # moves cutter compensation still holds back
     if not interp.state.ended and not closed and not interp.errors:
         interp.warnings.append(GcodeError(total, 1, "W001", "program has no M2 or M30 at its end"))
     if progress is not None:
@@ -164,13 +169,13 @@ class MdiSession:
     since one typed line is too little to detect from (console.gcode.dialect.mdi_dialect).
     """
 
-    def __init__(self, profile, dialect: str | None = None, work_offsets=None):
+    def __init__(self, profile, dialect: str | None = None, work_offsets=None, machine=None):
         self.profile = profile
         self.dialect = mdi_dialect(dialect)
         self.choice = DialectChoice(self.dialect, "given" if dialect in ("ngc", "rs274d") else "mdi default",
                                     "MDI is ngc unless the operator chooses rs274d" if self.dialect == "ngc"
                                     else "the operator chose rs274d for MDI")
-        self.interp = Interp(profile, self.dialect, (0.0, 0.0, 0.0), work_offsets)
+        self.interp = Interp(profile, self.dialect, (0.0, 0.0, 0.0), work_offsets, machine)
 
     def execute(self, text, pos) -> Program:
         interp = self.interp
@@ -184,4 +189,5 @@ class MdiSession:
                     break
         except Exception as exc:
             interp.errors.append(GcodeError(0, 0, "E098", f"internal decoder error: {type(exc).__name__}: {exc}"))
+        interp.finish()
         return _program(interp, len(lines), self.choice)

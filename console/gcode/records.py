@@ -10,7 +10,8 @@ from console.gcode.canon import BLOCK_DTYPE, Kind
 def rec(kind: Kind, st, line: int, *, end=None, center=(0.0, 0.0, 0.0), feed: float = 0.0,
         p: float = 0.0, direction: int = 0, turns: int = 0) -> tuple:
     """One record; non-motion blocks carry the current position as their end."""
-    return (int(kind), st.plane // 10, direction, turns, line, st.pos if end is None else end, center, feed, p)
+    return (int(kind), st.plane // 10, direction, turns, line, st.pos if end is None else end, center, feed, p,
+            st.speed_rpm, st.spindle_dir, st.coolant)
 
 
 def to_array(records) -> np.ndarray:

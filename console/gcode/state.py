@@ -6,6 +6,7 @@ from dataclasses import dataclass, field, replace
 
 Vec3 = tuple[float, float, float]
 ZERO: Vec3 = (0.0, 0.0, 0.0)
+COORD_SYSTEMS = 9                    # G54 .. G59, G59.1, G59.2, G59.3
 
 
 @dataclass
@@ -17,16 +18,25 @@ class ModalState:
     absolute: bool = True            # G90 (True) / G91
     ijk_absolute: bool = False       # G90.1 (True) / G91.1 (default)
     metric: bool = False             # program units: G21 (True) / G20
-    coord_index: int = 0             # 0..5 for G54..G59
+    coord_index: int = 0             # 0..8 for G54..G59, G59.1, G59.2, G59.3
     retract_r: bool = False          # G99 (True: back to R) / G98 (back to the start height)
     exact_stop: bool = False         # G61 or G61.1 (True) / G64
     feed_per_min: float = 0.0        # machine units per minute
     speed_rpm: float = 0.0
     tool_selected: int = 0
     spindle_dir: int = 0             # +1 M3, -1 M4, 0 off
+    coolant: int = 0                 # bits: 1 flood (M8), 2 mist (M7)
+    tool_in_spindle: int = 0         # after M6 / M61
+    tools: object = None             # ToolTable (console/gcode/tools.py); G10 L1/L10 replace it, never mutate
+    tlo: Vec3 = ZERO                 # tool length offset in effect (G43...), machine units
     pos: Vec3 = ZERO                 # machine coordinates, machine units
-    coord_offsets: tuple[Vec3, ...] = field(default_factory=lambda: (ZERO,) * 6)
-    g92: Vec3 = ZERO
+    coord_offsets: tuple[Vec3, ...] = field(default_factory=lambda: (ZERO,) * COORD_SYSTEMS)
+    g92: Vec3 = ZERO                 # G92 offset in effect
+    g92_saved: Vec3 = ZERO           # #5211-#5213: what G92.3 restores (G92.2 zeroes g92 only)
+    home28: Vec3 = ZERO              # #5161-#5163, machine coordinates (G28 / G28.1)
+    home30: Vec3 = ZERO              # #5181-#5183 (G30 / G30.1)
+    comp: object = None              # cutter compensation state (console/gcode/cutter_comp.py), None = G40
+    comp_exit: Vec3 | None = None    # after G40, until the next move: the programmed point moves refer to
     cycle_r: float | None = None     # last canned-cycle R (program value x units scale, no offset)
     cycle_z: float | None = None
     cycle_p: float = 0.0
@@ -37,16 +47,23 @@ class ModalState:
         return replace(self)
 
     def offset(self) -> Vec3:
-        """Total work offset (active G54..G59 plus G92): machine = program + offset."""
+        """Total offset (active G54..G59.3 plus G92 plus tool length): machine = program + offset."""
+        c = self.coord_offsets[self.coord_index]
+        g = self.g92
+        t = self.tlo
+        return (c[0] + g[0] + t[0], c[1] + g[1] + t[1], c[2] + g[2] + t[2])
+
+    def work_offset(self) -> Vec3:
+        """G5x plus G92, without the tool length offset (what the OFFSETS block reports)."""
         c = self.coord_offsets[self.coord_index]
         g = self.g92
         return (c[0] + g[0], c[1] + g[1], c[2] + g[2])
 
 
 def initial_state(profile, start=ZERO, work_offsets=None) -> ModalState:
-    """Power-on state: G80 G17 G90 G91.1 G94 G54 G64 G98, units as the profile's machine units."""
-    offsets = tuple(tuple(float(v) for v in o) for o in work_offsets) if work_offsets else (ZERO,) * 6
-    if len(offsets) < 6:
-        offsets = offsets + (ZERO,) * (6 - len(offsets))
+    """Power-on state: G80 G17 G90 G91.1 G94 G54 G64 G98 G40 G49, units as the profile's machine units."""
+    offsets = tuple(tuple(float(v) for v in o) for o in work_offsets) if work_offsets else (ZERO,) * COORD_SYSTEMS
+    if len(offsets) < COORD_SYSTEMS:
+        offsets = offsets + (ZERO,) * (COORD_SYSTEMS - len(offsets))
     return ModalState(metric=(profile.units == "mm"), pos=tuple(float(v) for v in start),
-                      coord_offsets=offsets[:6])
+                      coord_offsets=offsets[:COORD_SYSTEMS])

@@ -68,8 +68,24 @@ def numbered_system(n: int, interp, col: int) -> float | None:
         if value is not None:
             return value
     if n == 5400:
-        return float(st.tool_in_spindle)
+        return float(getattr(st, "tool_in_spindle", 0))
+    if 5401 <= n <= 5413:
+        return _tool_data(st, n, col)
     raise BlockError("E014", col, f"#{n} ({READ_ONLY_NUMBERED[n]}) is not known to this controller")
+
+
+def _tool_data(st, n: int, col: int) -> float:
+    """#5401-#5409 the spindle tool's offsets (machine units), #5410 its diameter; T0 or lathe data read 0."""
+    tools = getattr(st, "tools", None)
+    number = getattr(st, "tool_in_spindle", 0)
+    tool = tools.get(number) if tools is not None else None
+    if tool is None:
+        if number == 0:
+            return 0.0
+        raise BlockError("E014", col, f"#{n}: tool {number} in the spindle is not in the tool table")
+    if n <= 5403:
+        return float(tool.offset[n - 5401])
+    return float(tool.diameter) if n == 5410 else 0.0
 
 
 def _named_table() -> dict:
@@ -100,10 +116,10 @@ def _named_table() -> dict:
         "_feed": lambda i: _to_program(i, i.state.feed_per_min),
         "_rpm": lambda i: i.state.speed_rpm,
         "_selected_tool": lambda i: float(i.state.tool_selected),
-        "_current_tool": lambda i: float(i.state.tool_in_spindle),
-        "_tool_offset": bit(lambda s: any(s.tlo)),
-        "_flood": bit(lambda s: s.coolant & 1),
-        "_mist": bit(lambda s: s.coolant & 2),
+        "_current_tool": lambda i: float(getattr(i.state, "tool_in_spindle", 0)),
+        "_tool_offset": bit(lambda s: any(getattr(s, "tlo", (0.0,)))),
+        "_flood": bit(lambda s: getattr(s, "coolant", 0) & 1),
+        "_mist": bit(lambda s: getattr(s, "coolant", 0) & 2),
         "_call_level": lambda i: float(i.params.call_level),
         "_remap_level": lambda i: 0.0,
         "_task": lambda i: 1.0,          # what we decode is what runs (LinuxCNC's preview reads 0)

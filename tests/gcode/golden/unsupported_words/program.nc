@@ -2,11 +2,11 @@ G20 F1
 G1 O100
 #0 = 5
 G1 X#<undefined>
-G41 D1
+G33 Z-1 K0.1
 G38.2 Z-1
 G1 A1
 G1 X[1 + ]
-G28
+G5 X1 Y1 I0.5 J0 P0.5 Q0
 M62 P1
 G76
 G1.5 X1

@@ -43,6 +43,7 @@ class Run:
         self.pieces: list = []
         self.i = 0
         self.s = self.v = 0.0
+        self._up = self._down = math.inf        # acceleration budget of the last sample
         self.queued = 0.0                  # BLU from the start of pieces[i] to the end of the queue
         self.more = True
         self._last_op = None
@@ -145,17 +146,31 @@ class Run:
         last.vend = 0.0
         for j in range(n - 2, self.i - 1, -1):
             pc, nxt = pieces[j], pieces[j + 1]
-            a = PLAN_SHARE * nxt.dcl
-            if j + 1 == n - 1:
-                reach = stop_speed_blu(nxt.L, a)
-            else:
-                reach = math.sqrt(nxt.vend * nxt.vend + 2.0 * a * nxt.L)
-            vj = min(pc.target, nxt.target, reach)
+            vj = min(pc.target, nxt.target, self._reach(pc, nxt, j + 1 == n - 1))
             if pc.jump and pc.jump < vj:
                 vj = pc.jump
             if not full and j < n_old - 1 and vj == pc.vend:
                 break
             pc.vend = vj
+
+    @staticmethod
+    def _reach(pc, nxt, terminal: bool) -> float:
+        """Highest speed at the end of pc from which nxt's plan can be followed.
+
+        The sample after the crossing may change speed only by the crossing's budget
+        (the smaller of the two pieces', halved at a sharp corner), so the crossing's
+        speed may be above the plan's first speed in nxt by that budget, no more; the
+        crossing may land up to its own length into nxt (iterated once, conservatively).
+        """
+        a = PLAN_SHARE * nxt.dcl
+        carry = min(pc.dcl, nxt.dcl) * ((1.0 - JUMP_SHARE) if pc.jump else 1.0)
+        ve2 = nxt.vend * nxt.vend + a * a
+        u = 0.0                          # first from the whole length (too high), then from what is left
+        for _ in range(2):
+            r = nxt.L - u if u < nxt.L else 0.0
+            first = stop_speed_blu(r, a) if terminal else math.sqrt(ve2 + 2.0 * a * r) - a
+            u = first + carry
+        return u
 
     def set_overrides(self, fo: float, ro: float) -> None:
         self.fo, self.ro = fo, ro
@@ -167,13 +182,16 @@ class Run:
         pieces = self.pieces
         pc = pieces[self.i]
         v = self.v
+        # a second difference spans two samples: the budget of the last one's pieces carries over
+        up = pc.acl if pc.acl < self._up else self._up
+        down = pc.dcl if pc.dcl < self._down else self._down
         target = 0.0 if stopping else pc.target
         if v < target:
-            w = v + pc.acl
+            w = v + up
             if w > target:
                 w = target
         else:
-            w = v - pc.dcl
+            w = v - down
             if w < target:
                 w = target
         r = pc.L - self.s
@@ -188,7 +206,17 @@ class Run:
             # keeps under the plan made before (it decelerates at PLAN_SHARE of it), so within geometry.
             w = cap if (cap >= v - pc.dcl or last) else v - pc.dcl
         if w > r and not last:
-            w = self._crossing(pc, pieces[self.i + 1], v, w, cap)
+            nxt = pieces[self.i + 1]
+            up, down = min(up, nxt.acl), min(down, nxt.dcl)
+            if pc.jump:
+                up, down = (1.0 - JUMP_SHARE) * up, (1.0 - JUMP_SHARE) * down
+            if w > v + up:
+                w = v + up
+            elif w < v - down and cap >= v - down:
+                w = v - down
+            self._up, self._down = up, down
+        else:
+            self._up, self._down = pc.acl, pc.dcl
         if w < 0.0:
             w = 0.0
         s = self.s + w
@@ -214,17 +242,6 @@ class Run:
         if self.more and self.queued - self.s < self.horizon:
             self._fill()
         return False
-
-    def _crossing(self, pc, nxt, v: float, w: float, cap: float) -> float:
-        """A sample that crosses into the next piece changes speed by what both pieces allow."""
-        up, down = min(pc.acl, nxt.acl), min(pc.dcl, nxt.dcl)
-        if pc.jump:
-            up, down = (1.0 - JUMP_SHARE) * up, (1.0 - JUMP_SHARE) * down
-        if w > v + up:
-            return v + up
-        if w < v - down and cap >= v - down:
-            return v - down
-        return w
 
     def _extend_at_end(self) -> bool:
         """At the end of the queue: True if more pieces came (the run goes on from rest)."""

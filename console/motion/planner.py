@@ -91,6 +91,11 @@ class Planner(PlannerControls):
         return (self._rx, self._ry, self._rz)
 
     @property
+    def path_ref_tuple(self) -> tuple[float, float, float]:
+        """path_ref as plain floats."""
+        return (self._px, self._py, self._pz)
+
+    @property
     def in_takeup(self) -> bool:
         """True while a backlash takeup move runs (the motor moves, the path stands still)."""
         return self._takeup_sample

@@ -93,6 +93,8 @@ def _check_letter(letter: str, col: int, pos: int, words: list[Word]) -> None:
             raise BlockError("E034", col, "N (line number) word must come first in the block")
         return
     if letter == "O":
+        if not words or (len(words) == 1 and words[0].letter == "N"):   # only MDI hands such a line here
+            raise BlockError("E013", col, "O-word lines (sub, call, if, while ...) run in a program file, not in MDI")
         raise BlockError("E013", col, "an O-word must begin its line (O100 sub, O100 call ...), alone "
                                       "with its expressions")
     if letter == "#":

@@ -105,3 +105,8 @@ def test_fast_path_leaves_programs_with_parameters_or_o_words_to_the_interpreter
 def test_fast_path_still_takes_plain_programs():
     interp = Interp(MM, "ngc")
     assert FastPath(interp, PLAIN + b"G1 X6\n", 6).run_from(0) == 6
+
+
+def test_mdi_refuses_o_words_saying_why():
+    program = MdiSession(MM, "ngc").execute("o100 call", (0.0, 0.0, 0.0))
+    assert [e.code for e in program.errors] == ["E013"] and "MDI" in program.errors[0].message

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import os
+import secrets
 from multiprocessing import shared_memory
 
 import numpy as np
@@ -12,7 +14,7 @@ from console.engine.trace import TraceRing, trace_nbytes, trace_rows
 
 # control words (int64)
 (HEAD, TAIL, CLIENT_BEAT, ENGINE_PID, READY, EVENTS_WRITTEN, TIMING_WRITTEN, TEXT_LEN, STOP, OVERRUNS,
- CMDS_SENT) = range(11)   # CMDS_SENT: the client counts commands it sent, so the engine polls no pipe
+ CMDS_SENT, OWNER_PID) = range(12)   # CMDS_SENT: the client counts commands it sent, so the engine polls no pipe
 CTRL_WORDS = 16
 TEXT_BYTES = 4096
 EVENT_SLOTS = 1024
@@ -51,9 +53,13 @@ class EngineShm:
 
     @classmethod
     def create(cls, sample_hz: float) -> "EngineShm":
-        shm = shared_memory.SharedMemory(create=True, size=cls.size(sample_hz))
+        """A new segment named for this instance (mill-console-<pid>-<random>); stale ones go first."""
+        remove_stale_segments()
+        shm = shared_memory.SharedMemory(name=segment_name(), create=True, size=cls.size(sample_hz))
         shm.buf[:] = b"\0" * len(shm.buf)
-        return cls(shm, sample_hz, owner=True)
+        seg = cls(shm, sample_hz, owner=True)
+        seg.ctrl[OWNER_PID] = os.getpid()
+        return seg
 
     @classmethod
     def attach(cls, name: str, sample_hz: float) -> "EngineShm":
@@ -64,6 +70,7 @@ class EngineShm:
         return self.shm.name
 
     def close(self) -> None:
+        """Unmap; the owner (and anyone outliving a dead owner) also removes the segment."""
         # numpy views hold the buffer: drop them before closing the mapping
         self.ctrl = self.vec = self.text = self.events = self.event_len = self.timing = self.trace = None
         self._lat_us = self._cpu_us = None
@@ -71,8 +78,8 @@ class EngineShm:
             self.shm.close()
         except BufferError:
             return
-        if self.owner:
-            try:
+        if self.owner or not pid_alive(owner_of(self.shm.name)):
+            try:             # the engine removes it too when its owner died without doing so (kill -9)
                 self.shm.unlink()
             except FileNotFoundError:
                 pass
@@ -147,3 +154,51 @@ def _plain(value):
     if hasattr(value, "tolist"):
         return value.tolist()
     return str(value)
+
+
+SEGMENT_PREFIX = "mill-console-"
+SHM_DIR = "/dev/shm"
+
+
+def segment_name() -> str:
+    """mill-console-<owner pid>-<random>: one per instance, and whose it is can be read off the name."""
+    return f"{SEGMENT_PREFIX}{os.getpid()}-{secrets.token_hex(4)}"
+
+
+def owner_of(name: str) -> int | None:
+    rest = name.lstrip("/")
+    if not rest.startswith(SEGMENT_PREFIX):
+        return None
+    try:
+        return int(rest[len(SEGMENT_PREFIX):].split("-", 1)[0])
+    except ValueError:
+        return None
+
+
+def pid_alive(pid: int | None) -> bool:
+    if pid is None:
+        return True                        # not one of ours: never judged stale
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def remove_stale_segments() -> list[str]:
+    """Remove the segments of instances whose owner process is gone (killed before it could); their names."""
+    try:
+        names = [n for n in os.listdir(SHM_DIR) if n.startswith(SEGMENT_PREFIX)]
+    except OSError:
+        return []
+    removed = []
+    for name in names:
+        if not pid_alive(owner_of(name)):
+            try:
+                os.unlink(os.path.join(SHM_DIR, name))
+                removed.append(name)
+            except OSError:
+                pass
+    return removed

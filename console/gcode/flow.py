@@ -33,7 +33,6 @@ class Frame:
     source: Source
     start: int                   # the sub / O-number line
     return_to: int               # next line in the caller's source
-    caller: Source | None
     saved: list[float] | None    # caller's #1..#30 (None for M98, which shares the caller's parameters)
     repeat_left: int = 1         # M98 L
     report_line: int = 0         # main-file line the blocks of a file subroutine carry
@@ -48,7 +47,7 @@ class Flow:
     def __init__(self, interp, lines: list[str], program_dir: Path | None):
         self.interp = interp
         self.main = Source(lines, scan(lines))
-        self.stack: list[Frame] = [Frame(self.main, -1, len(lines), None, None)]
+        self.stack: list[Frame] = [Frame(self.main, -1, len(lines), None)]
         self.files = SubFiles(interp.profile, program_dir)
         self.executed = 0
         self.limit = interp.profile.loop_limit + len(lines)
@@ -134,7 +133,7 @@ class Flow:
         if kw == "":                                  # program number, or a subprogram met in sequence
             return s.partner[i] + 1 if i in s.partner else i + 1
         if kw == "sub":
-            return s.jump(s.partner, i) + 1                    # a definition: skipped where it stands
+            return s.jump(s.partner, i) + 1         # a definition: skipped where it stands
         if kw == "call":
             return self._call(src, i, c)
         if kw in ("endsub", "return"):
@@ -143,12 +142,12 @@ class Flow:
             return self._condition(s, i, c)
         if kw == "else":
             return self._endif(s, i)
-        if kw in ("endif",):
+        if kw == "endif":
             return i + 1
         return self._loop(src, i, c)
 
     def _condition(self, s: Structure, i: int, c: OLine) -> int:
-        if c.keyword == "elseif" and not self._from_branch(s, i):
+        if c.keyword == "elseif" and not self._from_branch(i):
             return self._endif(s, i)                   # the branch before ran to here: skip to endif
         if self.value(c, 0) != 0.0:
             return i + 1
@@ -159,7 +158,7 @@ class Flow:
             return nxt
         return nxt + 1                                 # else (its body) or endif
 
-    def _from_branch(self, s: Structure, i: int) -> bool:
+    def _from_branch(self, i: int) -> bool:
         """Was this elseif reached by a jump from a failed condition (not by running off a branch)?"""
         jumped = self.branch_jump == i
         self.branch_jump = None
@@ -206,7 +205,7 @@ class Flow:
         params.globals["_value_returned"] = 0.0
         saved = params.enter_call(args)
         report = (i + 1) if src is self.main else self.stack[-1].report_line
-        frame = Frame(target, start, i + 1, src, saved, report_line=report)
+        frame = Frame(target, start, i + 1, saved, report_line=report)
         self.stack.append(frame)
         if target is src:
             return start + 1
@@ -258,7 +257,7 @@ class Flow:
                 return i + 1
             self._push(c.col)
             report = (i + 1) if src is self.main else self.stack[-1].report_line
-            self.stack.append(Frame(src, start, i + 1, src, None, c.repeat, report))
+            self.stack.append(Frame(src, start, i + 1, None, c.repeat, report))
             return start + 1
         frame = self.stack[-1]
         if len(self.stack) == 1:

@@ -9,6 +9,7 @@ import numpy as np
 from console.commands.common import (EXIT_OK, EXIT_REFUSED, EXIT_USAGE, CliError, add_dialect_option,
                                      add_json_option, add_profile_option, add_work_offset_option, emit_json, guarded,
                                      profile_or_exit, program_file_errors, work_offsets)
+from console.commands.machine_files import add_tool_table_option, machine_data, save_params
 from console.profile import AXES
 
 POLL_S = 0.1                 # status poll (engine time on the virtual clock, wall time otherwise)
@@ -21,6 +22,7 @@ def add_arguments(parser) -> None:
     add_profile_option(parser)
     add_dialect_option(parser)
     add_work_offset_option(parser)
+    add_tool_table_option(parser)
     parser.add_argument("--card", default="sim", metavar="sim|serial:PATH", help="card to run on (default: sim)")
     parser.add_argument("--virtual", action="store_true",
                         help="run the engine in-process on a virtual clock (as fast as possible)")
@@ -45,6 +47,8 @@ def run(args) -> int:
         if shop is not None:
             shop[0].stop()
         client.close()
+    if result["ok"]:                     # G28.1, G30.1, G10 L2, G92 persist, as LinuxCNC's .var file
+        save_params(profile, report.program.params)
     if args.json:
         emit_json(result)
     else:
@@ -56,7 +60,7 @@ def _verify(args, profile, start):
     from console.gcode.verify import verify_program
     with program_file_errors(args.file):
         report = verify_program(args.file, profile, args.dialect, start=start,
-                                work_offsets=work_offsets(args))
+                                work_offsets=work_offsets(args), machine=machine_data(profile, args.tool_table))
     for e in report.program.errors + [w for w in report.warnings if w.code == "W005"]:
         print(f"{args.file}:{e.line}:{e.col}: {e.code} {e.message}", file=sys.stderr)
     if not report.ok:
@@ -167,7 +171,7 @@ def _execute(client, profile, report, args, shop=None) -> dict:
             return _result(False, blocks, 0.0, np.zeros(3), client.status(), faults or [ack.reason or "homing"])
         if not all(client.status().homed):
             return _result(False, blocks, 0.0, np.zeros(3), client.status(), faults or ["homing failed"])
-        ack = client.load_program(blocks, args.file)
+        ack = client.load_program(blocks, args.file, tools=report.program.tool_comments)
         if ack.ok and shop is not None and args.remote_start:
             shop[1].arm(True)
         if ack.ok:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import sys
 
+from console.commands.machine_files import add_tool_table_option, machine_data
 from console.commands.common import (EXIT_OK, EXIT_REFUSED, EXIT_USAGE, CliError, add_dialect_option,
                                      add_json_option, add_profile_option, emit_json, guarded, profile_or_exit)
 
@@ -15,6 +16,7 @@ def add_arguments(parser) -> None:
     add_json_option(parser)
     parser.add_argument("--trace", metavar="OUT.csv", default=None,
                         help="write one row per sample: t, reference and actual x/y/z, DAC x/y/z, contour error")
+    add_tool_table_option(parser)
     parser.add_argument("--ff", action="store_true",
                         help="model-based feedforward (FF1 = 1/Kt, FF2 = tau_m/Kt) instead of the profile's")
 
@@ -28,8 +30,9 @@ def run(args) -> int:
     except ImportError as exc:
         raise CliError(f"cannot simulate yet: {exc}", EXIT_USAGE) from None
     start = default_start(profile)
+    machine = machine_data(profile, args.tool_table)
     try:
-        program = decode_file(args.file, profile, args.dialect, start=start)
+        program = decode_file(args.file, profile, args.dialect, start=start, machine=machine)
     except OSError as exc:
         raise CliError(f"cannot read {args.file}: {exc.strerror or exc}", EXIT_USAGE) from None
     if program.errors:

@@ -9,6 +9,8 @@ from console.commands.common import (EXIT_OK, EXIT_REFUSED, EXIT_USAGE, CliError
                                      add_json_option, add_profile_option, add_work_offset_option, emit_json,
                                      guarded, profile_or_exit, program_file_errors, work_offsets)
 
+from console.commands.machine_files import add_tool_table_option, machine_data
+
 PROGRESS_MIN_LINES = 50000      # below this a verify is over before a bar would be worth drawing
 
 
@@ -17,6 +19,7 @@ def add_arguments(parser) -> None:
     add_profile_option(parser)
     add_dialect_option(parser)
     add_work_offset_option(parser)
+    add_tool_table_option(parser)
     add_json_option(parser)
     parser.add_argument("--no-estimate", action="store_true",
                         help="skip the planner's run-time estimate (estimated_time_s is null)")
@@ -27,11 +30,12 @@ def run(args) -> int:
     profile = profile_or_exit(args.profile)
     from console.gcode import decode_file
     from console.gcode.verify import report_for
+    machine = machine_data(profile, args.tool_table)
     bar = _ProgressBar()
     try:
         with program_file_errors(args.file):
             program = decode_file(args.file, profile, args.dialect, progress=bar.update,
-                                  work_offsets=work_offsets(args))
+                                  work_offsets=work_offsets(args), machine=machine)
         bar.close()
         with bar.status("estimating the run time with the motion planner"):
             report = report_for(str(args.file), program, profile, estimate=not args.no_estimate)

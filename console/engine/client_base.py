@@ -102,13 +102,16 @@ class ClientBase:
             return Ack(0, False, "blocks must be a BLOCK_DTYPE array")
         return self.command("mdi", blocks=arr.tobytes())
 
-    def load_program(self, blocks, name: str = "program") -> Ack:
-        """Checks the blocks, then sends them in chunks; the Ack is the last chunk's (or the refusal)."""
+    def load_program(self, blocks, name: str = "program", tools: dict | None = None) -> Ack:
+        """Checks the blocks, then sends them in chunks; the Ack is the last chunk's (or the refusal).
+
+        tools: tool number -> tool table comment, carried by the M6 "tool_change" event.
+        """
         arr = np.asarray(blocks)
         problem = check_program(arr, self.profile)
         if problem:
             return Ack(0, False, problem)
-        ack = self.command("program_begin", program_name=name, total=len(arr))
+        ack = self.command("program_begin", program_name=name, total=len(arr), tools=dict(tools or {}))
         if not ack.ok:
             return ack
         for start in range(0, len(arr), CHUNK_BLOCKS):

@@ -15,8 +15,9 @@ PLANNER_TO_AUTO = {"RUNNING": AutoState.RUNNING, "HOLDING": AutoState.RUNNING, "
 class ProgramBuffer:
     """Blocks arrive in chunks into one preallocated array; complete once every block has come."""
 
-    def __init__(self, name: str, total: int):
+    def __init__(self, name: str, total: int, tools: dict | None = None):
         self.name = name
+        self.tools = tools or {}   # tool number -> tool table comment, for the M6 prompt
         self.blocks = np.zeros(total, dtype=BLOCK_DTYPE)
         self.filled = 0
         self.complete = False
@@ -126,8 +127,12 @@ class ProgramSource:
             eng.spindle_dir = (value > 0) - (value < 0)
         elif kind in ("stop", "optional_stop"):
             eng.emit("message", f"program stop (line {line}): resume to continue", line=int(line))
-        elif kind == "tool":
-            eng.emit("message", f"tool change to T{int(value)} (line {line})", line=int(line), tool=int(value))
+        elif kind == "tool":             # M6: the planner stopped; Cycle Start (resume) goes on
+            tool = int(value)
+            comment = (eng.program.tools.get(tool, "") if eng.program is not None and not self.mdi else "")
+            named = f" ({comment})" if comment else ""
+            eng.emit("tool_change", f"tool change (line {line}): put in T{tool}{named}, then Cycle Start",
+                     line=int(line), tool=tool, comment=comment)
         elif kind == "coolant":
             eng.emit("message", f"coolant {int(value)} (line {line})", line=int(line))
 

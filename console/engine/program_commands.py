@@ -11,14 +11,20 @@ from console.engine.validate import BlockRefused, check_run_limits, check_soft_l
 
 S = TaskState
 MAX_BLOCKS = 20_000_000
+TOOL_COMMENT_CHARS = 200   # an event must fit its shared-memory slot
 
 
-def program_begin(eng, program_name, total):
+def program_begin(eng, program_name, total, tools=None):
+    """tools: tool number -> tool table comment (the M6 "tool_change" event names the tool with it)."""
     need(eng, S.ESTOP, S.OFF, S.IDLE, S.FAULT, S.JOG, S.HOMING)
     total = int(total)
     if not 0 < total <= MAX_BLOCKS:
         raise Refused(f"a program needs 1..{MAX_BLOCKS} blocks, got {total}")
-    eng.program = ProgramBuffer(str(program_name), total)
+    try:
+        names = {int(k): str(v)[:TOOL_COMMENT_CHARS] for k, v in dict(tools or {}).items()}
+    except (TypeError, ValueError):
+        raise Refused("tools must map tool numbers to comments") from None
+    eng.program = ProgramBuffer(str(program_name), total, names)
     eng.touch_text()
 
 

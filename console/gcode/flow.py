@@ -180,8 +180,8 @@ class Flow:
         if kw == "do":
             return i + 1
         if kw == "repeat":
-            count = self.value(c, 0)
-            frame.repeats[i] = int(count) if count > 0 else 0
+            count = round(self.value(c, 0))         # half to even, as LinuxCNC's rs274 counts 2.5 as 2
+            frame.repeats[i] = max(count, 0)
             return i + 1 if frame.repeats[i] > 0 else s.jump(s.partner, i) + 1
         if kw == "endrepeat":
             start = s.opener[i]

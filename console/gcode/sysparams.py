@@ -122,6 +122,8 @@ def _named_table() -> dict:
         "_mist": bit(lambda s: getattr(s, "coolant", 0) & 2),
         "_call_level": lambda i: float(i.params.call_level),
         "_remap_level": lambda i: 0.0,
+        "_value": lambda i: i.params.globals.get("_value", 0.0),       # set by return / endsub only
+        "_value_returned": lambda i: i.params.globals.get("_value_returned", 0.0),
         "_task": lambda i: 1.0,          # what we decode is what runs (LinuxCNC's preview reads 0)
     }
     for k, axis in enumerate("xyz"):

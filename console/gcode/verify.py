@@ -46,12 +46,14 @@ class VerifyReport:
 
 
 def verify_program(path, profile, dialect: str | None = None, *, progress=None, start=(0.0, 0.0, 0.0),
-                   work_offsets=None, estimate: bool = True) -> VerifyReport:
+                   work_offsets=None, estimate: bool = True, machine=None) -> VerifyReport:
     """Decode the file (OSError propagates) and measure what the program would do.
 
     estimate=False skips the planner's time estimate (estimated_time_s stays null).
+    machine: the tool table and stored parameters (console.gcode.machine_data.MachineData).
     """
-    program = decode_file(path, profile, dialect, start=start, progress=progress, work_offsets=work_offsets)
+    program = decode_file(path, profile, dialect, start=start, progress=progress, work_offsets=work_offsets,
+                          machine=machine)
     return report_for(str(path), program, profile, start, estimate=estimate)
 
 

@@ -12,7 +12,7 @@ from console.motion.backlash import TakeupTracker, ramp_samples
 from console.motion.path import ArcPath, LinePath, path_of
 from console.motion.trapezoid import MIN_DELTA_BLU, accel_blu_per_sample2, rate_blu_per_sample
 
-_EVENT_NAMES = {Kind.SPINDLE: "spindle", Kind.COOLANT: "coolant", Kind.TOOL_CHANGE: "tool"}   # block kind -> event
+_EVENT_NAMES = {Kind.SPINDLE: "spindle", Kind.COOLANT: "coolant"}   # block kind -> event (M6: a stop, below)
 PATH_MODES = {"G61.1": 0, "G61": 1, "G64": 2}    # op.mode: exact stop (the seed's), exact path, blend
 LOOKAHEAD_BLOCKS = 8        # Fig. 3.8's next move is looked for this many blocks ahead at most
 
@@ -126,10 +126,11 @@ class OpStream:
             op.event = ("dwell", line, float(b["p"]))
             op.block_end = True
             return [op]
-        if kind in (Kind.STOP, Kind.OPTIONAL_STOP):
-            op = O.Op(O.STOP, line, j)
+        if kind in (Kind.STOP, Kind.OPTIONAL_STOP, Kind.TOOL_CHANGE):
+            op = O.Op(O.STOP, line, j)       # M6 is a manual tool change: a stop until Cycle Start
             op.optional = kind == Kind.OPTIONAL_STOP
-            op.event = ("optional_stop" if op.optional else "stop", line, 0.0)
+            op.event = ("tool", line, float(b["p"])) if kind == Kind.TOOL_CHANGE else \
+                ("optional_stop" if op.optional else "stop", line, 0.0)
             return [op]
         if kind == Kind.END:
             op = O.Op(O.END, line, j)

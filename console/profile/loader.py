@@ -111,6 +111,7 @@ def _build(root: Section, path: str, problems: list[str]) -> Profile:
         arc_tolerance=gcode.get_float("arc_tolerance", 0.002828 * scale, **bound("gcode.arc_tolerance", scale)),
         subroutine_path=_str_list(gcode, "subroutine_path"),
         loop_limit=gcode.get_int("loop_limit", 1_000_000, minval=100, maxval=1_000_000_000),
+        tool_table=gcode.get_str("tool_table", ""),
         accel=motion.get_float("accel_per_s2", **bound("motion.accel_per_s2", scale)),
         decel=motion.get_float("decel_per_s2", **bound("motion.decel_per_s2", scale)),
         max_feed=max_feed,

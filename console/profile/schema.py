@@ -136,7 +136,8 @@ class Profile:
     opcua: OpcUaSettings = field(default_factory=OpcUaSettings)
     max_program_mb: float = 256.0    # a program file above this is refused before reading
     subroutine_path: tuple[str, ...] = ()   # [gcode]: directories searched for O<name> call files
-    loop_limit: int = 1_000_000             # [gcode]: lines run beyond one pass of the file before E060
+    loop_limit: int = 1_000_000             # [gcode]: lines run beyond one pass of the file before E080
+    tool_table: str = ""                    # [gcode]: tool.tbl path ("" = NAME.tbl beside the user's profile)
     path_mode: str = "G61.1"                # [motion]: the mode a program starts in: G61.1, G61 or G64
     path_tolerance: float = 0.0             # [motion]: G64 P when the program gives none (units)
     naive_cam_tolerance: float = 0.0        # [motion]: G64 Q when the program gives none (units)

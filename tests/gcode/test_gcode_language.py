@@ -110,3 +110,15 @@ def test_fast_path_still_takes_plain_programs():
 def test_mdi_refuses_o_words_saying_why():
     program = MdiSession(MM, "ngc").execute("o100 call", (0.0, 0.0, 0.0))
     assert [e.code for e in program.errors] == ["E013"] and "MDI" in program.errors[0].message
+
+
+@pytest.mark.parametrize("count, runs", [("2.5", 2), ("2.7", 3), ("3.5", 4), ("0.4", 0), ("-1", 0)])
+def test_repeat_counts_round_as_linuxcnc(count, runs):
+    """rs274 -g ran these bodies 2, 3, 4, 0 and 0 times."""
+    program = decode_text(f"G21 G1 F100\no7 repeat [{count}]\nG91 G1 Y1\no7 endrepeat\nM2\n", MM, "ngc")
+    assert program.errors == [] and len(_ends(program)) == runs
+
+
+def test_value_and_value_returned_are_read_only():
+    program = decode_text("#<_value> = 1\nM2\n", MM, "ngc")
+    assert [e.code for e in program.errors] == ["E014"]

@@ -83,3 +83,9 @@ def _kind(mode: int) -> str:
 
 def _size(n: int) -> str:
     return f"{n / MB:.1f} MB" if n >= MB else f"{n} bytes"
+
+
+def read_program(path, profile) -> bytes:
+    """A part program's bytes, refused above the profile's gcode.max_program_mb or when not a regular file."""
+    limit_mb = getattr(profile, "max_program_mb", 256.0)
+    return read_bounded(path, int(limit_mb * MB), f"gcode.max_program_mb = {limit_mb:g} in the profile")

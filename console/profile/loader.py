@@ -105,7 +105,7 @@ def _build(root: Section, path: str, problems: list[str]) -> Profile:
         dac_bits=dac.get_int("bits", **_int(bound("dac.bits"))),
         dac_full_scale_v=dac.get_float("full_scale_v", **bound("dac.full_scale_v")),
         counter_bits=counter.get_int("bits", **_int(bound("counter.bits"))),
-        dialect=gcode.get_str("dialect", choices=("ngc", "rs274d")),
+        dialect=gcode.get_str("dialect", choices=("auto", "ngc", "rs274d")),
         implied_decimals=gcode.get_int("implied_decimals", 3, **_int(bound("gcode.implied_decimals"))),
         feed_implied_decimals=gcode.get_int("feed_implied_decimals", 0, **_int(bound("gcode.feed_implied_decimals"))),
         arc_tolerance=gcode.get_float("arc_tolerance", 0.002828 * scale, **bound("gcode.arc_tolerance", scale)),

@@ -169,3 +169,46 @@ async def test_touch_off_re_verifies_and_the_refusal_names_the_axis(engine):
         assert app.main.program.runnable
 
 
+
+
+async def test_a_held_arrow_stops_soon_after_the_last_key_repeat(engine, lc30a):
+    """Friction: jog run-on. Repeats at 30 Hz renew the jog; after the last one the engine stops the axis
+    within the keep-alive (jog_ttl_s) plus the deceleration, far less than the 0.4 s seen in the trial."""
+    client, app = engine
+    async with app.run_test(size=(80, 24)) as pilot:
+        await power_up_and_home(pilot, app, client)
+        for _ in range(30):                           # held for 1 s
+            await pilot.press("right")
+            await advance(pilot, app, client, 1 / 30)
+        released_x, released_t = client.status().commanded_pos[0], client.status().time_s
+        await until(pilot, app, client, lambda s: s.state == TaskState.IDLE, 5, poll_s=0.01)
+        status = client.status()
+        speed_per_s = app.main.jog.speed_per_min / 60.0
+        run_on = status.commanded_pos[0] - released_x
+        braking = speed_per_s ** 2 / (2 * lc30a.decel)      # what any stop at this speed costs
+        print(f"run-on {run_on:.4f} in in {status.time_s - released_t:.3f} s (braking alone {braking:.4f})")
+        assert run_on < braking + 0.2 * speed_per_s         # less than 0.2 s at speed before braking
+
+
+async def test_prediction_colours_the_preview_and_lists_lines_over_the_tolerance(lc30a, tmp_path):
+    """After verify the program runs on the simulated mill in a child process; the UI thread only draws."""
+    program = tmp_path / "corner.ngc"
+    program.write_text("G90 G20 F20\nG1 X1.0 Y0.5 Z-0.5\nG1 X1.0 Y1.5\nG1 X0.2 Y1.5\nG1 X0.2 Y0.5\nM2\n")
+    client = connect(lc30a, "sim", virtual=True)
+    app = make_app(client, lc30a, verify_in_process=False, predict=True)
+    try:
+        async with app.run_test(size=(160, 48)) as pilot:
+            await power_up_and_home(pilot, app, client)
+            app.main.dialect = "ngc"
+            await load(pilot, app, program)
+            await app.workers.wait_for_complete()
+            await pilot.pause()
+            await pilot.pause()
+            pred = app.main.query_one("#preview").prediction
+            assert pred is not None and not pred.failure and len(pred.points), log_text(app)
+            assert pred.max_error > 0 and set(pred.line_errors) <= {2, 3, 4, 5}
+            assert "PREDICTED" in widget_text(app, "#report-predict")
+            assert "prediction: max contour error" in log_text(app)
+            assert str(app.main.query_one("#preview").build()[0]).count(">tol") == 1   # the legend
+    finally:
+        client.close()

@@ -8,7 +8,7 @@ import numpy as np
 
 from console.calibration.backlash_stats import (BacklashStats, backlash_from_runs, backlash_stats,
                                                 first_motion, lost_motion)
-from console.calibration.machine import (at_rest, axis_index, command, home, power_on, run_program,
+from console.calibration.machine import (at_rest, axis_index, command, home, move_by, power_on, run_program,
                                          settle, table_reading, units_per_inch)
 from console.calibration.wizard import Step, Wizard, WizardError
 
@@ -64,7 +64,8 @@ class BacklashWizard(Wizard):
         watch = "the sensor watches the table" if self.auto else "press M when the dial gauge needle moves"
         return [
             Step("Measure backlash",
-                 f"{a} moves slowly + and then - until the table moves each way, at most {self.max_travel:.4f} {u} "
+                 f"{a} (if homed and near a soft limit, first moved {1.5 * self.max_travel:.4f} {u} inside it) "
+                 f"moves slowly + and then - until the table moves each way, at most {self.max_travel:.4f} {u} "
                  f"each way (the search limit); then {self.repeats} times + and back - by the gap found plus a "
                  f"margin ({self.slow_feed:g} {u}/min back); {watch}", self._measure),
             Step("Check with compensation on",
@@ -81,6 +82,7 @@ class BacklashWizard(Wizard):
     def _measure(self) -> Iterator[float]:
         yield from power_on(self.client)
         self._set_comp(False, self.profile.axes[self.axis].backlash)
+        yield from self._make_room()
         if self.auto:
             yield from self._find_gap()
         for n in range(self.repeats):
@@ -134,6 +136,19 @@ class BacklashWizard(Wizard):
             waited += period
         self.watching = False
         return np.array(motor), np.array(table), np.array(marks)
+
+    def _make_room(self) -> Iterator[float]:
+        """A homed axis near a soft limit first moves inside by the search limit and a margin, so both runs fit."""
+        status = self.client.status()
+        if not status.homed[self.i]:
+            return                               # unhomed jogs are not bounded by the soft limits
+        ax = self.profile.axes[self.axis]
+        room = 1.5 * self.max_travel
+        pos = status.machine_pos[self.i]
+        target = min(max(pos, ax.soft_min + room), ax.soft_max - room)
+        if abs(target - pos) > 1e-9:
+            self.note(f"{self.axis} moves to {target:.4f} first: room for the search both ways")
+            yield from move_by(self.client, self.axis, target - pos, self.profile.jog_feed)
 
     def _find_gap(self) -> Iterator[float]:
         """Reverse until the table moves: + first (the gap may be on either side), then - for the gap.

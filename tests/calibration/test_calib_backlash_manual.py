@@ -26,8 +26,9 @@ def test_a_late_mark_costs_no_accuracy(late_by):
             marks += 1
     assert w.state == "waiting" and w.index == 1, w.error
     assert marks >= 2
-    assert all(abs(v - 0.0010) <= 1e-4 + 1e-12 for v in w.samples)   # one reading each: +-1 count
-    assert abs(w.stats.proposal - 0.0010) <= 1e-4 + 1e-12
+    truth = profile.sim.axes["z"].backlash
+    assert all(abs(v - truth) <= 1e-4 + 1e-12 for v in w.samples)   # one reading each: +-1 count
+    assert abs(w.stats.proposal - truth) <= 1e-4 + 1e-12
     client.close()
 
 
@@ -73,7 +74,7 @@ def test_manual_mode_without_a_readable_gauge_counts_to_the_mark():
         elif vel < 0 and dial < top - 0.0001 and not w._marked:
             w.mark()
     assert w.state == "waiting" and not w.has_sensor, w.error
-    assert abs(w.samples[0] - 0.0010) <= 2e-4                  # a plain count: a little late
+    assert abs(w.samples[0] - profile.sim.axes["z"].backlash) <= 2e-4   # a plain count: a little late
     assert w.run_to_end() == "done"
     assert w.result()["residual"] is None
     real.close()

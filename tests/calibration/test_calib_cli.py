@@ -23,20 +23,63 @@ def test_backlash_auto_matches_the_sim_and_compensation_leaves_little(capsys, ax
     out = run_json(capsys, "backlash", "--axis", axis, "--auto", "--repeats", "2")
     assert list(out) == ["axis", "backlash", "spread", "samples", "residual"]
     assert out["axis"] == axis and out["samples"] == 2
-    assert abs(out["backlash"] - LC30A.sim.axes[axis].backlash) <= 1e-4
-    assert 0 <= out["residual"] <= 1e-4
+    truth, blu = LC30A.sim.axes[axis].backlash, LC30A.axes[axis].units_per_count
+    assert LC30A.axes[axis].backlash != truth                     # the profile starts from a wrong value
+    assert abs(out["backlash"] - truth) <= 2 * blu + 1e-12
+    # X's screw has a pitch error: over the gap the lead changes by up to 2 pi A / P x gap (~0.8 BLU)
+    assert 0 <= out["residual"] <= 2 * blu
     assert 0 <= out["spread"] < 1e-4
+
+
+def test_backlash_from_zero_finds_the_true_gap(capsys, lc30a_copy):
+    # the old wizard reversed 3x the profile's value: with 0 it never crossed the gap
+    path = lc30a_copy({"axes.x.backlash": 0.0})
+    out = run_json(capsys, "backlash", "--axis", "x", "--auto", "--repeats", "2", "--profile", str(path))
+    assert abs(out["backlash"] - LC30A.sim.axes["x"].backlash) <= 2e-4
+
+
+def test_backlash_larger_than_the_search_limit_is_refused_with_the_limit(capsys):
+    code = main(["calibrate", "backlash", "--axis", "y", "--auto", "--repeats", "1", "--max-travel", "0.02"])
+    err = capsys.readouterr().err
+    assert code == 1 and "did not move within 0.0200 in" in err and "Traceback" not in err
 
 
 def test_tau_within_five_percent_on_every_axis(capsys):
     out = run_json(capsys, "tau")
     for axis in "xyz":
         truth = LC30A.sim.axes[axis].tau_s
+        assert LC30A.axes[axis].drive.tau_s != truth                  # the profile's tau is not the answer
         assert abs(out[axis]["tau_s"] - truth) <= 0.05 * truth
         assert out[axis]["sim_tau_s"] == truth
-    # the true drive gains: X +1%, Y -1% (lc30a [sim])
-    assert out["x"]["kt_per_s"] == pytest.approx(37.109 * 1.01, rel=0.005)
-    assert out["y"]["kt_per_s"] == pytest.approx(37.109 * 0.99, rel=0.005)
+        # the true drive gains of lc30a's [sim], not the profile's 2850 rpm
+        gain = LC30A.sim.axes[axis].rpm_at_full_scale / LC30A.axes[axis].drive.rpm_at_full_scale
+        assert out[axis]["kt_per_s"] == pytest.approx(LC30A.axis_model(axis).kt_per_s * gain, rel=0.005)
+        assert out[axis]["friction_v"] == pytest.approx(LC30A.sim.axes[axis].friction_v, abs=0.01)
+
+
+def test_tau_compares_with_the_sim_only_on_the_simulated_card():
+    import dataclasses
+
+    from console.calibration.tau import TauWizard
+    from console.engine import connect
+
+    class SerialLooking:
+        def __init__(self, client):
+            self._c = client
+
+        def __getattr__(self, name):
+            return getattr(self._c, name)
+
+        def status(self):
+            return dataclasses.replace(self._c.status(), card="serial")
+
+    real = connect(LC30A, "sim", virtual=True)
+    w = TauWizard(SerialLooking(real), LC30A, ("x",), save=False)
+    assert w.run_to_end(sleep=real.sleep) == "done"
+    entry = w.result()["x"]
+    assert "sim_tau_s" not in entry and "tau_error_pct" not in entry
+    assert abs(entry["tau_s"] - LC30A.sim.axes["x"].tau_s) <= 0.05 * LC30A.sim.axes["x"].tau_s
+    real.close()
 
 
 def test_tau_flags_current_limited_steps(capsys, lc30a_copy):
@@ -46,7 +89,7 @@ def test_tau_flags_current_limited_steps(capsys, lc30a_copy):
     out = run_json(capsys, "tau", "--axis", "x", "--profile", str(path))["x"]
     limited = [s["dac_counts"] for s in out["steps"] if s["current_limited"]]
     assert limited and min(limited) > 32 and 127 in limited
-    assert abs(out["tau_s"] - 0.030) <= 0.05 * 0.030
+    assert abs(out["tau_s"] - LC30A.sim.axes["x"].tau_s) <= 0.05 * LC30A.sim.axes["x"].tau_s
 
 
 def test_tau_on_bench_mill_mm_whose_drive_cannot_brake_inside_min_ferror(capsys):
@@ -60,7 +103,7 @@ def test_tau_on_bench_mill_mm_whose_drive_cannot_brake_inside_min_ferror(capsys)
 
 def test_gains_matched_within_half_a_percent(capsys):
     out = run_json(capsys, "gains")
-    assert out["mismatch_before_pct"] > 1.5          # lc30a's sim drives are +-1%
+    assert out["mismatch_before_pct"] > 1.5          # lc30a's sim drives: X +1.5%, Y -1%
     assert out["mismatch_after_pct"] < 0.5
     assert out["gain_factor"]["x"] < 1.0 < out["gain_factor"]["y"]
     before, after = out["contour_error"]["before"], out["contour_error"]["after"]
@@ -68,13 +111,17 @@ def test_gains_matched_within_half_a_percent(capsys):
     assert after["circle_max"] < before["circle_max"]
 
 
-def test_pid_matches_the_seed(capsys):
+def test_pid_designs_from_the_measured_drive(capsys):
+    # the design comes from open-loop steps on the machine, not from the profile's 2850 rpm and 30 ms
     out = run_json(capsys, "pid", "--axis", "x")["x"]
-    assert out["kt_per_s"] == pytest.approx(37.1, abs=0.05)
-    assert out["crossover_rad_s"] == pytest.approx(35.2, abs=0.05)
-    assert out["bandwidth_hz"] == pytest.approx(5.6, abs=0.01)
-    assert out["recommended_sample_hz"] == 112
-    assert (out["kp"], out["ki"], out["kd_s"]) == (1.0, 0.0, 0.03)
+    sim = LC30A.sim.axes["x"]
+    true_kt = LC30A.axis_model("x").kt_per_s * sim.rpm_at_full_scale / LC30A.axes["x"].drive.rpm_at_full_scale
+    assert out["model"] == "measured"
+    assert out["kt_per_s"] == pytest.approx(true_kt, rel=0.005)
+    assert out["tau_s"] == pytest.approx(sim.tau_s, rel=0.05)
+    assert out["kp"] == 1.0 and out["ki"] == 0.0
+    assert out["kd_s"] == pytest.approx(out["tau_s"], rel=1e-6)          # pole-zero cancellation
+    assert out["crossover_rad_s"] == pytest.approx((true_kt / sim.tau_s) ** 0.5, rel=0.03)
     # the measured step follows the prediction and, critically damped, hardly overshoots
     assert out["step_rms_diff"] < 2e-4
     assert out["step_overshoot_measured"] <= 1e-4
@@ -95,7 +142,7 @@ def test_save_is_atomic_and_keeps_the_previous_file(capsys, lc30a_copy):
     assert out["saved"] == str(path)
     assert path.with_name("mill.toml.bak").read_bytes() == original
     saved = load_profile(path)
-    assert saved.axes["x"].drive.tau_s == pytest.approx(0.030, rel=0.05)
+    assert saved.axes["x"].drive.tau_s == pytest.approx(LC30A.sim.axes["x"].tau_s, rel=0.05)
     assert saved.axes["y"].drive.tau_s == 0.030                 # only X was measured
     assert "# §2.3.2" in path.read_text()                        # comments kept
 
@@ -118,7 +165,8 @@ def test_help_lists_every_wizard(capsys):
         main(["calibrate", "--help"])
     out, _ = capsys.readouterr()
     assert exc.value.code == 0
-    assert all(name in out for name in ("backlash", "tau", "gains", "pid", "pitch"))
+    assert all(name in out for name in ("backlash", "tau", "gains", "pid", "pitch", "encoder", "homing",
+                                        "ballbar", "commission"))
     assert "0.5%" in out
 
 

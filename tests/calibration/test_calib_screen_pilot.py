@@ -71,7 +71,7 @@ async def test_backlash_wizard_walks_to_a_saved_profile(setup):
         await _until(pilot, lambda: w.state == "done")
         assert screen.outcome == "saved"
     saved = load_profile(path)
-    assert saved.axes["z"].backlash == pytest.approx(0.0010, abs=1e-9)
+    assert saved.axes["z"].backlash == pytest.approx(profile.sim.axes["z"].backlash, abs=1e-9)
     assert path.with_name("mill.toml.bak").read_bytes() == original
     assert w.result()["residual"] <= 1e-4
 
@@ -126,7 +126,7 @@ async def test_tau_then_pid_designs_from_the_measured_drive(setup):
         await _until(pilot, lambda: p.index == 2 and p.state == "waiting")
         plot = str(screen.query_one("#cal-plot").render())
         assert "magnitude dB" in plot and "measured" in plot
-        assert abs(p.designs["x"].tau_s - 0.030) < 0.0015
+        assert abs(p.designs["x"].tau_s - profile.sim.axes["x"].tau_s) < 0.0015
         await pilot.press("escape")
     assert path.read_bytes() == original                # nothing was saved
 

@@ -14,6 +14,7 @@ from console.calibration.textplot import plot_lines
 from console.calibration.wizard import Step, Wizard, WizardError
 
 DWELL_S = 0.3            # at each point: the loop settles, then the last sample is read
+SAFE_Z_INCH = 0.1        # a traverse of X or Y runs with Z at least this far below its top (the soft maximum)
 
 
 class PitchWizard(Wizard):
@@ -34,6 +35,9 @@ class PitchWizard(Wizard):
         self.start = math.ceil((ax.soft_min + self.margin) / grid - 1e-9) * grid if start is None else start
         self.end = math.floor((ax.soft_max - self.margin) / grid + 1e-9) * grid if end is None else end
         self.feed = profile.jog_feed
+        # The table traverses its whole travel: a tool left at cut depth would plough through the work.
+        # The operator's yes to the step is consent to raise Z first (never lower it).
+        self.safe_z = profile.axes["z"].soft_max - SAFE_Z_INCH * per_inch if axis != "z" else None
         if not self.end - self.start >= self.spacing > 0:
             raise ValueError(f"pitch map from {self.start:g} to {self.end:g} every {self.spacing:g}: "
                              "the end must be at least one spacing above the start")
@@ -48,9 +52,11 @@ class PitchWizard(Wizard):
     def build_steps(self) -> list[Step]:
         a, u = self.axis.upper(), self.profile.unit_name
         span = f"{self.start:g}..{self.end:g} {u}"
+        raise_z = (f"Z rises to Z{self.safe_z:g} first if it is lower (a safe height above the work), then "
+                   if self.safe_z is not None else "")
         return [
             Step("Traverse both ways without a map",
-                 f"{a} homes if needed, then moves over {span} in + and back in -, stopping at "
+                 f"{raise_z}{a} homes if needed, then moves over {span} in + and back in -, stopping at "
                  f"{len(self.nodes)} points, at {self.feed:g} {u}/min", self._measure),
             Step("Apply the map and re-measure",
                  f"{a} moves over {span} again in both directions with the new map, stopping at "
@@ -67,6 +73,8 @@ class PitchWizard(Wizard):
         """
         letter = self.axis.upper()
         lines, stops = ["G90"], {}
+        if self.safe_z is not None and self.client.status().commanded_pos[2] < self.safe_z - 1e-9:
+            lines.append(f"G1 Z{self.safe_z:.6f} F{self.feed:g}")     # up first, alone, before the table moves
         for direction, order in ((1, where), (-1, where[::-1])):
             lines.append(f"G1 {letter}{order[0] - direction * self.margin:.6f} F{self.feed:g}")
             for p in order:

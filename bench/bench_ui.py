@@ -1,8 +1,10 @@
-"""UI benchmark: DRO refresh rate and UI-process CPU while the engine runs at 1 kHz (bench-mill-mm)."""
+"""UI benchmark: DRO refresh rate and UI-process CPU while the engine runs at 1 kHz (bench-mill-mm)
+and the contour-error prediction of a verified program runs in the background."""
 
 from __future__ import annotations
 
 import asyncio
+import math
 import time
 
 from console.profile import load_profile
@@ -21,19 +23,55 @@ def _client(profile):
         return connect(profile, "sim", virtual=True), True
 
 
+def _long_program(path, profile) -> None:
+    """A 3000-segment spiral inside the bench mill's travel: its prediction outlasts the measurement."""
+    lo = [profile.axes[a].soft_min for a in "xy"]
+    hi = [profile.axes[a].soft_max for a in "xy"]
+    cx, cy = (lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2
+    r_max = 0.4 * min(hi[0] - lo[0], hi[1] - lo[1])
+    lines = ["G90 G21 F2000"]
+    for k in range(3000):
+        a, r = k * 0.05, r_max * (0.2 + 0.8 * k / 3000)
+        lines.append(f"G1 X{cx + r * math.cos(a):.3f} Y{cy + r * math.sin(a):.3f}")
+    lines.append("M2")
+    path.write_text("\n".join(lines) + "\n")
+
+
+def _start_prediction(app, profile) -> None:
+    import tempfile
+    from pathlib import Path
+
+    from console.gcode.verify import verify_program
+    from console.ui.rules import LoadedProgram
+    path = Path(tempfile.mkdtemp()) / "spiral.ngc"
+    _long_program(path, profile)
+    start = app.link.snapshot.status.machine_pos
+    report = verify_program(path, profile, "ngc", start=start, estimate=False)
+    app.main.program = LoadedProgram(str(path), [], report, "verified")
+    app.main.start_prediction()
+
+
+def _predicting(app) -> bool:
+    job = app.main.prediction
+    child = getattr(job, "_child", None)
+    return child is not None and child.poll() is None
+
+
 async def _measure(profile, size, seconds: float) -> dict:
     from console.ui.app import MillApp
     from console.ui.link import ThreadLink
 
     client, virtual = _client(profile)
-    app = MillApp(ThreadLink(client, virtual=virtual), profile)
+    app = MillApp(ThreadLink(client, virtual=virtual), profile, persist=False)
     try:
         async with app.run_test(size=size) as pilot:
             for key in ("f1", "f2"):
                 await pilot.press(key)
                 await asyncio.sleep(0.3)
             dro, plot = app.main.query_one("#dro"), app.main.query_one("#plot")
+            _start_prediction(app, profile)
             await asyncio.sleep(0.5)
+            predicting_at_start = _predicting(app)
             renders0, redraws0, polls0 = dro.renders, plot.redraws, app.main._polls
             xs = [app.link.snapshot.status.machine_pos[0]]
             cpu0, wall0 = time.process_time(), time.perf_counter()
@@ -48,6 +86,7 @@ async def _measure(profile, size, seconds: float) -> dict:
                 xs.append(app.link.snapshot.status.machine_pos[0])
             wall = time.perf_counter() - wall0
             cpu = time.process_time() - cpu0
+            predicting = predicting_at_start and _predicting(app)
             status = app.link.snapshot.status
             polls = app.main._polls
             travel = max(xs) - min(xs)
@@ -55,7 +94,7 @@ async def _measure(profile, size, seconds: float) -> dict:
                     "dro_hz": (dro.renders - renders0) / wall, "plot_hz": (plot.redraws - redraws0) / wall,
                     "cpu_pct": 100.0 * cpu / wall, "poll_hz": (polls - polls0) / wall,
                     "travel": travel, "engine_hz": status.loop.rate_hz,
-                    "policy": status.loop.policy, "state": status.state.value}
+                    "policy": status.loop.policy, "state": status.state.value, "predicting": predicting}
     finally:
         client.close()
 
@@ -70,12 +109,14 @@ def run(quick: bool = False) -> None:
           f"{'engine Hz':>10} {'X range':>8}  engine")
     for r in rows:
         where = "in UI process (virtual, CPU included)" if r["virtual"] else f"own process ({r['policy']})"
+        pred = "prediction running throughout" if r["predicting"] else "PREDICTION NOT RUNNING throughout"
         print(f"{r['size']:>8} {r['dro_hz']:>14.1f} {r['plot_hz']:>14.1f} {r['cpu_pct']:>14.1f} "
-              f"{r['engine_hz']:>10.0f} {r['travel']:>8.2f}  {where}; state {r['state']}")
+              f"{r['engine_hz']:>10.0f} {r['travel']:>8.2f}  {where}; state {r['state']}; {pred}")
     worst_hz = min(r["dro_hz"] for r in rows)
     worst_cpu = max(r["cpu_pct"] for r in rows)
     print("(DRO refresh = repaints of the DRO widget, which repaints only when a shown value changes; "
-          "UI CPU = time.process_time of the UI process: Textual, the engine thread, the client)")
+          "UI CPU = time.process_time of the UI process: Textual, the engine thread, the client; the "
+          "prediction's simulation runs in a child process, niced, and is not counted)")
     print(f"goal: >= {GOAL_REFRESH_HZ:.0f} refreshes/s -> {'met' if worst_hz >= GOAL_REFRESH_HZ else 'MISSED'}"
           f" ({worst_hz:.1f}); < {GOAL_CPU_PCT:.0f}% of one core -> "
           f"{'met' if worst_cpu < GOAL_CPU_PCT else 'MISSED'} ({worst_cpu:.1f}%)")

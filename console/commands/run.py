@@ -241,7 +241,15 @@ def _result(ok, blocks, sim_time_s, ferr_max, st, faults) -> dict:
     return {"ok": bool(ok), "blocks": int(len(blocks)), "sim_time_s": float(sim_time_s),
             "max_following_error": {a: float(v) for a, v in zip(AXES, ferr_max)},
             "final_position": {a: float(v) for a, v in zip(AXES, st.machine_pos)},
-            "faults": list(faults)}
+            "faults": list(faults), **_frame_gaps(st)}
+
+
+def _frame_gaps(st) -> dict:
+    """The longest wall-clock gap between two frames the engine sent its card (issue 20): over the
+    whole command (homing included), over the program, and per task state the gap began in."""
+    return {"max_frame_gap_ms": round(float(st.max_frame_gap_ms), 2),
+            "program_frame_gap_ms": round(float(st.run_frame_gap_ms), 2),
+            "frame_gap_by_state_ms": dict(st.frame_gaps_ms)}
 
 
 def _print(result: dict, profile) -> None:
@@ -251,5 +259,7 @@ def _print(result: dict, profile) -> None:
     out.write(f"{'ok' if result['ok'] else 'NOT OK'}: {result['blocks']} blocks in {result['sim_time_s']:.2f} s\n")
     out.write(f"max following error  x {fe['x']:.5f}  y {fe['y']:.5f}  z {fe['z']:.5f} {u}\n")
     out.write(f"final position       x {fp['x']:.5f}  y {fp['y']:.5f}  z {fp['z']:.5f} {u}\n")
+    out.write(f"longest frame gap    {result['max_frame_gap_ms']:.1f} ms "
+              f"(program {result['program_frame_gap_ms']:.1f} ms)\n")
     for f in result["faults"]:
         out.write(f"fault: {f}\n")

@@ -95,6 +95,11 @@ class Status:
     program_name: str = ""
     estop_input: bool = False              # the card's hardware E-stop chain is open
     limits: tuple[str, ...] = ()           # active limit switches, e.g. ("x-",)
+    # longest gap between two frames sent to the card, wall clock (issue 20): since the engine
+    # started, since the last program start, and per task state it began in (("AUTO:STOPPED", ms), ...)
+    max_frame_gap_ms: float = 0.0
+    run_frame_gap_ms: float = 0.0
+    frame_gaps_ms: tuple[tuple[str, float], ...] = ()
 
 
 @dataclass(frozen=True)

@@ -9,6 +9,7 @@ import numpy as np
 
 from console.engine.api import AutoState, TaskState
 from console.engine.faults import FaultMonitor
+from console.engine.frame_gap import FrameGaps
 from console.engine.pitch import PitchComp
 from console.profile import AXES
 from console.servo.counter import CounterUnwrapper
@@ -82,6 +83,8 @@ class Engine:
         self.events: deque = deque(maxlen=EVENT_BACKLOG)
         self.text_gen = 0                    # bumps when a text field of the status changes
         self.policy = "virtual"
+        watchdog_s = getattr(card, "watchdog_s", None)      # the serial card's; the SimCard has none
+        self.frame_gaps = FrameGaps(None if watchdog_s is None else 0.5 * watchdog_s)
         self.backlash_mode_configured = profile.backlash_mode
         self.planner_factory = None          # tests may swap the motion planner
         from console.gcode.canon import BLOCK_DTYPE
@@ -199,7 +202,15 @@ class Engine:
             self.card.write(self.dac, self.enabled)
         except Exception as exc:
             self._lost_card(f"{type(exc).__name__}: {exc}")
+        self._note_frame_gap()
         self._measure_feed()
+
+    def _note_frame_gap(self) -> None:
+        """The card's watchdog counts real time between frames: a gap near it is warned about (issue 20)."""
+        gap_s = self.frame_gaps.sent(self.state, self.auto_state)
+        if gap_s:
+            self.emit("warning", self.frame_gaps.warning_text(gap_s), gap_ms=round(gap_s * 1e3, 2),
+                      state=self.frame_gaps.began_in)
 
     def _seat(self, raw) -> None:
         """First sample: the power-up position reads zero on every axis (nothing homed yet)."""

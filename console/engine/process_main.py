@@ -13,26 +13,36 @@ from console.engine.client_base import CLIENT_TIMEOUT_S, HeartbeatWatch
 from console.engine.cycle import Engine
 from console.engine.dispatch import handle
 from console.engine.ipc import CLIENT_BEAT, CMDS_SENT, ENGINE_PID, OVERRUNS, READY, STOP, EngineShm
-from console.engine.rt import freeze_collector, setup_realtime, wait_until
+from console.engine.rt import freeze_collector, leave_realtime, setup_realtime, wait_until
 from console.engine.status_layout import VECTOR_LEN, pack, texts
 
 COMMANDS_PER_SAMPLE = 4      # at most this many queued commands are handled in one sample
+COMMAND_SHARE = 0.5          # and none is started later than this fraction of the period after its start
 LINGER_AFTER_CLIENT_S = 1.0  # the client is gone and the machine is off: exit after this
+
+
+def preload() -> None:
+    """Import now what the loop would otherwise import on first use (the planner, at the first run or
+    MDI): an import inside the loop is tens of ms without a frame to the card (issue 20)."""
+    import console.motion  # noqa: F401
 
 
 def engine_main(profile, card_spec: str, shm_name: str, conn, options: dict) -> None:
     """Entry point of the spawned process (must stay importable without the UI or python-control)."""
     shm = EngineShm.attach(shm_name, profile.sample_hz)
     try:
-        policy, warning = ("normal (real time not requested)", "") if not options.get("realtime", True) \
-            else setup_realtime(options.get("cpu"), options.get("priority", 50))
         try:
+            preload()
             card = open_card(card_spec, profile)
             card.open()
             eng = Engine(profile, card)
         except Exception as exc:             # tell the client why, instead of a bare exit code
             conn.send((0, False, f"{type(exc).__name__}: {exc}"))
             return
+        # Real time only now: the start-up above is a CPU burst that, at SCHED_FIFO on the shared
+        # CPU, would hold off every other engine there for as long (issue 20).
+        policy, warning = ("normal (real time not requested)", "") if not options.get("realtime", True) \
+            else setup_realtime(options.get("cpu"), options.get("priority", 50))
         eng.policy = policy
         if warning:
             eng.emit("warning", f"engine: {warning}")
@@ -48,12 +58,15 @@ def engine_main(profile, card_spec: str, shm_name: str, conn, options: dict) -> 
             shm.close()
 
 
-def _handle_commands(eng, conn, acks: list, pending: int) -> bool:
+def _handle_commands(eng, conn, acks: list, pending: int, until_s: float, clock) -> bool:
     """Up to COMMANDS_PER_SAMPLE of the `pending` commands (seq, name, args); acks wait in `acks`.
 
-    Returns False to shut down.
+    One at least; no further one once clock() passes until_s: the rest wait in the pipe for the next
+    sample, so that this one's frame goes out on time. Returns False to shut down.
     """
-    for _ in range(min(pending, COMMANDS_PER_SAMPLE)):
+    for k in range(min(pending, COMMANDS_PER_SAMPLE)):
+        if k and clock() > until_s:
+            break
         try:
             seq, name, args = conn.recv()
         except (EOFError, OSError):
@@ -95,6 +108,7 @@ def _publish(eng, shm, vec, text_gen) -> int:
 
 def _loop(eng, shm, conn) -> None:
     period_s = eng.period_s
+    command_s = COMMAND_SHARE * period_s
     vec = np.zeros(VECTOR_LEN)
     ctrl = shm.ctrl
     clock = time.perf_counter
@@ -118,7 +132,7 @@ def _loop(eng, shm, conn) -> None:
         pending = int(ctrl[CMDS_SENT]) - received
         running = True
         if pending:                                      # step 7: a few commands, then publish
-            running = _handle_commands(eng, conn, acks, pending)
+            running = _handle_commands(eng, conn, acks, pending, deadline + command_s, clock)
             received += len(acks)
         text_gen = _publish(eng, shm, vec, text_gen)
         if acks:
@@ -149,3 +163,4 @@ def _shutdown(eng) -> None:
         eng.card.close()
     except Exception:
         pass
+    leave_realtime()        # the interpreter's teardown must not run at SCHED_FIFO (see engine_main)

@@ -81,6 +81,7 @@ def _start(eng, from_line: int, single_block: bool) -> None:
     except (ValueError, RuntimeError) as exc:
         raise Refused(f"planner refused the program: {exc}") from None
     eng.set_state(S.AUTO, AutoState.RUNNING)
+    eng.frame_gaps.new_run()
 
 
 def run(eng, from_line=0):

@@ -37,6 +37,15 @@ def setup_realtime(cpu: int | None = None, priority: int = FIFO_PRIORITY) -> tup
     return (policy if not warning else f"{policy} (warning: {warning})"), warning
 
 
+def leave_realtime() -> None:
+    """Back to normal priority: the interpreter's teardown is a long CPU burst that, at SCHED_FIFO,
+    would hold off every other real-time task on this CPU (other engines, the pty's hand-off)."""
+    try:
+        os.sched_setscheduler(0, os.SCHED_OTHER, os.sched_param(0))
+    except (AttributeError, OSError):
+        pass
+
+
 def _set_timer_slack_ns(ns: int) -> None:
     """Linux PR_SET_TIMERSLACK: wake from sleep on time rather than up to 50 us late."""
     try:

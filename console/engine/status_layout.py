@@ -7,6 +7,7 @@ import math
 import numpy as np
 
 from console.engine.api import AutoState, LoopStats, Status, TaskState
+from console.engine.frame_gap import GAP_LABELS, gaps_by_label
 
 STATES = list(TaskState)
 AUTO_STATES = list(AutoState)
@@ -22,7 +23,8 @@ for _name, _len in (("heartbeat", 1), ("time_s", 1), ("state", 1), ("auto_state"
                     ("rapid_override", 1), ("single_block", 1), ("line", 1), ("block_index", 1),
                     ("blocks_total", 1), ("feed_cmd", 1), ("feed_actual", 1), ("distance_to_go", 1),
                     ("spindle_rpm", 1), ("spindle_dir", 1), ("text_gen", 1), ("estop_input", 1),
-                    ("rate_hz", 1)):
+                    ("rate_hz", 1), ("frame_gap_ms", 1), ("frame_gap_run_ms", 1),
+                    ("frame_gaps_ms", len(GAP_LABELS))):
     FIELDS[_name] = (_n, _len)
     _n += _len
 VECTOR_LEN = _n
@@ -37,11 +39,12 @@ def pack(eng, vec: np.ndarray) -> None:
     machine = (eng.actual - (eng.ref - eng.path_ref)).tolist()
     machine = [machine[0] - trim[0], machine[1] - trim[1], machine[2] - trim[2]]
     table = [math.nan if t is None else t for t in eng.table_pos]
+    gaps = eng.frame_gaps
     vec[:] = [eng.sample, eng.time_s, STATE_INDEX[eng.state], AUTO_INDEX[eng.auto_state], eng.enabled,
               *eng.homed, *machine, *eng.path_ref.tolist(), *eng.work_offset, *eng.ferr.tolist(), *eng.dac,
               *table, eng.feed_override, eng.rapid_override, eng.single_block, line, block, total, feed_cmd,
               eng.feed_actual, to_go, eng.spindle_rpm, eng.spindle_dir, eng.text_gen, eng.estop_input,
-              1.0 / eng.period_s]
+              1.0 / eng.period_s, gaps.max_s * 1e3, gaps.run_max_s * 1e3, *gaps.by_state_ms()]
 
 
 def texts(eng) -> dict:
@@ -87,4 +90,6 @@ def unpack(vec: np.ndarray, txt: dict, seq: int = 0, loop: LoopStats | None = No
         card=txt.get("card", ""), engine_alive=alive, motion=txt.get("motion", ""),
         program_name=txt.get("program_name", ""), estop_input=bool(vec[i["estop_input"]]),
         limits=tuple(txt.get("limits", ())),
+        max_frame_gap_ms=float(vec[i["frame_gap_ms"]]), run_frame_gap_ms=float(vec[i["frame_gap_run_ms"]]),
+        frame_gaps_ms=tuple(gaps_by_label(vec[i["frame_gaps_ms"]:i["frame_gaps_ms"] + len(GAP_LABELS)]).items()),
     )

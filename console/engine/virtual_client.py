@@ -99,12 +99,14 @@ class VirtualClient(ClientBase):
 
     def sleep(self, seconds: float) -> None:
         self.start()
+        self.engine.frame_gaps.pause()      # the pause since the last call is the caller's, not a gap
         for _ in range(max(0, int(round(seconds / self.engine.period_s)))):
             self._cycle()
 
     def cycles(self, n: int, overrun: bool = False) -> None:
         """Run exactly n samples (tests: overrun=True marks each as having missed its deadline)."""
         self.start()
+        self.engine.frame_gaps.pause()
         for _ in range(n):
             self._cycle(overrun)
 

@@ -35,7 +35,11 @@ def test_run_virtual_json_and_same_end_as_simulate(capsys, program, profile):
     code, out, err = _run(capsys, program, "--dialect", "ngc", "--virtual", "--json")
     assert code == 0, err
     result = json.loads(out)
-    assert set(result) == {"ok", "blocks", "sim_time_s", "max_following_error", "final_position", "faults"}
+    assert set(result) == {"ok", "blocks", "sim_time_s", "max_following_error", "final_position", "faults",
+                           "max_frame_gap_ms", "program_frame_gap_ms", "frame_gap_by_state_ms"}
+    # the virtual clock sends frames back to back within a sleep(): some gap, in the states it ran
+    assert result["max_frame_gap_ms"] >= result["program_frame_gap_ms"] > 0
+    assert {"HOMING", "AUTO:RUNNING"} <= set(result["frame_gap_by_state_ms"])
     assert result["ok"] and result["faults"] == [] and result["blocks"] > 0
     assert result["sim_time_s"] > 0
     ferr = result["max_following_error"]

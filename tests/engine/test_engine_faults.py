@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from console.engine import TaskState as S
+from console.engine.client_base import CLIENT_TIMEOUT_S
 
 
 def _fault_sample(client):
@@ -88,11 +89,21 @@ def test_card_lost_faults_and_unhomes(on):
 
 
 def test_card_exception_is_a_lost_card_not_a_crash(on):
+    assert on.jog_increment("x", 0.5).ok
+    on.sleep(1.0)
+    assert on.status().state == S.JOG and any(on.status().dac)     # driving when the card goes
+
     def broken():
         raise OSError("USB unplugged")
     on.card.inner.read = broken
     on.sleep(0.05)
-    assert on.status().fault == "card lost: OSError: USB unplugged"
+    st = on.status()
+    assert st.state == S.FAULT and st.fault == "card lost: OSError: USB unplugged"
+    sample, _ = _fault_sample(on)
+    _assert_zeroed_in_sample(on, sample)                  # DAC 0 and amps off in the sample that saw it
+    assert all(w[1:] == ([0, 0, 0], False) for w in on.card.writes[sample - 1:])   # and stays so
+    on.sleep(0.2)
+    assert on.engine.state == S.FAULT                     # the loop still runs: not a crash
 
 
 def test_limit_switch_trips(on):
@@ -119,16 +130,26 @@ def test_repeated_overruns_fault(on, profile):
     assert st.dac == (0, 0, 0)
 
 
-def test_killed_client_stops_motion(on, profile):
-    assert on.jog_increment("x", 2.0).ok
-    on.sleep(1.0)
-    assert on.engine.vel[0] > 0
-    on.drop_client()
-    on.sleep(1.5)
-    st = on.status()
-    assert st.state == S.OFF and not st.enabled
-    assert on.engine.ref[0] < 1.0            # stopped well short of the 2.0 target
-    assert any(e.kind == "warning" and "client lost" in e.text for e in on.events())
+def test_killed_client_stops_motion(homed):
+    """The client goes: the axis brakes at the profile's deceleration from where it was, far short of the target."""
+    profile = homed.profile
+    assert homed.set_jog_feed(24.0).ok
+    start = homed.engine.ref[0]
+    assert homed.jog_increment("x", 4.0).ok
+    homed.sleep(1.0)
+    v = float(homed.engine.vel[0])
+    assert v == pytest.approx(24.0 / 60.0, rel=0.05)         # at jog speed when the client goes
+    x_drop = float(homed.engine.ref[0])
+    homed.drop_client()
+    homed.sleep(CLIENT_TIMEOUT_S + 1.0)
+    st = homed.status()
+    assert st.state == S.OFF and not st.enabled and homed.engine.vel[0] == 0.0
+    braking = v * v / (2.0 * profile.decel)
+    travel = float(homed.engine.ref[0]) - x_drop            # at speed until the heartbeat is overdue, then braking
+    unnoticed = v * CLIENT_TIMEOUT_S
+    assert unnoticed + 0.8 * braking <= travel <= unnoticed + braking + 3 * v * profile.period_s
+    assert homed.engine.ref[0] < start + 4.0 - 1.0                        # nowhere near the target
+    assert any(e.kind == "warning" and "client lost" in e.text for e in homed.events())
 
 
 def test_a_failing_motion_source_faults_instead_of_killing_the_loop(on):

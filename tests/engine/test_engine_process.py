@@ -65,15 +65,19 @@ def test_killed_engine_is_reported(profile):
 
 
 def test_engine_stops_motion_when_client_heartbeat_stops(profile):
+    """The engine itself notices, stops the jog and drops the amps (state OFF, its warning), then exits cleanly."""
     client = connect(profile, "sim", virtual=False)
     try:
         assert client.estop_reset().ok and client.machine_on().ok
         assert client.jog_increment("x", 1.0).ok
         assert _wait(client, lambda s: s.state == S.JOG, 5.0)
         client.stop_heartbeat()
-        assert _wait(client, lambda s: s.state == S.OFF or not s.engine_alive, 10.0)
+        assert _wait(client, lambda s: s.state == S.OFF, 10.0)     # published by the engine: it did this
         st = client.status()
-        assert st.machine_pos[0] < 0.5 and not st.enabled
+        assert st.machine_pos[0] < 0.5 and not st.enabled and st.dac == (0, 0, 0)
+        assert any(e.kind == "warning" and "client lost" in e.text for e in client.events())
+        client.proc.join(10.0)
+        assert client.proc.exitcode == 0                          # it exited by itself, not a crash
     finally:
         client.close()
 
@@ -113,18 +117,30 @@ def test_a_bad_card_spec_fails_the_start_with_the_reason(profile):
 
 
 def test_engine_stops_and_exits_when_its_client_is_killed(tmp_path):
+    """kill -9 of the client mid-jog: the engine stops the axis, drops the amps, says why, exits (read from
+    its shared memory, which this test keeps mapped after the engine removed it)."""
+    import json
     import os
     import time
+
+    from console.engine.ipc import EngineShm
+    from console.engine.status_layout import unpack
     code = ("import os, time\n"
             "from console.profile import load_profile\n"
             "from console.engine import connect\n"
             "c = connect(load_profile('lc30a'), 'sim', virtual=False)\n"
             "c.estop_reset(); c.machine_on(); c.jog_increment('x', 1.0)\n"
-            "print(c.proc.pid, flush=True)\n"
+            "print(c.proc.pid, c.shm.name, flush=True)\n"
+            "input()\n"                                   # the test has mapped the memory
             "time.sleep(0.3)\n"
             "os.kill(os.getpid(), 9)\n")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
-    engine_pid = int(out.stdout.strip())
+    child = subprocess.Popen([sys.executable, "-c", code], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+    engine_pid, name = child.stdout.readline().split()
+    engine_pid = int(engine_pid)
+    shm = EngineShm.attach(name, 150.0)
+    child.stdin.write("\n")
+    child.stdin.flush()
+    child.wait(60)
 
     def gone() -> bool:
         try:
@@ -133,7 +149,16 @@ def test_engine_stops_and_exits_when_its_client_is_killed(tmp_path):
         except FileNotFoundError:
             return True
 
-    deadline = time.monotonic() + 20.0
-    while not gone() and time.monotonic() < deadline:
-        time.sleep(0.05)
-    assert gone(), "the engine outlived its killed client"
+    try:
+        deadline = time.monotonic() + 20.0
+        while not gone() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert gone(), "the engine outlived its killed client"
+        _, vec, text = shm.snapshot()
+        st = unpack(vec, json.loads(text) if text else {})
+        assert st.state == S.OFF and not st.enabled and st.dac == (0, 0, 0)
+        assert st.machine_pos[0] < 0.5                               # stopped short of the 1.0 target
+        _, events, _ = shm.take_events(0)
+        assert any(kind == "warning" and "client lost" in text for kind, _, text, _ in events)
+    finally:
+        shm.close()

@@ -12,6 +12,9 @@ _FUNCS = ("ABS", "ACOS", "ASIN", "ATAN", "COS", "EXP", "FIX", "FUP", "LN", "ROUN
           "EXISTS")
 # binary operators by precedence level (LinuxCNC: power, multiplicative, additive, relational, logical)
 _LEVELS = (("AND", "OR", "XOR"), ("EQ", "NE", "GT", "GE", "LT", "LE"), ("+", "-"), ("*", "/", "MOD"), ("**",))
+_PRECEDENCE = {op: level for level, ops in enumerate(_LEVELS) for op in ops}
+_OPERATOR = re.compile(r"\*\*|" + "|".join(re.escape(op) for op in _PRECEDENCE if op != "**"))
+_NAME = re.compile(r"[a-z0-9_]+")
 
 
 def parse_expression(s: str, pos: int, cols: list[int], params=None) -> tuple[float, int]:
@@ -57,31 +60,26 @@ class _Parser:
         self.depth += 1
         if self.depth > 50:
             self.fail(pos, "expression nested too deeply")
-        value, pos = self.binary(pos + 1, 0)
+        value, pos = self.binary(pos + 1)
         if pos >= len(self.s) or self.s[pos] != "]":
             self.fail(pos, "expression not closed with ']'")
         self.depth -= 1
         return value, pos + 1
 
-    def binary(self, pos: int, level: int) -> tuple[float, int]:
-        if level == len(_LEVELS):
-            return self.unary(pos)
-        left, pos = self.binary(pos, level + 1)
+    def binary(self, pos: int, min_prec: int = 0) -> tuple[float, int]:
+        """Precedence climbing: one regex match per operator, all operators left-associative (as LinuxCNC)."""
+        left, pos = self.unary(pos)
         while True:
-            op = self._operator(pos, _LEVELS[level])
-            if op is None:
+            m = _OPERATOR.match(self.s, pos)
+            if m is None:
                 return left, pos
-            right, after = self.binary(pos + len(op), level + 1)
+            op = m.group()
+            prec = _PRECEDENCE[op]
+            if prec < min_prec:
+                return left, pos
+            right, after = self.binary(m.end(), prec + 1)
             left = self.apply(op, left, right, pos)
             pos = after
-
-    def _operator(self, pos: int, ops: tuple[str, ...]) -> str | None:
-        for op in ops:                  # no operator of a level starts another of the same level
-            if self.s.startswith(op, pos):
-                if op == "*" and self.s.startswith("**", pos):
-                    continue
-                return op
-        return None
 
     def apply(self, op: str, a: float, b: float, pos: int) -> float:
         try:
@@ -142,7 +140,7 @@ class _Parser:
             if close < 0:
                 raise BlockError("E014", self.col(pos), "parameter name opened with '<' is not closed with '>'")
             name = s[pos + 2:close].lower()
-            if not name or not all(c.isalnum() or c == "_" for c in name) or not name.isascii():
+            if _NAME.fullmatch(name) is None:
                 raise BlockError("E014", self.col(pos), f"#<{name}> is not a parameter name (letters, digits, _)")
             self.depth -= 1
             return name, close + 1

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 import re
 from dataclasses import dataclass
@@ -32,6 +33,7 @@ class Line:
     tape_marker: bool = False
 
 
+@functools.lru_cache(maxsize=4096)       # loops and calls lex the same lines again
 def clean(raw: str) -> tuple[str, list[int], bool, bool]:
     """Drop comments and spaces, upper-case: (compact text, source column of each char, block delete, %)."""
     chars: list[str] = []

@@ -198,7 +198,9 @@ class Run:
         last = self.i == len(pieces) - 1
         if last:
             cap = stop_speed_blu(r, pc.dcl)
-        else:
+        elif pc.vend > r:                       # at vend this sample crosses: vend is the limit
+            cap = pc.vend
+        else:                                   # stay under the curve that reaches vend at the end
             a = PLAN_SHARE * pc.dcl
             cap = math.sqrt(a * a + pc.vend * pc.vend + 2.0 * a * r) - a
         if w > cap:

@@ -54,6 +54,8 @@ def axis_velocity(points, hz):
 
 def axis_acceleration(points, hz, start):
     """Largest |acceleration| per axis, units/s^2 (second differences, from rest at `start`)."""
+    if len(points) == 0:
+        return np.zeros(3)
     pts = np.vstack([start, start, points, points[-1:], points[-1:]])
     return np.abs(np.diff(pts, n=2, axis=0)).max(axis=0) * hz * hz
 

@@ -14,7 +14,7 @@ _FUNCS = ("ABS", "ACOS", "ASIN", "ATAN", "COS", "EXP", "FIX", "FUP", "LN", "ROUN
 _LEVELS = (("AND", "OR", "XOR"), ("EQ", "NE", "GT", "GE", "LT", "LE"), ("+", "-"), ("*", "/", "MOD"), ("**",))
 _PRECEDENCE = {op: level for level, ops in enumerate(_LEVELS) for op in ops}
 _OPERATOR = re.compile(r"\*\*|" + "|".join(re.escape(op) for op in _PRECEDENCE if op != "**"))
-_NAME = re.compile(r"[a-z0-9_]+")
+NAME = re.compile(r"[!-=?-~]+")     # LinuxCNC: any printable ASCII but '>' (spaces were dropped by the lexer)
 
 
 def parse_expression(s: str, pos: int, cols: list[int], params=None) -> tuple[float, int]:
@@ -140,8 +140,9 @@ class _Parser:
             if close < 0:
                 raise BlockError("E014", self.col(pos), "parameter name opened with '<' is not closed with '>'")
             name = s[pos + 2:close].lower()
-            if _NAME.fullmatch(name) is None:
-                raise BlockError("E014", self.col(pos), f"#<{name}> is not a parameter name (letters, digits, _)")
+            if NAME.fullmatch(name) is None:
+                raise BlockError("E014", self.col(pos), f"#<{name}> is not a parameter name "
+                                                        "(printable characters but '>')")
             self.depth -= 1
             return name, close + 1
         if pos + 1 >= len(s):

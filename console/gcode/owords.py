@@ -10,6 +10,7 @@ import re
 from dataclasses import dataclass
 
 from console.gcode.errors import BlockError
+from console.gcode.expr import NAME
 from console.gcode.lexer import clean
 
 KEYWORDS = ("ENDSUB", "ENDWHILE", "ENDREPEAT", "ENDIF", "ELSEIF", "ELSE", "SUB", "CALL", "RETURN", "IF",
@@ -83,8 +84,8 @@ def _oline(text: str, cols: list[int], pos: int) -> OLine:
         if close < 0:
             raise BlockError("E013", col, "O-word name opened with '<' is not closed with '>'")
         label = text[pos + 1:close].lower()
-        if not label or not all(c.isalnum() or c == "_" for c in label) or not label.isascii():
-            raise BlockError("E013", col, f"O<{label}> is not a valid O-word name (letters, digits, _)")
+        if NAME.fullmatch(label) is None:
+            raise BlockError("E013", col, f"O<{label}> is not a valid O-word name (printable characters but '>')")
         pos = close + 1
     else:
         m = _O_NUMBER.match(text, pos)

@@ -21,6 +21,8 @@ class SubFiles:
     def find(self, name: str, col: int) -> tuple[Path, list[str]]:
         if name in self.cache:
             return self.cache[name]
+        if "/" in name or "\\" in name or name.startswith("."):
+            raise BlockError("E081", col, f"O<{name}> cannot name a subroutine file: no '/', '\\' or leading '.'")
         for d in self.dirs:
             path = d / f"{name}.ngc"
             if path.is_file():

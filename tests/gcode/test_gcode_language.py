@@ -122,3 +122,19 @@ def test_repeat_counts_round_as_linuxcnc(count, runs):
 def test_value_and_value_returned_are_read_only():
     program = decode_text("#<_value> = 1\nM2\n", MM, "ngc")
     assert [e.code for e in program.errors] == ["E014"]
+
+
+def test_names_take_any_printable_character_but_the_closing_bracket():
+    """rs274 -g accepts #<tube-cut> and o<p-h> (corpus: plasmac/metric_pipe.ngc, probe-hole.ngc)."""
+    text = "#<tube-cut>=2\nG21 G1 X#<tube-cut> F100\no<p-h> sub\nG1 Z1\no<p-h> endsub\no<p-h> call\nM2\n"
+    program = decode_text(text, MM, "ngc")
+    assert program.errors == [] and _ends(program) == [(2.0, 0.0, 0.0), (2.0, 0.0, 1.0)]
+
+
+def test_a_file_subroutine_name_cannot_leave_the_search_path(tmp_path):
+    (tmp_path / "evil.ngc").write_text("o<evil> sub\nG1 X1\no<evil> endsub\n")
+    inner = tmp_path / "subs"
+    inner.mkdir()
+    profile = dataclasses.replace(MM, subroutine_path=(str(inner),))
+    program = decode_text("G21 G1 F100\no<../evil> call\nM2\n", profile, "ngc")
+    assert [e.code for e in program.errors] == ["E081"]

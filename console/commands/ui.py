@@ -18,6 +18,8 @@ def add_arguments(parser) -> None:
     parser.add_argument("--virtual", action="store_true",
                         help="run the engine in the UI process on a virtual clock paced by the wall clock "
                              "(default: the engine in its own real-time process)")
+    parser.add_argument("--opcua", default=None, metavar="HOST:PORT",
+                        help="serve the machine over OPC UA (anonymous read-only; F12 arms remote operation)")
 
 
 def open_client(profile, card: str, virtual: bool):
@@ -41,6 +43,22 @@ def open_client(profile, card: str, virtual: bool):
     return client, True, "in-process engine (virtual clock paced by the wall clock)"
 
 
+def _shopfloor(link, profile, listen: str | None, client):
+    """(server process, remote gate) for --opcua; the gate uses the link's locked client."""
+    if listen is None:
+        return None
+    from console.commands.opcua import listen_address
+    from console.profile import AXES
+    from console.shopfloor.attach import attach_server
+    host, port = listen_address(listen, profile)
+    start = tuple(profile.axes[a].homing.offset for a in AXES)
+    try:
+        return attach_server(link.shared_client(), profile, host, port, start)
+    except RuntimeError as exc:
+        client.close()
+        raise CliError(str(exc), EXIT_USAGE) from None
+
+
 @guarded
 def run(args) -> int:
     profile = profile_or_exit(args.profile)
@@ -51,9 +69,14 @@ def run(args) -> int:
     client, virtual, _note = open_client(profile, args.card, args.virtual)
     from console.ui.app import MillApp
     from console.ui.link import ThreadLink
+    link = ThreadLink(client, virtual=virtual)
+    shop = _shopfloor(link, profile, args.opcua, client)
     try:
-        MillApp(ThreadLink(client, virtual=virtual), profile, dialect=args.dialect, program=args.program).run()
+        MillApp(link, profile, dialect=args.dialect, program=args.program,
+                remote=shop[1] if shop else None).run()
     finally:
+        if shop:
+            shop[0].stop()
         try:
             client.close()
         except Exception as exc:  # closing a dead engine must not print a traceback

@@ -208,10 +208,7 @@ class Run:
             # keeps under the plan made before (it decelerates at PLAN_SHARE of it), so within geometry.
             w = cap if (cap >= v - pc.dcl or last) else v - pc.dcl
         if w > r and not last:
-            nxt = pieces[self.i + 1]
-            up, down = min(up, nxt.acl), min(down, nxt.dcl)
-            if pc.jump:
-                up, down = (1.0 - JUMP_SHARE) * up, (1.0 - JUMP_SHARE) * down
+            up, down = self._crossing_budget(w - r, up, down)
             if w > v + up:
                 w = v + up
             elif w < v - down and cap >= v - down:
@@ -244,6 +241,20 @@ class Run:
         if self.more and self.queued - self.s < self.horizon:
             self._fill()
         return False
+
+    def _crossing_budget(self, beyond: float, up: float, down: float):
+        """Acceleration budget of a sample that runs `beyond` BLU past this piece: every piece it touches."""
+        pieces, k = self.pieces, self.i
+        last = len(pieces) - 1
+        while True:
+            if pieces[k].jump:
+                up, down = (1.0 - JUMP_SHARE) * up, (1.0 - JUMP_SHARE) * down
+            k += 1
+            nxt = pieces[k]
+            up, down = min(up, nxt.acl), min(down, nxt.dcl)
+            if beyond <= nxt.L or k == last:
+                return up, down
+            beyond -= nxt.L
 
     def _extend_at_end(self) -> bool:
         """At the end of the queue: True if more pieces came (the run goes on from rest)."""

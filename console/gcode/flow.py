@@ -240,9 +240,9 @@ class Flow:
         if len(self.stack) == 1 or frame.saved is None:
             raise BlockError("E013", c.col, f"{c.shown()} with no O-sub call to return from")
         params = self.interp.params
-        if c.exprs:
-            params.globals["_value"] = self.value(c, 0)
-            params.globals["_value_returned"] = 1.0
+        returned = bool(c.exprs)                       # no value: #<_value> is 0 again (as rs274)
+        params.globals["_value"] = self.value(c, 0) if returned else 0.0
+        params.globals["_value_returned"] = float(returned)
         params.leave_call(frame.saved)
         self.stack.pop()
         return frame.return_to

@@ -138,3 +138,11 @@ def test_a_file_subroutine_name_cannot_leave_the_search_path(tmp_path):
     profile = dataclasses.replace(MM, subroutine_path=(str(inner),))
     program = decode_text("G21 G1 F100\no<../evil> call\nM2\n", profile, "ngc")
     assert [e.code for e in program.errors] == ["E081"]
+
+
+def test_a_sub_returning_nothing_clears_value():
+    """rs274 -g: after o1 (endsub [5]) then o2 (endsub), #<_value> and #<_value_returned> read 0."""
+    text = "G21 G1 F100\no1 sub\no1 endsub [5]\no2 sub\no2 endsub\no1 call\nG1 X#<_value>\no2 call\n" \
+           "G1 Y#<_value> Z#<_value_returned>\nM2\n"
+    program = decode_text(text, MM, "ngc")
+    assert program.errors == [] and _ends(program) == [(5.0, 0.0, 0.0), (5.0, 0.0, 0.0)]

@@ -54,15 +54,17 @@ class SimResult:
     final_position_error: dict[str, float]
     units: str
     problems: list[str] = field(default_factory=list)   # why ok is False (not in the JSON object)
+    reference: dict = field(default_factory=dict)       # max_path_deviation, max_axis_velocity/acceleration
     trace: Trace | None = None
 
     def to_json(self) -> dict:
-        """Exactly the `simulate --json` object of issue 5."""
+        """The `simulate --json` object of issue 5, with the reference's figures of issue 13."""
         return {"ok": self.ok, "samples": self.samples, "sim_time_s": self.sim_time_s,
                 "wall_time_s": self.wall_time_s, "estimated_time_s": self.estimated_time_s,
                 "max_following_error": dict(self.max_following_error),
                 "max_contour_error": self.max_contour_error, "rms_contour_error": self.rms_contour_error,
-                "final_position_error": dict(self.final_position_error), "units": self.units}
+                "final_position_error": dict(self.final_position_error), "units": self.units,
+                **self.reference}
 
 
 def per_axis(values) -> dict[str, float]:

@@ -16,6 +16,7 @@ import numpy as np
 
 from console.cards.sim import SimCard
 from console.offline.contour import contour_errors
+from console.offline.reference import reference_figures
 from console.offline.result import SimResult, Trace, per_axis
 from console.profile import AXES
 from console.servo import Clu
@@ -67,6 +68,10 @@ def simulate(profile, blocks, *, start=None, ff=False, trace=False, dialect=None
     wall = time.perf_counter() - wall0
     result = _result(profile, blocks, start, rec, planned, wall, trace, contour_source, card, path_end,
                      planned_cut=planned is None)
+    moving = rec[:planned] if planned is not None else rec     # the reference's own samples (no settle)
+    result.reference = reference_figures(blocks, start, np.array([r[12] for r in moving], dtype=np.int64),
+                                         np.array([r[0:3] for r in moving]).reshape(-1, 3),
+                                         np.array([r[-3:] for r in moving]).reshape(-1, 3), profile.sample_hz)
     planned_s = (len(rec) if planned is None else planned) * profile.period_s
     result.estimated_time_s = _estimate(profile, blocks, start, planned_s, dialect) if estimate else planned_s
     return result
@@ -77,8 +82,8 @@ def _loop(profile, planner, card, clu, ff, settle_s, extended, max_sim_s):
 
     An M0/M1 stop is resumed at once (no operator offline). The planner's
     plain-float `ref_tuple` is used when it has one (cheaper than arrays).
-    A row is (ref xyz, CLU counts xyz, table xyz, dac xyz, block index), plus
-    (motor xyz, path_ref xyz) when `extended`; units are converted afterwards.
+    A row is (ref xyz, CLU counts xyz, table xyz, dac xyz, block index), then
+    (motor xyz) when `extended`, then path_ref xyz; units are converted afterwards.
     """
     c0, c1, c2 = clu.counts_per_unit.tolist()
     settle = int(math.ceil(settle_s * profile.sample_hz))
@@ -91,6 +96,7 @@ def _loop(profile, planner, card, clu, ff, settle_s, extended, max_sim_s):
     actual = clu._actual                       # read-only view of the CLU's unwrapped counts
     tick = planner.tick
     has_tuple = hasattr(type(planner), "ref_tuple")
+    has_path_tuple = hasattr(type(planner), "path_ref_tuple")
     stopped = _stopped_state()
     planned = None
     k = 0
@@ -112,12 +118,13 @@ def _loop(profile, planner, card, clu, ff, settle_s, extended, max_sim_s):
         else:
             dac = update(reading.counters, (rx * c0, ry * c1, rz * c2))
         write(dac, True)
+        px, py, pz = planner.path_ref_tuple if has_path_tuple else planner.path_ref.tolist()
         if extended:
             append((rx, ry, rz, actual[0], actual[1], actual[2], tx, ty, tz, dac[0], dac[1], dac[2],
-                    planner.block_index, mx, my, mz, *planner.path_ref.tolist()))
+                    planner.block_index, mx, my, mz, px, py, pz))
         else:
             append((rx, ry, rz, actual[0], actual[1], actual[2], tx, ty, tz, dac[0], dac[1], dac[2],
-                    planner.block_index))
+                    planner.block_index, px, py, pz))
         k += 1
         if planned is not None and k >= planned + settle:
             break
@@ -141,12 +148,12 @@ def _final_path(planner) -> np.ndarray:
 def _result(profile, blocks, start, rows, planned, wall, want_trace, contour_source, card, path_end,
             planned_cut=False) -> SimResult:
     n = len(rows)
-    width = 19 if contour_source != "table" else 13
+    width = 19 if contour_source != "table" else 16
     arr = np.array(rows, dtype=float).reshape(n, width)
     cpu = np.array([profile.axes[a].counts_per_unit for a in AXES])
     ref, actual, table = arr[:, 0:3], arr[:, 3:6] / cpu, arr[:, 6:9]
     motor = arr[:, 13:16] if width == 19 else None
-    path_ref = arr[:, 16:19] if width == 19 else None
+    path_ref = arr[:, width - 3:width]
     block_index = arr[:, 12].astype(np.int64)
     points = {"table": table, "encoder": actual, "motor": motor}[contour_source]
     if contour_source != "table":

@@ -62,8 +62,10 @@ def test_json_shape(lc30a):
     js = res.to_json()
     assert list(js) == ["ok", "samples", "sim_time_s", "wall_time_s", "estimated_time_s",
                         "max_following_error", "max_contour_error", "rms_contour_error",
-                        "final_position_error", "units"]
+                        "final_position_error", "units", "max_path_deviation", "max_axis_velocity",
+                        "max_axis_acceleration"]
     assert set(js["max_following_error"]) == {"x", "y", "z"} and js["units"] == "inch"
+    assert js["max_axis_velocity"]["x"] == js["max_axis_velocity"]["y"] > 0    # a 45-degree move
     assert js["ok"] is True and js["samples"] == res.trace.t_s.size
     assert js["sim_time_s"] == pytest.approx(js["samples"] / 150.0)
 

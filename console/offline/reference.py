@@ -1,0 +1,61 @@
+"""Figures of the reference itself (not of the mill): distance from the programmed path, axis speeds and accelerations."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from console.offline.contour import MOTION, _block_error, block_starts
+from console.offline.result import per_axis
+
+
+def path_deviation(blocks, start, block_index, path_ref) -> float:
+    """Largest distance of the planner's path point from the programmed path.
+
+    A sample is measured against its block and the move before it that has a
+    length (a blend arc starts in the block before; zero-length moves are skipped).
+    """
+    if len(path_ref) == 0:
+        return 0.0
+    starts = block_starts(blocks, start) if len(blocks) else np.zeros((0, 3))
+    prev = _previous_real_move(blocks, starts)
+    worst = 0.0
+    for k in np.unique(block_index):
+        pts = path_ref[block_index == k]
+        err = np.abs(_block_error(blocks, starts, start, int(k), pts))
+        if 0 <= k < len(blocks) and prev[k] >= 0:
+            err = np.minimum(err, np.abs(_block_error(blocks, starts, start, int(prev[k]), pts)))
+        worst = max(worst, float(err.max()))
+    return worst
+
+
+def _previous_real_move(blocks, starts) -> np.ndarray:
+    """For each block, the last motion block before it that moves (-1: none)."""
+    prev = np.full(len(blocks), -1, dtype=np.int64)
+    last = -1
+    for i, b in enumerate(blocks):
+        prev[i] = last
+        if int(b["kind"]) in MOTION and np.any(np.asarray(b["end"], dtype=float) != starts[i]):
+            last = i
+    return prev
+
+
+def axis_velocity_per_min(ref, hz: float) -> np.ndarray:
+    """Largest |first difference| per axis, units/min (like feeds)."""
+    if len(ref) < 2:
+        return np.zeros(3)
+    return np.abs(np.diff(ref, axis=0)).max(axis=0) * hz * 60.0
+
+
+def axis_acceleration(ref, hz: float, start) -> np.ndarray:
+    """Largest |second difference| per axis, units/s^2, from rest at `start` (as the reference began)."""
+    if len(ref) == 0:
+        return np.zeros(3)
+    pts = np.vstack([start, start, ref])
+    return np.abs(np.diff(pts, n=2, axis=0)).max(axis=0) * hz * hz
+
+
+def reference_figures(blocks, start, block_index, ref, path_ref, hz: float) -> dict:
+    """The simulate --json fields max_path_deviation, max_axis_velocity, max_axis_acceleration."""
+    return {"max_path_deviation": path_deviation(blocks, start, block_index, path_ref),
+            "max_axis_velocity": per_axis(axis_velocity_per_min(ref, hz)),
+            "max_axis_acceleration": per_axis(axis_acceleration(ref, hz, start))}

@@ -190,7 +190,6 @@ class Flow:
         loop = s.opener[i]
         end = s.jump(s.partner, loop)
         if kw == "break":
-            frame.repeats.pop(loop, None)
             return end + 1
         return loop if s.controls[loop].keyword == "while" else end      # continue
 

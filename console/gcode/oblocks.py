@@ -125,7 +125,10 @@ class _Builder:
         elif c.keyword in ("break", "continue"):
             loop = next((k for k in reversed(self.stack) if self.kind(k) in LOOPS and self.label(k) == c.label), None)
             if loop is None:
-                raise BlockError("E013", c.col, f"{c.shown()} is not inside an O{_name(c.label)} while, do or repeat")
+                raise BlockError("E013", c.col, f"{c.shown()} is not inside an O{_name(c.label)} while or do")
+            if self.kind(loop) == "repeat":          # rs274: "no matching while/do label"
+                raise BlockError("E013", c.col, f"{c.shown()}: break and continue work in while and do loops, "
+                                                "not in repeat (as LinuxCNC)")
             self.s.opener[i] = loop
         elif c.keyword == "return":
             if not self.stack or self.kind(self.stack[0]) != "sub":

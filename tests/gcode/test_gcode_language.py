@@ -146,3 +146,9 @@ def test_a_sub_returning_nothing_clears_value():
            "G1 Y#<_value> Z#<_value_returned>\nM2\n"
     program = decode_text(text, MM, "ngc")
     assert program.errors == [] and _ends(program) == [(5.0, 0.0, 0.0), (5.0, 0.0, 0.0)]
+
+
+def test_break_in_a_repeat_is_refused_as_linuxcnc():
+    """rs274 -g: "no matching while/do label: 'o1 break' (found 'repeat' in line 2)"."""
+    program = decode_text("G21 G1 F100\no1 repeat [3]\nG91 G1 X1\no1 break\no1 endrepeat\nM2\n", MM, "ngc")
+    assert [(e.line, e.code) for e in program.errors] == [(4, "E013")]

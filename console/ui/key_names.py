@@ -12,7 +12,7 @@ _MODIFIERS = {"ctrl": "Ctrl", "shift": "Shift", "alt": "Alt"}
 
 # Help groups, in the order shown; an action not listed falls in "Other".
 GROUPS = (
-    ("Machine", ("estop_toggle", "machine_toggle", "reset_fault", "request_quit")),
+    ("Machine", ("estop_toggle", "machine_toggle", "reset_fault", "request_quit", "remote_toggle")),
     ("Homing and jog", ("home_all", "home_selected", "select_axis", "jog", "jog_rapid", "cycle_increment",
                         "continuous", "jog_slower", "jog_faster", "touch_off")),
     ("Program", ("open_program", "reload_program", "predict", "run", "step", "pause", "resume", "stop")),

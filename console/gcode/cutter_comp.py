@@ -295,7 +295,7 @@ def arc(interp, st, end, centre, cw: bool, turns: int, feed: float, line: int, c
         st.pos = end
         return
     if comp.first:
-        raise BlockError("E064", col, "the entry move after G41/G42 must be a straight line (G0 or G1) here")
+        return _entry_arc(st, end, centre, cw, turns, feed, line, col)
     r, side = comp.radius, comp.side
     cx, cy, cz = st.pos
     opx, opy = comp.prog[0], comp.prog[1]
@@ -343,6 +343,40 @@ def arc(interp, st, end, centre, cw: bool, turns: int, feed: float, line: int, c
         _set_endpoint(st, cx, cy)
     _enqueue(st, main, None, sweep)
     st.comp = replace(st.comp, prog=end)
+    st.pos = new_end
+
+
+def _entry_arc(st, end, centre, cw: bool, turns: int, feed: float, line: int, col: int) -> None:
+    """LinuxCNC's arc entry: an arc from the tool's point, tangent to the tool at the programmed end."""
+    comp = st.comp
+    r, side = comp.radius, comp.side
+    cx, cy, cz = st.pos
+    ex, ey = end[0], end[1]
+    if math.hypot(ex - cx, ey - cy) <= r:
+        raise BlockError("E064", col, "the entry arc after G41/G42 must end farther than the tool radius "
+                                      f"({r:.4f}) from its start (as LinuxCNC)")
+    turn = -turns if cw else turns
+    ccx, ccy = centre[0], centre[1]
+    if _inside(side, turn):
+        if math.hypot(ccx - cx, ccy - cy) <= r:
+            raise BlockError("E065", col, "the tool radius is not less than the arc radius: the tool cannot "
+                                          "cut inside this arc")
+        gamma = math.atan2(ccy - ey, ccx - ex)
+    else:
+        gamma = math.atan2(ey - ccy, ex - ccx)
+    ex, ey = ex + r * math.cos(gamma), ey + r * math.sin(gamma)
+    half = math.hypot(cy - ey, cx - ex) / 2.0
+    ab = math.atan2(ccy - ey, ccx - ex)
+    a_ang = math.atan2(cy - ey, cx - ex) - ab
+    if abs(math.cos(a_ang)) < TOLERANCE_EQUAL:
+        raise BlockError("E065", col, "the tool radius is not less than the arc radius with compensation")
+    c_len = half / math.cos(a_ang)
+    ncx, ncy = ex + c_len * math.cos(ab), ey + c_len * math.sin(ab)
+    new_end = (ex, ey, end[2])
+    _set_endpoint(st, cx, cy)
+    _enqueue(st, _rec(Kind.ARC, st, line, end=new_end, center=(ncx, ncy, cz), feed=feed,
+                      direction=-1 if cw else 1, turns=turns), None, sweep_angle(cx, cy, ncx, ncy, turn, ex, ey))
+    st.comp = replace(st.comp, first=False, prog=end)
     st.pos = new_end
 
 

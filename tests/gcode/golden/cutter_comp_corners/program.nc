@@ -19,5 +19,11 @@ Y1
 G2 X0 Y1 I-0.5 J0
 G1 X0 Y0
 G40
+G0 X-1 Y0
+(an arc as the entry move)
+G41 D1
+G2 X0 Y1 I1 J0
+G1 X1
+G40
 G0 X-1 Y-1
 M2

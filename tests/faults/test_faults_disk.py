@@ -68,7 +68,7 @@ FULL_DISK = textwrap.dedent("""
         shutil.copy(template, path)
         save_profile_values(path, {"axes.x.backlash": 0.02})        # a .bak to lose
         with open(path, "a") as f:                                  # the machinist's notes: it grows
-            f.write("# notes\n" * 700)
+            f.write("# notes\\n" * 700)
         before, before_bak = open(path).read(), open(path + ".bak").read()
         filler = os.path.join(mnt, "filler")
         with open(filler, "wb", buffering=0) as f:                 # the disk fills up
@@ -114,6 +114,7 @@ def test_a_save_onto_a_full_disk_fails_cleanly(tmp_path, tally):
                            str(PROFILE_DIR / "lc30a.toml")], capture_output=True, text=True, timeout=60, env=env)
     if proc.returncode != 0 and ("mount" in proc.stderr or "unshare" in proc.stderr):
         pytest.skip(f"cannot make a tmpfs here: {proc.stderr.strip().splitlines()[-1]}")
+    assert proc.returncode == 0, proc.stderr
     result = json.loads(proc.stdout)
     full, room = result["full"], result["room_for_one"]
     tally["runs"] += 2

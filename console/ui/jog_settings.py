@@ -54,7 +54,7 @@ class JogSettings:
         return self.speed_per_min
 
     def increment_label(self, unit_name: str) -> str:
-        return "continuous" if self.increment == CONTINUOUS else f"{self.increment:g} {unit_name}"
+        return "cont" if self.increment == CONTINUOUS else f"{self.increment:g} {unit_name}"
 
 
 def override_up(current: float) -> float:

@@ -63,7 +63,7 @@ class MainActions:
 
     def _update_jog_text(self) -> None:
         dro = self.query_one("#dro")
-        unhomed = f" (\u2264{self.profile.jog_unhomed_feed:g} unhomed)" if not all(self.status.homed) else ""
+        unhomed = f" (unhomed \u2264{self.profile.jog_unhomed_feed:g})" if not all(self.status.homed) else ""
         unit = self.profile.unit_name
         dro.jog_text = (f"[{self.jog.axis.upper()}] jog {self.jog.increment_label(unit)}"
                         f" @{self.jog.speed_per_min:g} {unit}/min{unhomed}")

@@ -26,6 +26,9 @@ CASES = {
                                "pitch_map = [[0.0, nan, 0.0]]\ngain_factor = 1.0  # software"),
                       ["axes.x.pitch_map[0]", "finite"]),
     "not toml": ("[machine\nname = 1", ["not valid TOML"]),
+    "loop limit out of range": (_replace("loop_limit = 1000000", "loop_limit = 10"), ["gcode.loop_limit"]),
+    "subroutine path not a list of names": (_replace("subroutine_path = []", "subroutine_path = [1, \"\"]"),
+                                            ["gcode.subroutine_path", "directory names"]),
 }
 
 
@@ -63,3 +66,11 @@ def test_missing_profile_is_usage_error(tmp_path):
                           capture_output=True, text=True)
     assert proc.returncode == 2
     assert "file not found" in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_language_keys_load_with_their_defaults_when_absent():
+    text = _replace("subroutine_path = []", "").replace("loop_limit = 1000000", "")
+    profile = parse_profile(text, "old.toml")
+    assert profile.subroutine_path == () and profile.loop_limit == 1_000_000
+    given = parse_profile(_replace("subroutine_path = []", 'subroutine_path = ["subs", "~/ngc"]'), "p.toml")
+    assert given.subroutine_path == ("subs", "~/ngc")

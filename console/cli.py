@@ -19,6 +19,7 @@ SUBCOMMANDS = {
     "bench": ("console.commands.bench", "run the benchmarks"),
     "card-emulator": ("console.commands.card_emulator", "serve the simulated mill over the serial protocol"),
     "opcua": ("console.commands.opcua", "shop-floor OPC UA server: serve, hash-password, trust"),
+    "latency-test": ("console.commands.latency_test", "can this PC keep the sample rate? bare clock vs full cycle"),
 }
 
 EXIT_OK, EXIT_REFUSED, EXIT_USAGE = 0, 1, 2

@@ -18,6 +18,7 @@ class EngineNotes:
         self.profile = profile
         self.homed_reports: list[str] = []
         self.at_limit = [False, False, False]
+        self.last_cmd = None
         self.overruns_noted = 0
 
     def on_event(self, event) -> list[tuple[str, str]]:
@@ -39,20 +40,20 @@ class EngineNotes:
         return out
 
     def _soft_limit_stops(self, status: Status) -> list[tuple[str, str]]:
+        """A jogged axis that arrives at its soft limit (one that was already there is not news)."""
         out = []
         near = 2 * self.profile.blu
+        last, self.last_cmd = self.last_cmd, tuple(status.commanded_pos)
         for i, axis in enumerate(AXES):
-            if not status.homed[i]:
-                self.at_limit[i] = False
-                continue
             a = self.profile.axes[axis]
             pos = status.commanded_pos[i]
             side = "+" if pos >= a.soft_max - near else "-" if pos <= a.soft_min + near else ""
-            if side and not self.at_limit[i] and status.state == TaskState.JOG:
+            arrived = side and not self.at_limit[i] and last is not None and abs(pos - last[i]) > 0
+            if arrived and status.homed[i] and status.state == TaskState.JOG:
                 limit = a.soft_max if side == "+" else a.soft_min
                 out.append((f"{axis.upper()} jog stopped at the soft limit {limit:+.4f} "
                             f"{self.profile.unit_name} (machine)", "warning"))
-            self.at_limit[i] = bool(side) and (self.at_limit[i] or status.state == TaskState.JOG)
+            self.at_limit[i] = bool(side)
         return out
 
     def _overruns(self, status: Status) -> list[tuple[str, str]]:
@@ -65,8 +66,7 @@ class EngineNotes:
 
 def overrun_note(count: int, profile) -> str:
     """One line for the log; the help screen (?) has the whole explanation (OVERRUN_HELP)."""
-    return (f"engine: {count} late sample(s) (ovr; the PC was busy): still checked every sample, "
-            f"{profile.max_overruns} in a row stop it; ? explains")
+    return f"engine: {count} late samples (ovr): each still checked; {profile.max_overruns} in a row stop; ? explains"
 
 
 OVERRUN_HELP = (

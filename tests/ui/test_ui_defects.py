@@ -155,6 +155,21 @@ async def test_messages_on_machine_on_and_f3_during_estop(setup):
         assert "machine on" in log_text(app).splitlines()[-1]
 
 
+async def test_a_jog_into_the_soft_limit_says_so_once(setup, lc30a):
+    client, app, tmp = setup
+    async with app.run_test(size=(80, 24)) as pilot:
+        await power_up(pilot, app, client)            # homed: Y and Z sit at their soft max (not news)
+        client.pos[0] = lc30a.axes["x"].soft_max - 0.01
+        await advance(pilot, app, client)
+        for _ in range(10):
+            await pilot.press("right")
+            client.pos[0] = min(client.pos[0], lc30a.axes["x"].soft_max)
+            await advance(pilot, app, client, 0.1)
+        log = log_text(app)
+        assert log.count("X jog stopped at the soft limit") == 1
+        assert "Y jog stopped" not in log and "Z jog stopped" not in log
+
+
 async def test_homing_reports_end_in_one_line(setup):
     client, app, tmp = setup
     async with app.run_test(size=(80, 24)) as pilot:
@@ -227,10 +242,8 @@ async def test_open_browses_into_a_directory_and_lists_recent_files(setup):
         await pilot.press("o")
         await pilot.pause()
         assert str(tmp / "good.nc") in [str(o.id) for o in app.screen.query_one("#recent").options]
-        field = app.screen.query_one("#path")
-        field.value = str(sub)
-        field.focus()
-        await pilot.press("enter")
+        assert app.screen.focused is app.screen.query_one("#path")   # typing goes to the path field
+        await pilot.press("ctrl+u", *str(sub), "enter")
         await pilot.pause()
         assert type(app.screen).__name__ == "OpenFileScreen"       # not "not a file"
         assert str(app.screen.query_one("#tree").path) == str(sub)

@@ -46,6 +46,9 @@ class OpenFileScreen(ModalScreen[str | None]):
             yield ProgramTree(self.start_dir, id="tree")
             yield Label("", id="problem")
 
+    def on_mount(self) -> None:
+        self.query_one("#path", Input).focus()      # typing a path is the first thing most people do
+
     def on_input_submitted(self, event: Input.Submitted) -> None:
         self._choose(event.value.strip())
 

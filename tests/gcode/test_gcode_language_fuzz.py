@@ -84,3 +84,13 @@ def test_language_never_raises_and_stops_at_the_loop_limit(lines):
             _, i = flow.step(i)
             steps += 1
         assert flow.executed <= LOOP_LIMIT + len(lines) + 1
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.lists(line(), max_size=10))
+def test_language_lines_in_mdi_never_raise(lines):
+    from console.gcode import MdiSession
+    session = MdiSession(PROFILE, "ngc")
+    for text in lines:
+        program = session.execute(text, (0.0, 0.0, 0.0))
+        assert all(e.code != "E098" for e in program.errors), program.errors

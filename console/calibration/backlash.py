@@ -64,8 +64,8 @@ class BacklashWizard(Wizard):
         watch = "the sensor watches the table" if self.auto else "press M when the dial gauge needle moves"
         return [
             Step("Measure backlash",
-                 f"{a} (if homed and near a soft limit, first moved {1.5 * self.max_travel:.4f} {u} inside it) "
-                 f"moves slowly + and then - until the table moves each way, at most {self.max_travel:.4f} {u} "
+                 f"{self._room_text()}{a} moves slowly + and then - until the table moves each way, at most "
+                 f"{self.max_travel:.4f} {u} "
                  f"each way (the search limit); then {self.repeats} times + and back - by the gap found plus a "
                  f"margin ({self.slow_feed:g} {u}/min back); {watch}", self._measure),
             Step("Check with compensation on",
@@ -86,6 +86,7 @@ class BacklashWizard(Wizard):
         if self.auto:
             yield from self._find_gap()
         for n in range(self.repeats):
+            self.progress = f"reversal {n + 1} of {self.repeats}"
             if not self.auto and self.samples:      # the marks so far say how far the gap is
                 self.travel = self._travel_for(max(self.samples))
             plus = yield from self._slow_run(+self.travel, self.run_feed)
@@ -137,16 +138,26 @@ class BacklashWizard(Wizard):
         self.watching = False
         return np.array(motor), np.array(table), np.array(marks)
 
-    def _make_room(self) -> Iterator[float]:
-        """A homed axis near a soft limit first moves inside by the search limit and a margin, so both runs fit."""
+    def _room_target(self) -> tuple[float, float] | None:
+        """(from, to) when a homed axis is too near a soft limit for the search both ways, else None."""
         status = self.client.status()
         if not status.homed[self.i]:
-            return                               # unhomed jogs are not bounded by the soft limits
+            return None                          # unhomed jogs are not bounded by the soft limits
         ax = self.profile.axes[self.axis]
         room = 1.5 * self.max_travel
         pos = status.machine_pos[self.i]
         target = min(max(pos, ax.soft_min + room), ax.soft_max - room)
-        if abs(target - pos) > 1e-9:
+        return (pos, target) if abs(target - pos) > 1e-9 else None
+
+    def _room_text(self) -> str:
+        move = self._room_target()
+        return "" if move is None else f"{self.axis.upper()} first moves to {move[1]:.4f} (room to search); then "
+
+    def _make_room(self) -> Iterator[float]:
+        """A homed axis near a soft limit first moves inside by the search limit and a margin, so both runs fit."""
+        move = self._room_target()
+        if move is not None:
+            pos, target = move
             self.note(f"{self.axis} moves to {target:.4f} first: room for the search both ways")
             yield from move_by(self.client, self.axis, target - pos, self.profile.jog_feed)
 
@@ -156,7 +167,9 @@ class BacklashWizard(Wizard):
         Sets the travel of the measuring runs: the gap, a margin to carry the
         table (the estimate needs samples with it moving), at most the limit.
         """
+        self.progress = "searching for the gap: + until the table moves"
         yield from self._search(+1)
+        self.progress = "searching for the gap: - until the table moves"
         gap = yield from self._search(-1)
         self.found_gap = gap
         self.travel = self._travel_for(gap)
@@ -236,7 +249,9 @@ class BacklashWizard(Wizard):
             self.note("no table-side sensor: the residual is not measured (check it on the dial gauge)")
             return
         yield from power_on(self.client)
+        self.progress = "homing"
         yield from home(self.client, self.profile.homing_order)
+        self.progress = f"{2 * self.repeats + 1} moves with the proposal compensated"
         self._set_comp(True, self.stats.proposal)
         runs = yield from self._program_runs()
         # the first move starts from an unknown side of the gap: leave it out

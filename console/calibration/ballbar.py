@@ -84,7 +84,9 @@ class BallbarWizard(Wizard):
     # --- measuring ---
     def _circle(self, label: str) -> Iterator[float]:
         yield from power_on(self.client)
+        self.progress = "homing"
         yield from home(self.client, self.profile.homing_order)
+        self.progress = f"{label.upper()} circle"
         lines, watch = self._program(label)
         seconds = 1.5 * 2.0 * math.pi * self.radius / (self.feed / 60.0) + 120.0
         seen = yield from run_program(self.client, self.profile, lines, {watch}, f"ballbar {label}", seconds)

@@ -83,7 +83,10 @@ class CommissionWizard(Wizard):
         self.on_cancel(wizard._run_undo)
         for step in wizard.steps:
             self.note(f"{label}: {step.title}")
-            yield from step.body()
+            gen = step.body()
+            for wait in gen:
+                self.progress = f"{label}: {wizard.progress or step.title}"
+                yield wait
         self.log.extend(f"{label}: {line}" for line in wizard.log)
         if label == "tau":
             self.drive = {a: (f.km_rad_per_s_per_v, f.tau_s) for a, f in wizard.fits.items()}

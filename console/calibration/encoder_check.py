@@ -57,7 +57,8 @@ class EncoderCheckWizard(Wizard):
     def _check(self, axis: str) -> Iterator[float]:
         i = axis_index(axis)
         ax = self.profile.axes[axis]
-        for _ in range(PUSHES):
+        for n in range(PUSHES):
+            self.progress = f"{axis.upper()}: open-loop push {n + 1}"
             motor, table = yield from self._push(axis, i)
             counts = (motor[-1] - motor[0]) * ax.counts_per_unit
             moved = np.flatnonzero(np.abs(np.diff(table)) > 0) + 1

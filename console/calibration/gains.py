@@ -48,6 +48,7 @@ class GainsWizard(Wizard):
                 command(self.client, "set_axis", axis=axis, ff1=0.0)   # feedforward hides the loop gain
                 self.on_cancel(lambda axis=axis, ff1=ff1: self.client.command("set_axis", axis=axis, ff1=ff1))
             samples = []
+            self.progress = f"{axis.upper()}: {self.length:g} {self.profile.unit_name} and back at {self.feed:g}/min"
             for direction in self._directions(axis):
                 samples.append((yield from self._one_move(axis, direction * self.length)))
             if ff1:

@@ -48,7 +48,8 @@ class HomingMarginWizard(Wizard):
         self.client.events()                          # only the homing events of this step count
         for axis in self.axes:
             i = axis_index(axis)
-            for _ in range(HOMES):
+            for n in range(HOMES):
+                self.progress = f"homing {axis.upper()} ({n + 1} of {HOMES})"
                 command(self.client, "home", axis=axis)
                 yield from wait_until(self.client, lambda s: s.homed[i] and s.state != "HOMING", 600.0,
                                       f"homing {axis}")

@@ -83,6 +83,7 @@ class PitchWizard(Wizard):
                 stops[len(lines)] = (direction, p)
         lines.append("M2")
         timeout = 2.0 * len(where) * (DWELL_S + self.spacing / (self.feed / 60.0) + 1.0) + 60.0
+        self.progress = f"traverse over {len(where)} points, + then -"
         seen = yield from run_program(self.client, self.profile, lines, set(stops), "pitch traverse", timeout)
         err = {1: {}, -1: {}}
         for line, (direction, p) in stops.items():

@@ -60,6 +60,7 @@ class TauWizard(Wizard):
         self.traces[axis] = []
         for n, size in enumerate(self.dac_steps):
             dac = size if n % 2 == 0 else -size
+            self.progress = f"{axis.upper()}: voltage step {n + 1} of {len(self.dac_steps)} ({dac:+d} DAC counts)"
             t0 = self.client.status().time_s
             command(self.client, "open_loop", axis=axis, dac_counts=dac, duration_s=STEP_S)
             yield from settle(self.client, STEP_S)

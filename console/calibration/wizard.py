@@ -40,6 +40,7 @@ class Wizard:
         self.profile_path = Path(profile_path or profile.path)
         self.log: list[str] = []
         self.error = ""
+        self.progress = ""          # what the running step is doing now, for a live line (the screen shows it)
         self.saved_path: Path | None = None
         self._undo: list[Callable[[], None]] = []
         self.steps: list[Step] = self.build_steps()
@@ -75,6 +76,7 @@ class Wizard:
             return
         self._gen = self.step.body()
         self.state = "running"
+        self.progress = ""
 
     def decline(self) -> None:
         """The operator said no to a step that may be skipped: undo what it offered and go on."""

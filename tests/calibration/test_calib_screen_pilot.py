@@ -171,5 +171,54 @@ async def test_estop_during_a_step_fails_the_wizard_and_changes_nothing(setup):
 
 def test_result_rows_flatten_nested_results():
     from console.ui.calibrate.results import rows
-    out = dict(rows({"x": {"tau_s": 0.0295812, "steps": [{"dac": 8, "ok": True}]}, "map": [[0.0, 1.0, 2.0]] * 9}))
-    assert out == {"x.tau_s": "0.0295812", "x.steps[0]": "dac 8, ok True", "map": "9 rows"}
+    out = dict(rows({"x": {"tau_s": 0.0295812, "steps": [{"dac": 8, "ok": True}]}, "pitch_map": [[0.0, 1.0, 2.0]] * 9,
+                     "residual": None, "backlash": {"x": 0.0041, "y": 0.0036}}, "in"))
+    # names with units, not keys; nothing "None"; the per-step table is the plot's, not a row
+    assert out == {"X time constant tau_m (s)": "0.0295812", "map": "9 rows",
+                   "residual with compensation (in)": "not measured",
+                   "X backlash (in)": "0.0041", "Y backlash (in)": "0.0036"}
+
+
+async def test_results_named_progress_live_and_cleared_for_the_next_wizard(setup):
+    path, profile, client = setup
+    app = Host(client, profile, PacedScreen)
+    async with app.run_test(size=(160, 48)) as pilot:
+        screen = app.screen
+        await pilot.press("z", "enter", "enter")        # backlash on Z, confirm the measuring step
+        w = screen.wizard
+        seen = set()
+        for _ in range(6000):
+            seen.add(str(screen.query_one("#cal-live").render()))
+            if w.state == "waiting" and w.index == 1:
+                break
+            await pilot.pause(0.01)
+        assert any("searching for the gap" in t for t in seen) and any("reversal 2 of 2" in t for t in seen)
+        table = screen.query_one("#cal-results")
+        names = [str(table.get_row_at(i)[0]) for i in range(table.row_count)]
+        values = [str(table.get_row_at(i)[1]) for i in range(table.row_count)]
+        assert "backlash (in)" in names and "gap found by reversing (in)" in names
+        assert not any("more." in n or "." in n.split(" ")[0] for n in names)
+        assert "None" not in values and "not measured" in values          # the residual comes in step 2
+        await pilot.press("escape")                     # cancel
+        await _until(pilot, lambda: w.state == "cancelled")
+        await pilot.press("escape", "down", "enter")    # back to the list; tau
+        assert screen.wizard.name == "tau"
+        assert screen.query_one("#cal-results").row_count == 0             # the backlash rows are gone
+        assert str(screen.query_one("#cal-plot").render()).strip() == ""
+
+
+@pytest.mark.parametrize("name", ["ballbar", "commission"])
+async def test_ballbar_and_commission_start_from_the_screen(setup, name):
+    path, profile, client = setup
+    app = Host(client, profile)
+    async with app.run_test(size=(160, 48)) as pilot:
+        screen = app.screen
+        listing = screen.query_one("#cal-list")
+        listing.highlighted = [listing.get_option_at_index(i).id for i in range(listing.option_count)].index(name)
+        await pilot.press("enter")
+        w = screen.wizard
+        assert w is not None and w.name == name and w.state == "waiting"
+        moves = str(screen.query_one("#cal-moves").render())
+        assert "Will move:" in moves and ("circle" in moves if name == "ballbar" else "open loop" in moves)
+        await pilot.press("escape")
+        assert w.state == "cancelled"

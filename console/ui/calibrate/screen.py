@@ -40,6 +40,7 @@ class CalibrateScreen(Screen):
         Binding("enter", "confirm", "Start / next step", priority=True, id="cal-confirm"),
         Binding("escape", "cancel", "Cancel / back", priority=True, id="cal-cancel"),
         Binding("m", "mark", "Needle moved", id="cal-mark"),
+        Binding("n", "decline", "No: do not save", id="cal-decline"),
         Binding("a", "toggle_auto", "Sensor / dial gauge", id="cal-auto"),
         Binding("x", "axis('x')", "X", show=False),
         Binding("y", "axis('y')", "Y", show=False),
@@ -122,6 +123,14 @@ class CalibrateScreen(Screen):
         elif w.state != "cancelling":
             self._close_wizard()
 
+    def action_decline(self) -> None:
+        """Commissioning: "no" to a proposal; the engine goes back to the profile's values and the next stage comes."""
+        w = self.wizard
+        if w is not None and w.state == "waiting" and w.step is not None and w.step.skip is not None:
+            w.decline()
+            self._show_step()
+            self._show_results()
+
     def action_mark(self) -> None:
         if self.wizard is not None and hasattr(self.wizard, "mark"):
             self.wizard.mark()
@@ -157,6 +166,7 @@ class CalibrateScreen(Screen):
         self.driver = Driver(self.wizard, paced=lambda: getattr(self.wizard, "watching", False))
         self.outcome = ""
         self.query_one("#cal-list", OptionList).disabled = True
+        self._clear_results()                   # nothing of the previous wizard stays on this one's page
         self._show_step()
 
     def _close_wizard(self) -> None:
@@ -176,7 +186,7 @@ class CalibrateScreen(Screen):
         if w.state in ("running", "cancelling"):
             self.driver.tick(engine_budget_s=self.engine_budget_s)
             gauge = getattr(w, "gauge", None)
-            live = f"running... engine time {self.client.status().time_s:.1f} s"
+            live = f"{self._progress(w) or 'running'}   (engine time {self.client.status().time_s:.1f} s)"
             if gauge is not None and w.name == "backlash" and w.index == 0:
                 live += f"   dial gauge {gauge:+.4f} {self.profile.unit_name}"
             self.query_one("#cal-live", Label).update(live)
@@ -198,6 +208,18 @@ class CalibrateScreen(Screen):
             self._show_results()
 
     # --- display ---
+    @staticmethod
+    def _progress(w) -> str:
+        """What the running step is doing; pid's drive steps report through its tau wizard."""
+        inner = getattr(w, "tau", None)
+        return w.progress or (inner.progress if inner is not None else "")
+
+    def _clear_results(self) -> None:
+        self.query_one("#cal-results", DataTable).clear()
+        for wid in ("#cal-plot", "#cal-log"):
+            self.query_one(wid, Static).update("")
+        self.query_one("#cal-live", Label).update("")
+
     def _show_options(self) -> None:
         sensor = "table-side sensor (auto)" if self.auto else "dial gauge: you press M"
         model = "measured (tau run)" if self.measured_drive else "the profile's (run tau first to measure)"
@@ -221,23 +243,61 @@ class CalibrateScreen(Screen):
             return
         step = w.step
         step_label.update(f"{w.name}: step {w.index + 1} of {len(w.steps)}: {step.title}")
-        if step.title.startswith("Save"):
+        if step.skip is not None:
+            what = (f"Nothing moves. Enter saves the values in the table (before -> after) to "
+                    f"{_save_target(w.current.path)} (previous kept as .bak); N: no, do not save.")
+            self._show_proposal(w.proposal())
+        elif step.title.startswith("Save"):
             values = ", ".join(f"{k} = {v if not isinstance(v, list) else f'{len(v)} rows'}"
                                for k, v in w.updates().items())
-            what = f"Nothing moves. Writes {values} to {w.profile_path} (previous kept as .bak)."
+            what = f"Nothing moves. Writes {values} to {_save_target(w.profile_path)} (previous kept as .bak)."
         else:
             what = f"Will move: {step.moves}" if step.moves else "Nothing moves."
-        hint = "Enter: go   Esc: cancel" if w.state == "waiting" else "running...   Esc: stop and cancel"
+        hint = "Enter: go   Esc: cancel" if w.state == "waiting" else "running   Esc: stop and cancel"
         if w.name == "backlash" and not w.auto and w.index == 0 and w.state == "running":
             hint += "   M: the needle moved"
         moves.update(f"{what}\n{hint}")
 
+    def _show_proposal(self, changes) -> None:
+        table = self.query_one("#cal-results", DataTable)
+        table.clear()
+        for key, before, after in changes:
+            table.add_row(key, f"{_short(before)} -> {_short(after)}")
+        if not changes:
+            table.add_row("(no change proposed)", "")
+
     def _show_results(self) -> None:
         w = self.wizard
+        if w.state == "waiting" and w.step is not None and w.step.skip is not None:
+            self._show_proposal(w.proposal())
+            self.query_one("#cal-log", Static).update("\n".join(w.log[-12:]))
+            return
         table = self.query_one("#cal-results", DataTable)
         table.clear()
         extra = w.details() if hasattr(w, "details") else {}
-        for key, value in rows(w.result()) + rows(extra, "more."):
-            table.add_row(key, value)
+        unit = self.profile.unit_name
+        seen = set()
+        for key, value in rows(w.result(), unit) + rows(extra, unit):
+            if key not in seen:                 # details repeat none of the result's rows
+                seen.add(key)
+                table.add_row(key, value)
         self.query_one("#cal-plot", Static).update("\n".join(plots(w)))
         self.query_one("#cal-log", Static).update("\n".join(w.log[-12:]))
+
+
+def _short(value) -> str:
+    if value is None:
+        return "(none)"
+    if isinstance(value, list):
+        return f"{len(value)} rows"
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    return str(value)
+
+
+def _save_target(path) -> str:
+    """Where a save goes: a shipped template is never written, the user's own copy is (profile/save.py)."""
+    from console.profile.loader import is_shipped_template
+    from console.profile.user_dir import user_profile_path
+    path = Path(path)
+    return f"your copy {user_profile_path(path.stem)}" if is_shipped_template(path) else str(path)

@@ -148,14 +148,16 @@ def test_backlash_state_left_by_a_jog_is_known_to_the_next_program(homed, profil
     homed.sleep(0.5)
     assert homed.engine.mech_dir[0] == -1
     table = homed.card.dial_gauge(0) - table_minus_machine
-    assert table == pytest.approx(0.4 + profile.axes["x"].backlash, abs=3e-4)
+    true_gap, known_gap = profile.sim.axes["x"].backlash, profile.axes["x"].backlash   # the sim's is not the profile's
+    assert table == pytest.approx(0.4 + true_gap, abs=3e-4)
     prog = blocks_to_array([Block(Kind.LINE, 1, end=(1.0, 0.3, -0.1), feed=12.0), Block(Kind.END, 2)])
     assert homed.load_program(prog, "p").ok and homed.run().ok
     while homed.engine.source.release is not None:        # the motor crosses the gap, the table stays
         homed.cycles(1)
         assert homed.card.dial_gauge(0) - table_minus_machine == pytest.approx(table, abs=2e-4)
     homed.cycles(1)                                       # the planner's first sample
-    assert homed.engine.path_ref[0] == pytest.approx(table, abs=3e-4)    # the path starts at the table
+    # the path starts where the table is as far as the profile's backlash tells the engine
+    assert homed.engine.path_ref[0] == pytest.approx(table - (true_gap - known_gap), abs=3e-4)
     _run_to(homed, lambda s: s.state == S.IDLE)
 
 

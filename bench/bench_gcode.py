@@ -1,4 +1,4 @@
-"""Decoder benchmark: `mill-console verify` throughput (whole processes) beside gcodeparser's parse-only rate."""
+"""Decoder benchmark: `mill-console verify` as a user runs it, beside gcodeparser's parse-only and LinuxCNC's rs274 -g."""
 
 from __future__ import annotations
 
@@ -6,6 +6,7 @@ import math
 import os
 import random
 import resource
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -20,23 +21,25 @@ GCODEPARSER = ("import sys; from gcodeparser import parse_gcode_lines; "
 
 
 def generate(n_lines: int, seed: int = 1) -> str:
-    """CAM-like G1/G2/G3 program in inch; arcs in centre format, ends on their circle to 4 decimals."""
+    """CAM-like G1/G2/G3 program in inch with N words and F changes; arcs in centre format, ends on their circle."""
     rnd = random.Random(seed)
-    out = ["G20 G17 G90 G94", "G0 X0 Y0 Z0.1", "G1 Z-0.05 F12"]
+    out = ["N10 G20 G17 G90 G94", "N20 G0 X0 Y0 Z0.1", "N30 G1 Z-0.05 F12"]
     x = y = 0.0
     while len(out) < n_lines - 1:
+        n = 10 * (len(out) + 1)
+        feed = f" F{rnd.choice((8, 10, 12, 15, 20))}" if rnd.random() < 0.05 else ""
         r = rnd.random()
         if r < 0.6:
             x, y = x + rnd.uniform(-0.5, 0.5), y + rnd.uniform(-0.5, 0.5)
-            out.append(f"G1 X{x:.4f} Y{y:.4f}")
+            out.append(f"N{n} G1 X{x:.4f} Y{y:.4f}{feed}")
             continue
         radius, a0 = rnd.uniform(0.1, 1.0), rnd.uniform(0, 2 * math.pi)
         cx, cy = x - radius * math.cos(a0), y - radius * math.sin(a0)
         a1 = a0 + rnd.uniform(0.2, 2.5) * (1 if r < 0.8 else -1)
         ex, ey = round(cx + radius * math.cos(a1), 4), round(cy + radius * math.sin(a1), 4)
-        out.append(f"{'G3' if r < 0.8 else 'G2'} X{ex:.4f} Y{ey:.4f} I{cx - x:.4f} J{cy - y:.4f}")
+        out.append(f"N{n} {'G3' if r < 0.8 else 'G2'} X{ex:.4f} Y{ey:.4f} I{cx - x:.4f} J{cy - y:.4f}{feed}")
         x, y = ex, ey
-    out.append("M2")
+    out.append(f"N{10 * (len(out) + 1)} M2")
     return "\n".join(out) + "\n"
 
 
@@ -68,8 +71,13 @@ def _timed(cmd: list[str], repeats: int) -> tuple[float, float, subprocess.Compl
 
 
 def _verify_cmd(path: Path, *extra: str) -> list[str]:
-    return [sys.executable, "-m", "console", "verify", str(path), "--profile", "lc30a", "--dialect", "ngc",
-            "--json", *extra]
+    """verify as a user runs it: default profile (lc30a), default dialect (auto), estimate included."""
+    return [sys.executable, "-m", "console", "verify", str(path), *extra]
+
+
+def _rs274_cmd(path: Path) -> list[str] | None:
+    rs274 = shutil.which("rs274")
+    return None if rs274 is None else [rs274, "-g", str(path), os.devnull]
 
 
 def run(quick: bool = False) -> None:
@@ -77,38 +85,41 @@ def run(quick: bool = False) -> None:
     repeats = 1 if quick else 3
     with tempfile.TemporaryDirectory() as tmp:
         _PYCACHE[0] = str(Path(tmp) / "pycache")
-        _generated(Path(tmp) / "bench.ngc", n_lines, repeats, quick)
-        _stellabee(repeats, quick)
+        path = Path(tmp) / "bench.ngc"
+        path.write_text(generate(n_lines))
+        print(f"program: {n_lines} lines of N.. G1/G2/G3 with F changes ({path.stat().st_size / 1e6:.1f} MB), "
+              f"best of {repeats} whole-process runs (start-up included, bytecode cached), "
+              f"load avg {os.getloadavg()[0]:.1f}")
+        _compare(path, n_lines, repeats)
+        if STELLABEE.exists():
+            print(f"stellabee1.ngc ({STELLABEE.stat().st_size / 1e6:.1f} MB), same runs:")
+            _compare(STELLABEE, sum(1 for _ in STELLABEE.open("rb")), repeats, goal_s=3.0)
+        else:
+            print("stellabee1.ngc: corpus not present, skipped")
 
 
-def _generated(path: Path, n_lines: int, repeats: int, quick: bool) -> None:
-    path.write_text(generate(n_lines))
-    print(f"program: {n_lines} lines of G1/G2/G3 ({path.stat().st_size / 1e6:.1f} MB), "
-          f"best of {repeats} whole-process runs (start-up included, bytecode cached), "
-          f"load avg {os.getloadavg()[0]:.1f}")
-    ours_wall, ours_cpu, res = _timed(_verify_cmd(path, "--no-estimate"), repeats)
-    if res.returncode != 0:
-        print(f"verify failed (exit {res.returncode}): {res.stderr[-500:]}{res.stdout[:500]}")
+def _compare(path: Path, n_lines: int, repeats: int, goal_s: float | None = None) -> None:
+    """verify (estimate included) beside gcodeparser's parse-only and rs274 -g, with the ratios."""
+    ours = _timed(_verify_cmd(path), repeats)
+    if ours[2].returncode not in (0, 1):
+        print(f"  verify failed (exit {ours[2].returncode}): {ours[2].stderr[-500:]}")
         return
-    peer_wall, peer_cpu, _ = _timed([sys.executable, "-c", GCODEPARSER, str(path)], repeats)
-    _row("mill-console verify (decode, arcs, extents)", n_lines, ours_wall, ours_cpu)
-    _row("gcodeparser parse only", n_lines, peer_wall, peer_cpu)
-    print(f"  ratio verify / gcodeparser: {peer_wall / ours_wall:.2f}x wall, {peer_cpu / ours_cpu:.2f}x cpu")
-    if not quick:
-        full_wall, full_cpu, _ = _timed(_verify_cmd(path), 1)
-        _row("mill-console verify with the planner time estimate", n_lines, full_wall, full_cpu)
-
-
-def _stellabee(repeats: int, quick: bool) -> None:
-    if not STELLABEE.exists():
-        print("stellabee1.ngc: corpus not present, skipped")
-        return
-    wall, cpu, res = _timed(_verify_cmd(STELLABEE, "--no-estimate"), repeats)
-    print(f"stellabee1.ngc (169,220 lines, 3.2 MB): verify {wall:.2f} s wall, {cpu:.2f} s cpu, "
-          f"exit {res.returncode} (goal < 3 s)")
-    if not quick:
-        wall, cpu, res = _timed(_verify_cmd(STELLABEE), 1)
-        print(f"stellabee1.ngc with the planner time estimate: {wall:.2f} s wall, {cpu:.2f} s cpu")
+    _row("mill-console verify (estimate included)", n_lines, ours[0], ours[1])
+    if goal_s is not None:
+        print(f"    exit {ours[2].returncode}; goal: under {goal_s:g} s wall -> "
+              f"{'met' if ours[0] < goal_s else 'NOT met'}")
+    peers = [("gcodeparser parse only", [sys.executable, "-c", GCODEPARSER, str(path)])]
+    rs274 = _rs274_cmd(path)
+    peers.append(("LinuxCNC rs274 -g (C++ interpreter)", rs274))
+    for name, cmd in peers:
+        if cmd is None:
+            print(f"  {name}: not installed, skipped")
+            continue
+        wall, cpu, res = _timed(cmd, repeats)
+        _row(name, n_lines, wall, cpu)
+        print(f"    ratio (speed of verify / {name.split()[0]}): {wall / ours[0]:.2f}x wall, "
+              f"{cpu / ours[1]:.2f}x cpu (goal >= {2 if 'gcodeparser' in name else 1}x)"
+              f"{'' if res.returncode == 0 else f'  [peer exit {res.returncode}]'}")
 
 
 def _row(name: str, n_lines: int, wall: float, cpu: float) -> None:

@@ -21,8 +21,9 @@ def add_profile_option(parser) -> None:
 
 
 def add_dialect_option(parser) -> None:
-    parser.add_argument("--dialect", choices=("ngc", "rs274d"), default=None,
-                        help="G-code dialect (default: the profile's)")
+    parser.add_argument("--dialect", choices=("auto", "ngc", "rs274d"), default=None,
+                        help="G-code dialect: auto detects the seed's fixed format (rs274d), else ngc "
+                             "(default: the profile's, auto in the shipped profiles)")
 
 
 def add_work_offset_option(parser) -> None:

@@ -40,7 +40,7 @@ def run(args) -> int:
             print(f"{args.file}:{e.line}:{e.col}: {e.code} {e.message}", file=sys.stderr)
         raise CliError(f"{len(program.errors)} error(s) in the program: not simulated", EXIT_REFUSED)
     result = simulate(profile, program.blocks, start=start, ff=args.ff, trace=args.trace is not None,
-                      dialect=args.dialect)
+                      dialect=program.dialect)
     if args.trace is not None:
         try:
             result.trace.write_csv(args.trace)

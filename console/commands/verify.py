@@ -95,6 +95,8 @@ def _print_report(report) -> None:
         out.write("OK: no errors, but it leaves the soft limits with these offsets: it will not start "
                   "until a work offset brings it inside\n")
     out.write(f"  {data['lines']} lines, {data['blocks']} blocks, dialect {data['dialect']}, units {data['units']}\n")
+    if report.program.dialect_source == "detected":
+        out.write(f"  dialect {data['dialect']} detected: {report.program.dialect_reason}\n")
     lo, hi = data["extents"]["min"], data["extents"]["max"]
     for i, name in enumerate("XYZ"):
         out.write(f"  {name} {lo[i]:10.4f} .. {hi[i]:10.4f} {unit}\n")

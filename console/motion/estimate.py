@@ -7,7 +7,8 @@ import numpy as np
 from console.gcode.canon import Kind
 from console.motion import ops as O
 from console.motion.backlash import offset_for
-from console.motion.estimate_fast import fast_count
+from console.gcode.canon import Kind
+from console.motion.estimate_fast import dwell_samples, fast_count
 from console.motion.path import end_dirs_of
 from console.motion.stream import MotionParams, OpStream, as_block_array
 
@@ -100,7 +101,8 @@ def _offset_tail(p, blocks, info, total) -> int:
         if len(nz):
             last[a] = int(dirs[nz[-1], a])
     first = int(idx[k - 1]) + 1 if k > 0 else 0      # dwells between the two are in the replay
-    planner = Planner(p.profile, blocks[first:], tuple(starts[k]), dialect=p.dialect)
+    tail, skipped = _short_dwells(blocks[first:], need, p.sample_hz)
+    planner = Planner(p.profile, tail, tuple(starts[k]), dialect=p.dialect)
     ramp = planner._ramp
     ramp.last_dir = last
     ramp.offset = [offset_for(d, b) for d, b in zip(last, p.backlash)]
@@ -108,4 +110,21 @@ def _offset_tail(p, blocks, info, total) -> int:
     while planner.tick():
         if planner.state in (PlannerState.STOPPED, PlannerState.STEP_WAIT):
             planner.resume()
-    return before + planner.samples - total
+    return before + planner.samples + skipped - total
+
+
+def _short_dwells(blocks, need: int, sample_hz: float):
+    """(blocks, samples cut): dwells longer than `need` samples cut to `need` for the replay.
+
+    A ramp lasts fewer than `need` samples and none starts while the machine stands, so
+    the rest of a long dwell only adds its own samples: counted, not walked.
+    """
+    dwells = np.nonzero(blocks["kind"] == int(Kind.DWELL))[0]
+    lengths = [dwell_samples(float(blocks["p"][i]), sample_hz) for i in dwells]
+    long = [(i, n) for i, n in zip(dwells, lengths) if n > need]
+    if not long:
+        return blocks, 0
+    blocks = blocks.copy()
+    for i, _ in long:
+        blocks["p"][i] = need / sample_hz
+    return blocks, sum(n - need for _, n in long)

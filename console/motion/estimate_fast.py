@@ -120,7 +120,7 @@ def fast_count(params, blocks, start):
     dw = np.zeros(n, dtype=np.int64)
     if dwell.any():
         p = np.asarray(blocks["p"][:n], dtype=np.float64)
-        dw[dwell] = [max(0, math.ceil(float(v) * params.sample_hz - 1e-9)) for v in p[dwell]]
+        dw[dwell] = [dwell_samples(float(v), params.sample_hz) for v in p[dwell]]
     # samples done when each motion block ends, dwells before it included (offset-mode tail)
     after = np.cumsum(per) + np.cumsum(dw)[midx]
     total = int(per.sum()) + int(dw.sum())
@@ -129,11 +129,16 @@ def fast_count(params, blocks, start):
     return total, info
 
 
+def dwell_samples(seconds: float, sample_hz: float) -> int:
+    """Samples of a dwell, as the op stream counts them."""
+    return max(0, math.ceil(seconds * sample_hz - 1e-9))
+
+
 def _rates(params, mkind, feed, d, length, is_arc) -> np.ndarray:
     """MotionParams.feed_for and rate_blu, elementwise."""
     prof = params.profile
     is_rapid = mkind == int(Kind.RAPID)
-    if params.dialect == "rs274d":
+    if params.dialect != "ngc":           # as MotionParams.feed_for
         rapid = np.where(feed > 0, feed, prof.rapid_feed)
     else:
         rapid = np.full(len(feed), float(prof.rapid_feed))

@@ -114,7 +114,7 @@ class Profile:
     dac_bits: int
     dac_full_scale_v: float
     counter_bits: int
-    dialect: str                # "ngc" or "rs274d"
+    dialect: str                # "auto" (detect per program, console.gcode.dialect), "ngc" or "rs274d"
     implied_decimals: int
     feed_implied_decimals: int
     arc_tolerance: float

@@ -1,6 +1,7 @@
 """LinuxCNC's own programs: good ones verify, bad arcs and missing words are refused, nothing raises."""
 
 import collections
+import json
 from pathlib import Path
 
 import pytest
@@ -9,6 +10,7 @@ from console.gcode.verify import verify_program
 from console.profile import load_profile
 
 CORPUS = Path(__file__).resolve().parents[3] / "shared" / "corpus" / "linuxcnc"
+REFERENCE = Path(__file__).parent / "corpus_reference" / "reference.json"
 pytestmark = pytest.mark.skipif(not CORPUS.is_dir(), reason="LinuxCNC corpus not present")
 
 
@@ -37,19 +39,21 @@ def test_interp_bad_programs_refused(profile, pattern, code):
 
 
 def _all_files() -> list[Path]:
+    """Files rs274 refuses standalone: the accepted ones are test_gcode_corpus_reference's (verified once)."""
     if not CORPUS.is_dir():
         return []
+    accepted = {name for name, ref in json.loads(REFERENCE.read_text())["files"].items() if ref["accepted"]}
     return [f for base in (CORPUS / "nc_files", CORPUS / "tests" / "trajectory-planner")
-            for f in sorted(base.rglob("*")) if f.is_file()]
+            for f in sorted(base.rglob("*")) if f.is_file() and str(f.relative_to(CORPUS)) not in accepted]
 
 
 SHARDS = 4
 
 
 @pytest.mark.parametrize("shard", range(SHARDS))
-def test_nc_files_and_trajectory_planner_verify_or_refuse_cleanly(profile, shard):
+def test_programs_rs274_refuses_are_refused_cleanly(profile, shard):
     every = _all_files()
-    assert len(every) > 100
+    assert len(every) > 50
     files = every[shard::SHARDS]
     counts = collections.Counter()
     for f in files:
@@ -59,6 +63,5 @@ def test_nc_files_and_trajectory_planner_verify_or_refuse_cleanly(profile, shard
             assert e.code != "E098", f"{f}: {e}"        # internal decoder error
             assert e.line >= 1 and e.col >= 1 and e.message, f"{f}: {e}"
         report.to_json()
-    print(f"\nnc_files + trajectory-planner shard {shard}: {len(files)} files, {counts['verified']} verified, "
-          f"{counts['refused']} refused with an error")
-    assert counts["verified"] > 20
+    print(f"\nnc_files + trajectory-planner, refused by rs274, shard {shard}: {len(files)} files, "
+          f"{counts['verified']} verified, {counts['refused']} refused with an error")

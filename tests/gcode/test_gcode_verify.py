@@ -29,7 +29,7 @@ def test_seed_logo_verifies_with_the_thesis_extents(lc30a):
     assert report.extents_min == pytest.approx([0.0, 0.0, -0.020], abs=1e-12)
     assert report.extents_max == pytest.approx([1.317, 0.795, 0.500], abs=1e-12)
     assert not report.within_soft_limits          # lc30a's Z travel is below 0 and the logo clears at +0.5
-    assert [w.code for w in report.warnings] == ["W001", "W005"]
+    assert [w.code for w in report.warnings] == ["W010", "W001", "W005"]     # W010: rs274d detected
 
 
 def test_seed_fig3_8_decodes_to_rapids_then_feeds(lc30a):

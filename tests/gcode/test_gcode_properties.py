@@ -1,5 +1,6 @@
 """Property tests: no input raises; a valid program round-trips through the decoder to the same blocks."""
 
+import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
@@ -32,7 +33,23 @@ def test_any_bytes_never_raise(data, dialect):
 def test_gcode_alphabet_never_raises_in_mdi(text):
     session = MdiSession(PROFILE, "ngc")
     for line in text.split("\n"):
-        session.execute(line, (0.0, 0.0, 0.0))
+        _assert_no_internal_error(session.execute(line, (0.0, 0.0, 0.0)))
+
+
+def _assert_no_internal_error(program) -> None:
+    """MdiSession turns any exception into E098 rather than raising: that code is the failure to look for."""
+    assert all(e.code != "E098" for e in program.errors), program.errors
+
+
+def test_the_mdi_property_fails_when_the_decoder_raises(monkeypatch):
+    # the property above can fail: a decoder bug shows up as E098 on the line, and the check catches it
+    session = MdiSession(PROFILE, "ngc")
+
+    def broken(line, n):
+        raise ZeroDivisionError("a decoder bug")
+    monkeypatch.setattr(session.interp, "execute_line", broken)
+    with pytest.raises(AssertionError, match="E098"):
+        _assert_no_internal_error(session.execute("G1 X1 F10", (0.0, 0.0, 0.0)))
 
 
 _coord = st.floats(min_value=-10, max_value=10, allow_nan=False).map(lambda v: round(v, 4))

@@ -176,14 +176,16 @@ async def test_dro_toggles_and_preview_views(setup):
         assert app.main.query_one("#preview").view == "XY"
 
 
-async def test_f9_opens_calibration_or_says_why_not(setup):
+async def test_f9_opens_calibration(setup):
     client, app = setup
     async with app.run_test(size=(80, 24)) as pilot:
         await power_up(pilot, app, client, home=False)
         await pilot.press("f9")
         await pilot.pause()
-        opened = type(app.screen).__name__ == "CalibrateScreen"
-        assert opened or "calibration not available" in log_text(app)
+        # the screen itself, not a log line saying it could not open (that passed before whatever F9 did)
+        assert type(app.screen).__name__ == "CalibrateScreen"
+        assert "calibration not available" not in log_text(app)
+        assert app.screen.query_one("#cal-list").option_count >= 5          # the wizards are listed
         await pilot.press("f1")                      # E-stop works on that screen too
         assert client.state == TaskState.ESTOP
 

@@ -19,8 +19,10 @@ def lc30a():
 
 
 def test_shipped_profiles_detect_the_dialect():
-    for name in ("lc30a", "bench-mill-mm"):
-        assert load_profile(name).dialect == "auto"
+    shipped = sorted((Path(__file__).resolve().parents[2] / "machine_profiles").glob("*.toml"))
+    assert len(shipped) >= 2
+    for path in shipped:
+        assert load_profile(path).dialect == "auto", path.name
 
 
 def test_modern_program_on_lc30a_is_ngc_with_extents_up_to_one_inch(tmp_path, capsys):

@@ -47,24 +47,22 @@ def _tools(profile, given: str | None) -> ToolTable:
         if explicit:
             raise CliError(f"tool table {path}: no such file", EXIT_USAGE)
         return ToolTable({}, f"no tool table: {path} does not exist")
-    try:
-        return parse_tool_table(path.read_text(encoding="utf-8"), str(path))
-    except ToolTableError as exc:
-        raise CliError(f"tool table {exc}", EXIT_REFUSED) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise CliError(f"cannot read tool table {path}: {exc}", EXIT_USAGE) from None
+    return _read(path, parse_tool_table, "tool table")
 
 
 def _params(profile) -> dict[int, float]:
     path = var_path(profile)
-    if not path.exists():
-        return {}
+    return _read(path, parse_var, "parameter file") if path.exists() else {}
+
+
+def _read(path: Path, parse, what: str):
+    """parse(text, source); a bad file is refused input naming its lines, an unreadable one a usage error."""
     try:
-        return parse_var(path.read_text(encoding="utf-8"), str(path))
-    except VarFileError as exc:
-        raise CliError(f"parameter file {exc}", EXIT_REFUSED) from None
+        return parse(path.read_text(encoding="utf-8"), str(path))
+    except (ToolTableError, VarFileError) as exc:
+        raise CliError(f"{what} {exc}", EXIT_REFUSED) from None
     except (OSError, UnicodeDecodeError) as exc:
-        raise CliError(f"cannot read parameter file {path}: {exc}", EXIT_USAGE) from None
+        raise CliError(f"cannot read {what} {path}: {exc}", EXIT_USAGE) from None
 
 
 def save_params(profile, params: dict[int, float] | None) -> Path | None:

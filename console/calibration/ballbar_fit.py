@@ -24,6 +24,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from console.calibration.tau_fit import golden_min
+
 SPIKE_WINDOW_RAD = np.radians(8.0)     # after a reversal, where a stick-slip spike shows
 
 
@@ -80,8 +82,8 @@ def fit_run(p1: np.ndarray, p2: np.ndarray, centre: tuple[float, float], radius:
     b1, b2 = _linear_backlash(theta, dr, fixed, moving1_neg, moving2_neg)
     span = 0.25 * radius
     for _ in range(3):                  # coordinate descent: each b is a 1-D search with the rest linear
-        b1 = _golden(lambda b: solve(b, b2)[0], b1 - span, b1 + span)
-        b2 = _golden(lambda b: solve(b1, b)[0], b2 - span, b2 + span)
+        b1 = golden_min(lambda b: solve(b, b2)[0], b1 - span, b1 + span)
+        b2 = golden_min(lambda b: solve(b1, b)[0], b2 - span, b2 + span)
         span *= 0.2
     _, values, residual = solve(b1, b2)
     coef = dict(zip(fixed, (float(v) for v in values)))
@@ -127,23 +129,6 @@ def _linear_backlash(theta, dr, fixed, moving1_neg, moving2_neg) -> tuple[float,
     matrix = np.column_stack(list(fixed.values()) + steps)
     values, *_ = np.linalg.lstsq(matrix, dr, rcond=None)
     return float(values[-2]), float(values[-1])
-
-
-def _golden(f, lo: float, hi: float, iterations: int = 40) -> float:
-    ratio = (np.sqrt(5.0) - 1.0) / 2.0
-    a, b = lo, hi
-    c, d = b - ratio * (b - a), a + ratio * (b - a)
-    fc, fd = f(c), f(d)
-    for _ in range(iterations):
-        if fc < fd:
-            b, d, fd = d, c, fc
-            c = b - ratio * (b - a)
-            fc = f(c)
-        else:
-            a, c, fc = c, d, fd
-            d = a + ratio * (b - a)
-            fd = f(d)
-    return (a + b) / 2.0
 
 
 def circle_centre(u: np.ndarray, w: np.ndarray) -> tuple[float, float]:

@@ -49,12 +49,13 @@ def fit_step(t_s: np.ndarray, pos_counts: np.ndarray) -> tuple[float, float, flo
     costs = [residual(g)[0] for g in grid]
     best = int(np.argmin(costs))
     lo, hi = grid[max(best - 1, 0)], grid[min(best + 1, len(grid) - 1)]
-    log_tau = _golden(lambda g: residual(g)[0], lo, hi)
+    log_tau = golden_min(lambda g: residual(g)[0], lo, hi)
     cost, coef = residual(log_tau)
     return math.exp(log_tau), float(coef[1]), math.sqrt(cost / len(t))
 
 
-def _golden(f, lo: float, hi: float, iterations: int = 60) -> float:
+def golden_min(f, lo: float, hi: float, iterations: int = 60) -> float:
+    """The minimum of a unimodal f on [lo, hi] by golden-section search."""
     ratio = (math.sqrt(5.0) - 1.0) / 2.0
     a, b = lo, hi
     c, d = b - ratio * (b - a), a + ratio * (b - a)

@@ -1,8 +1,7 @@
 """Manual backlash: the operator marks the dial gauge late, the table's own travel is taken off."""
 
-import dataclasses
-
 import pytest
+from calib_helpers import StatusOverride
 
 from console.calibration.backlash import BacklashWizard
 from console.engine import connect
@@ -43,17 +42,9 @@ def test_no_mark_fails_with_a_reason():
     client.close()
 
 
-class NoSensor:
+def NoSensor(client):
     """A client whose card has no readable table sensor (a real dial gauge the operator watches)."""
-
-    def __init__(self, client):
-        self._c = client
-
-    def __getattr__(self, name):
-        return getattr(self._c, name)
-
-    def status(self):
-        return dataclasses.replace(self._c.status(), table_pos=(None, None, None))
+    return StatusOverride(client, table_pos=(None, None, None))
 
 
 def test_manual_mode_without_a_readable_gauge_counts_to_the_mark():

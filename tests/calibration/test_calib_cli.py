@@ -3,7 +3,7 @@
 import json
 
 import pytest
-from calib_helpers import NEAR_HOME
+from calib_helpers import NEAR_HOME, StatusOverride
 
 from console.cli import main
 from console.profile import load_profile
@@ -58,23 +58,11 @@ def test_tau_within_five_percent_on_every_axis(capsys):
 
 
 def test_tau_compares_with_the_sim_only_on_the_simulated_card():
-    import dataclasses
-
     from console.calibration.tau import TauWizard
     from console.engine import connect
 
-    class SerialLooking:
-        def __init__(self, client):
-            self._c = client
-
-        def __getattr__(self, name):
-            return getattr(self._c, name)
-
-        def status(self):
-            return dataclasses.replace(self._c.status(), card="serial")
-
     real = connect(LC30A, "sim", virtual=True)
-    w = TauWizard(SerialLooking(real), LC30A, ("x",), save=False)
+    w = TauWizard(StatusOverride(real, card="serial"), LC30A, ("x",), save=False)
     assert w.run_to_end(sleep=real.sleep) == "done"
     entry = w.result()["x"]
     assert "sim_tau_s" not in entry and "tau_error_pct" not in entry

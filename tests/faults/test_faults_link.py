@@ -15,6 +15,7 @@ import time
 
 import pytest
 
+from faults_tally import FULL
 from frame_proxy import Faults, FrameProxy
 
 from console.cards.serial import frames as fr
@@ -104,7 +105,7 @@ MESSY = {   # every kind of trouble, at rates a bad cable or a confused proxy co
 MAY_LOSE_THE_LINK = {"all"}
 
 
-@pytest.mark.parametrize("name", MESSY)
+@pytest.mark.parametrize("name", MESSY if FULL else ("replay", "all"))
 def test_a_messy_link_moves_nothing_from_old_frames(name, tally):
     to_host, to_card = MESSY[name]
     rig = Rig(to_host, to_card, seed=hash(name) & 0xFFFF)

@@ -288,4 +288,5 @@ class CardEmulator:
         return {"rx_good": self.rx_good, "rx_bad": self.decoder.counts.bad, "rx_missing": self.rx_missing,
                 "tx": self.tx, "periods": self.periods, "fault": self.fault, "watchdog_trips": self.watchdog_trips,
                 "injected_rx_drop": self.rx_faults.dropped, "injected_rx_corrupt": self.rx_faults.corrupted,
-                "injected_tx_drop": self.tx_faults.dropped, "injected_tx_corrupt": self.tx_faults.corrupted}
+                "injected_tx_drop": self.tx_faults.dropped, "injected_tx_corrupt": self.tx_faults.corrupted,
+                "dac": list(self.dac), "enable": bool(self.enable)}

@@ -1,0 +1,132 @@
+"""Processes killed at random points while a program runs on the wall clock against the card emulator.
+
+Victims: the CLI client, the engine process, the resource tracker, or all three.
+After each kill: nothing is left running, the card ends with its DAC at zero and
+the amps off (its watchdog trips when the engine's frames stop), and no shared
+memory outlives the next start-up.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import random
+import re
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from faults_tally import FULL
+
+from console.engine.ipc import SEGMENT_PREFIX, SHM_DIR, owner_of, pid_alive, remove_stale_segments
+from console.profile import resolve_profile_path
+
+pytestmark = pytest.mark.realtime
+
+NEAR_HOME = {"x": -0.15, "y": -0.15, "z": 0.15}
+VICTIMS = ("client", "engine", "tracker", "all") if FULL else ("engine", "all")
+PROGRAM = "G90 G0 X0.5 Y0.5\nG1 X2 F30\nG1 Y2\nG1 X0.5\nG1 Y0.5\nG4 P2\nM2\n"
+
+
+@pytest.fixture
+def near_home(tmp_path):
+    text = resolve_profile_path("lc30a").read_text()
+    for axis, start in NEAR_HOME.items():
+        text = re.sub(rf"(\[sim\.axes\.{axis}\][^\[]*?)^start = [^\n]*", rf"\g<1>start = {start}", text,
+                      flags=re.S | re.M)
+    path = tmp_path / "near-home.toml"
+    path.write_text(text)
+    prog = tmp_path / "square.nc"
+    prog.write_text(PROGRAM)
+    return str(path), str(prog)
+
+
+def _children(pid: int) -> dict[str, int]:
+    """The client's engine and resource tracker, by their command lines."""
+    found = {}
+    for entry in os.listdir("/proc"):
+        if not entry.isdigit():
+            continue
+        try:
+            with open(f"/proc/{entry}/stat") as f:
+                ppid = int(f.read().rsplit(")", 1)[1].split()[1])
+            with open(f"/proc/{entry}/cmdline", "rb") as f:
+                cmd = f.read().decode(errors="replace")
+        except (OSError, IndexError, ValueError):
+            continue
+        if ppid != pid:
+            continue
+        if "resource_tracker" in cmd:
+            found["tracker"] = int(entry)
+        elif "multiprocessing" in cmd or "spawn" in cmd:
+            found["engine"] = int(entry)
+    return found
+
+
+def _kill(pid):
+    try:
+        os.kill(pid, signal.SIGKILL)
+    except ProcessLookupError:
+        pass
+
+
+def _wait_gone(pids, timeout_s):
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        if not any(pid_alive(p) and not _zombie(p) for p in pids):
+            return True
+        time.sleep(0.05)
+    return False
+
+
+def _zombie(pid) -> bool:
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            return f.read().rsplit(")", 1)[1].split()[0] == "Z"
+    except OSError:
+        return True
+
+
+def test_random_kills_leave_nothing_running_and_the_card_at_zero(near_home, tally):
+    profile, program = near_home
+    rng = random.Random(1216)
+    for victim in VICTIMS:
+        emu = subprocess.Popen([sys.executable, "-m", "console", "card-emulator", "--profile", profile, "--tcp", "0"],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        url = emu.stdout.readline().strip()
+        client = subprocess.Popen([sys.executable, "-m", "console", "run", program, "--profile", profile,
+                                   "--card", f"serial:{url}", "--json"],
+                                  stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        try:
+            deadline = time.monotonic() + 30
+            kids = {}
+            while time.monotonic() < deadline and len(kids) < 2:
+                kids = _children(client.pid)
+                time.sleep(0.05)
+            assert set(kids) == {"engine", "tracker"}, kids
+            time.sleep(rng.uniform(1.5, 5.0))             # homing or the program, somewhere
+            targets = {"client": [client.pid], "engine": [kids["engine"]], "tracker": [kids["tracker"]],
+                       "all": [client.pid, kids["engine"], kids["tracker"]]}[victim]
+            for pid in targets:
+                _kill(pid)
+            tally["kills"] += len(targets)
+            out, _ = client.communicate(timeout=60)      # a killed tracker does not stop the run
+            assert _wait_gone([client.pid, *kids.values()], 15.0), f"left running after killing {victim}"
+        finally:
+            for pid in [client.pid, *kids.values()]:
+                _kill(pid)
+            emu.send_signal(signal.SIGTERM)
+            _, err = emu.communicate(timeout=30)
+        tally["runs"] += 1
+        card = json.loads(err.rsplit("stopped; ", 1)[1].splitlines()[0])
+        assert card["dac"] == [0, 0, 0] and card["enable"] is False, (victim, card)
+        if victim == "tracker":
+            assert client.returncode == 0 and json.loads(out)["ok"], out    # the run went on to its end
+        elif card["watchdog_trips"]:
+            tally["faults_latched"] += 1                      # the card latched: its host's frames stopped
+        remove_stale_segments()                                     # what the next start does
+        left = [n for n in os.listdir(SHM_DIR) if n.startswith(SEGMENT_PREFIX) and owner_of(n) == client.pid]
+        assert left == [], left

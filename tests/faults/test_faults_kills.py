@@ -21,7 +21,9 @@ import pytest
 
 from faults_tally import FULL
 
-from console.engine.ipc import SEGMENT_PREFIX, SHM_DIR, owner_of, pid_alive, remove_stale_segments
+from console.engine import TaskState as S
+from console.engine.ipc import SEGMENT_PREFIX, SHM_DIR, EngineShm, owner_of, pid_alive, remove_stale_segments
+from console.engine.status_layout import IDX, STATES
 from console.profile import resolve_profile_path
 
 pytestmark = pytest.mark.realtime
@@ -66,6 +68,25 @@ def _children(pid: int) -> dict[str, int]:
     return found
 
 
+def _wait_for_motion(owner: int, timeout_s: float) -> bool:
+    """Read the client's engine state from its shared memory until it homes or runs."""
+    deadline = time.monotonic() + timeout_s
+    shm = None
+    try:
+        while time.monotonic() < deadline:
+            if shm is None:
+                names = [n for n in os.listdir(SHM_DIR) if n.startswith(SEGMENT_PREFIX) and owner_of(n) == owner]
+                if names:
+                    shm = EngineShm.attach(names[0], 150.0)
+            elif STATES[int(shm.vec[IDX["state"]])] in (S.HOMING, S.AUTO):
+                return True
+            time.sleep(0.05)
+        return False
+    finally:
+        if shm is not None:
+            shm.close()
+
+
 def _kill(pid):
     try:
         os.kill(pid, signal.SIGKILL)
@@ -107,7 +128,8 @@ def test_random_kills_leave_nothing_running_and_the_card_at_zero(near_home, tall
                 kids = _children(client.pid)
                 time.sleep(0.05)
             assert set(kids) == {"engine", "tracker"}, kids
-            time.sleep(rng.uniform(1.5, 5.0))             # homing or the program, somewhere
+            assert _wait_for_motion(client.pid, 60.0), "the engine never started moving"
+            time.sleep(rng.uniform(0.0, 3.0))             # homing or the program, somewhere
             targets = {"client": [client.pid], "engine": [kids["engine"]], "tracker": [kids["tracker"]],
                        "all": [client.pid, kids["engine"], kids["tracker"]]}[victim]
             for pid in targets:
@@ -125,8 +147,9 @@ def test_random_kills_leave_nothing_running_and_the_card_at_zero(near_home, tall
         assert card["dac"] == [0, 0, 0] and card["enable"] is False, (victim, card)
         if victim == "tracker":
             assert client.returncode == 0 and json.loads(out)["ok"], out    # the run went on to its end
-        elif card["watchdog_trips"]:
-            tally["faults_latched"] += 1                      # the card latched: its host's frames stopped
+        else:
+            assert card["watchdog_trips"] >= 1, card          # the card latched: its host's frames stopped
+            tally["faults_latched"] += 1
         remove_stale_segments()                                     # what the next start does
         left = [n for n in os.listdir(SHM_DIR) if n.startswith(SEGMENT_PREFIX) and owner_of(n) == client.pid]
         assert left == [], left

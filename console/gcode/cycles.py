@@ -34,12 +34,15 @@ def run_cycle(interp, st, block, motion: int, sc: float, line: int, out: list, f
         raise BlockError("E026", w["L"].col, f"L{repeats} repeats is more than {MAX_REPEATS}")
     interp.need_feed(st, block, motion)
     off = st.offset()
-    x, y, z0 = st.pos
+    x, y, current = st.pos
+    if st.cycle_il is None:              # LinuxCNC's initial level: where this run of cycle blocks began
+        st.cycle_il = current
+    old_z = st.cycle_il
     if st.absolute:
         r = st.cycle_r + off[2]
         bottom = st.cycle_z + off[2]
     else:
-        r = z0 + st.cycle_r
+        r = old_z + st.cycle_r
         bottom = r + st.cycle_z
     if bottom > r:
         raise BlockError("E031", block.col_of("Z", col), "canned cycle: the bottom Z is above the R plane")
@@ -49,15 +52,17 @@ def run_cycle(interp, st, block, motion: int, sc: float, line: int, out: list, f
     def move(kind, end):
         out.append(_rec(kind, st, line, end=end, feed=rapid if kind == Kind.RAPID else feed))
 
-    old_z = z0
     if old_z < r:
         move(Kind.RAPID, (x, y, r))
-        old_z = r
+        old_z = current = r
     clear = r if st.retract_r else old_z
-    for _ in range(repeats):
+    for k in range(repeats):
         x, y = _hole_xy(st, block, sc, off, x, y)
-        move(Kind.RAPID, (x, y, old_z))
-        if old_z != r:
+        # LinuxCNC's CYCLE_MACRO: the first hole is reached at the current height when that is above R,
+        # every other one at the clear height; then down to R
+        level = current if k == 0 and current > r else clear
+        move(Kind.RAPID, (x, y, level))
+        if level > r:
             move(Kind.RAPID, (x, y, r))
         if motion in (730, 830):
             _pecks(interp, st, motion, x, y, r, bottom, move, col)
@@ -70,7 +75,6 @@ def run_cycle(interp, st, block, motion: int, sc: float, line: int, out: list, f
             move(Kind.LINE, (x, y, clear))          # G89 feeds all the way out
         else:
             move(Kind.RAPID, (x, y, clear))
-        old_z = clear
     st.pos = (x, y, clear)
 
 

@@ -135,6 +135,8 @@ class Interp:
         if nonmodal is not None and nonmodal not in (40, 530):
             self.nonmodal(st, block, nonmodal, sc, line, out)
             return self.stops(st, block, line, out)
+        if motion not in CYCLES:
+            st.cycle_il = None           # the next run of cycle blocks measures its initial level afresh
         moved = not block.axes_taken() and self.motion(st, block, motion, nonmodal, sc, line, out, warns)
         if moved:
             st.comp_exit = None

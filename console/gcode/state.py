@@ -41,6 +41,7 @@ class ModalState:
     cycle_z: float | None = None
     cycle_p: float = 0.0
     cycle_q: float | None = None
+    cycle_il: float | None = None    # Z where this run of canned-cycle blocks began (LinuxCNC's initial level)
     ended: bool = False
 
     def copy(self) -> "ModalState":

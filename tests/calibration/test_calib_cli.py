@@ -182,8 +182,9 @@ def test_saved_pid_gains_also_run_in_the_engine(lc30a_copy):
     path = lc30a_copy({"axes.x.pid.kd": 0.01})
     profile = load_profile(path)
     client = connect(profile, "sim", virtual=True)
-    w = PidWizard(client, profile, ("x",), measure=False, save=True)
+    w = PidWizard(client, profile, ("x",), measure=False, save=True)     # the drive is still measured first
     assert w.run_to_end() == "done"
-    assert load_profile(path).axes["x"].pid.kd == 0.03
-    assert client.engine.clu.gains(0).kd == pytest.approx(0.03)
+    saved_kd = load_profile(path).axes["x"].pid.kd
+    assert saved_kd == pytest.approx(profile.sim.axes["x"].tau_s, rel=0.05)   # Kd = measured tau_m (Kp 1)
+    assert client.engine.clu.gains(0).kd == pytest.approx(saved_kd)
     client.close()

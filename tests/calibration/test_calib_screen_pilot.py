@@ -192,7 +192,9 @@ async def test_results_named_progress_live_and_cleared_for_the_next_wizard(setup
             if w.state == "waiting" and w.index == 1:
                 break
             await pilot.pause(0.01)
-        assert any("searching for the gap" in t for t in seen) and any("reversal 2 of 2" in t for t in seen)
+        # the live line says what step 1 is doing (the short gap search may fall between two ticks)
+        assert any("reversal 1 of 2" in t for t in seen) and any("reversal 2 of 2" in t for t in seen)
+        assert all("engine time" in t for t in seen if "reversal" in t)
         table = screen.query_one("#cal-results")
         names = [str(table.get_row_at(i)[0]) for i in range(table.row_count)]
         values = [str(table.get_row_at(i)[1]) for i in range(table.row_count)]

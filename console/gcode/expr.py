@@ -19,54 +19,91 @@ NAME = re.compile(r"[!-=?-~]+")     # LinuxCNC: any printable ASCII but '>' (spa
 
 def parse_expression(s: str, pos: int, cols: list[int], params=None) -> tuple[float, int]:
     """Evaluate the bracketed expression starting at s[pos] == '['; return (value, position after ']')."""
-    parser = _Parser(s, cols, params)
-    value, end = parser.bracket(pos)
-    return parser.finite(value, pos), end
+    fn, end = _compiled("[", s, pos, cols)
+    return _finite(fn(params, cols), cols, pos), end
 
 
 def read_real_value(s: str, pos: int, cols: list[int], params=None) -> tuple[float, int]:
     """A word's value as LinuxCNC reads it: number, [expression], #parameter, FUNC[..], each with a sign."""
-    parser = _Parser(s, cols, params)
-    value, end = parser.unary(pos)
-    return parser.finite(value, pos), end
+    fn, end = _compiled("v", s, pos, cols)
+    return _finite(fn(params, cols), cols, pos), end
 
 
 def read_parameter_ref(s: str, pos: int, cols: list[int], params) -> tuple[object, int]:
     """The parameter named at s[pos] == '#': (index or lower-case name, position after it)."""
-    return _Parser(s, cols, params).param_ref(pos)
+    fn, end = _compiled("#", s, pos, cols)
+    return fn(params, cols), end
 
 
-class _Parser:
-    def __init__(self, s: str, cols: list[int], params=None):
+# Each expression is compiled once into closures f(params, cols) and kept by (kind, text, position): loops
+# and subroutines evaluate the same text many times. cols only serve error messages, so they are an argument.
+_CACHE: dict[tuple[str, str, int], tuple] = {}
+_CACHE_MAX = 20000
+
+
+def _compiled(kind: str, s: str, pos: int, cols: list[int]) -> tuple:
+    key = (kind, s, pos)
+    hit = _CACHE.get(key)
+    if hit is None:
+        c = _Compiler(s, cols)
+        hit = c.bracket(pos) if kind == "[" else c.unary(pos) if kind == "v" else c.param_ref(pos)
+        if len(_CACHE) >= _CACHE_MAX:
+            _CACHE.clear()
+        _CACHE[key] = hit
+    return hit
+
+
+def _col(cols: list[int], pos: int) -> int:
+    return cols[min(pos, len(cols) - 1)] if cols else 1
+
+
+def _finite(value: float, cols: list[int], pos: int) -> float:
+    if not math.isfinite(value):
+        raise BlockError("E015", _col(cols, pos), "expression result is not a finite number")
+    return value
+
+
+def _no_params(cols: list[int], pos: int):
+    raise BlockError("E014", _col(cols, pos), "# parameters are not available here")
+
+
+_OPS = {
+    "+": lambda a, b: a + b, "-": lambda a, b: a - b, "*": lambda a, b: a * b, "/": lambda a, b: a / b,
+    "MOD": lambda a, b: _mod(a, b), "**": lambda a, b: float(a ** b),
+    "EQ": lambda a, b: float(a == b), "NE": lambda a, b: float(a != b), "GT": lambda a, b: float(a > b),
+    "GE": lambda a, b: float(a >= b), "LT": lambda a, b: float(a < b), "LE": lambda a, b: float(a <= b),
+    "AND": lambda a, b: float(bool(a) and bool(b)), "OR": lambda a, b: float(bool(a) or bool(b)),
+    "XOR": lambda a, b: float(bool(a) != bool(b)),
+}
+
+
+class _Compiler:
+    """Reads the text once; every method returns (closure, position after what it read)."""
+
+    def __init__(self, s: str, cols: list[int]):
         self.s = s
         self.cols = cols
-        self.params = params
         self.depth = 0
 
-    def finite(self, value: float, pos: int) -> float:
-        if not math.isfinite(value):
-            self.fail(pos, "expression result is not a finite number")
-        return value
-
-    def col(self, pos: int) -> int:
-        return self.cols[min(pos, len(self.cols) - 1)] if self.cols else 1
-
     def fail(self, pos: int, message: str):
-        raise BlockError("E015", self.col(pos), message)
+        raise BlockError("E015", _col(self.cols, pos), message)
 
-    def bracket(self, pos: int) -> tuple[float, int]:
-        if pos >= len(self.s) or self.s[pos] != "[":
-            self.fail(pos, "expected '[' to open an expression")
+    def deeper(self, pos: int) -> None:
         self.depth += 1
         if self.depth > 50:
             self.fail(pos, "expression nested too deeply")
-        value, pos = self.binary(pos + 1)
+
+    def bracket(self, pos: int):
+        if pos >= len(self.s) or self.s[pos] != "[":
+            self.fail(pos, "expected '[' to open an expression")
+        self.deeper(pos)
+        fn, pos = self.binary(pos + 1)
         if pos >= len(self.s) or self.s[pos] != "]":
             self.fail(pos, "expression not closed with ']'")
         self.depth -= 1
-        return value, pos + 1
+        return fn, pos + 1
 
-    def binary(self, pos: int, min_prec: int = 0) -> tuple[float, int]:
+    def binary(self, pos: int, min_prec: int = 0):
         """Precedence climbing: one regex match per operator, all operators left-associative (as LinuxCNC)."""
         left, pos = self.unary(pos)
         while True:
@@ -78,38 +115,21 @@ class _Parser:
             if prec < min_prec:
                 return left, pos
             right, after = self.binary(m.end(), prec + 1)
-            left = self.apply(op, left, right, pos)
+            left = _apply(op, left, right, pos)
             pos = after
 
-    def apply(self, op: str, a: float, b: float, pos: int) -> float:
-        try:
-            if op == "+": return a + b
-            if op == "-": return a - b
-            if op == "*": return a * b
-            if op == "/": return a / b
-            if op == "MOD": return _mod(a, b) if b else self.fail(pos, "MOD by zero")
-            if op == "**": return float(a ** b)
-            if op in ("EQ", "NE", "GT", "GE", "LT", "LE"):
-                return float({"EQ": a == b, "NE": a != b, "GT": a > b, "GE": a >= b, "LT": a < b,
-                              "LE": a <= b}[op])
-            if op == "AND": return float(bool(a) and bool(b))
-            if op == "OR": return float(bool(a) or bool(b))
-            return float(bool(a) != bool(b))
-        except ZeroDivisionError:
-            self.fail(pos, "division by zero in expression")
-        except (OverflowError, ValueError, TypeError):
-            self.fail(pos, f"{op} gives no real number here")
-
-    def unary(self, pos: int) -> tuple[float, int]:
+    def unary(self, pos: int):
         s = self.s
-        sign = 1.0
+        negative = False
         while pos < len(s) and s[pos] in "+-":       # a loop, not recursion: "------1" must not overflow
-            sign = -sign if s[pos] == "-" else sign
+            negative = negative != (s[pos] == "-")
             pos += 1
-        value, end = self.primary(pos)
-        return sign * value, end
+        fn, end = self.primary(pos)
+        if negative:
+            return (lambda p, c: -fn(p, c)), end
+        return fn, end
 
-    def primary(self, pos: int) -> tuple[float, int]:
+    def primary(self, pos: int):
         s = self.s
         if pos >= len(s):
             self.fail(pos, "expression ends too early")
@@ -118,40 +138,38 @@ class _Parser:
             return self.bracket(pos)
         if ch == "#":
             ref, end = self.param_ref(pos)
-            return self.params.read(ref, self.col(pos)), end
+            return (lambda p, c: p.read(ref(p, c), _col(c, pos)) if p is not None else _no_params(c, pos)), end
         m = _NUMBER.match(s, pos)
         if m:
-            return float(m.group()), m.end()
+            value = float(m.group())
+            return (lambda p, c: value), m.end()
         for name in _FUNCS:
             if s.startswith(name, pos):
                 return self.function(name, pos)
         self.fail(pos, f"unexpected '{ch}' in expression")
 
-    def param_ref(self, pos: int) -> tuple[object, int]:
+    def param_ref(self, pos: int):
         """After '#': a name in < >, or a number, expression or parameter giving the index (##1 is indirect)."""
-        if self.params is None:
-            raise BlockError("E014", self.col(pos), "# parameters are not available here")
-        self.depth += 1
-        if self.depth > 50:
-            self.fail(pos, "parameters nested too deeply")
+        self.deeper(pos)
         s = self.s
         if s.startswith("<", pos + 1):
             close = s.find(">", pos + 2)
             if close < 0:
-                raise BlockError("E014", self.col(pos), "parameter name opened with '<' is not closed with '>'")
+                raise BlockError("E014", _col(self.cols, pos), "parameter name opened with '<' is not closed "
+                                                               "with '>'")
             name = s[pos + 2:close].lower()
             if NAME.fullmatch(name) is None:
-                raise BlockError("E014", self.col(pos), f"#<{name}> is not a parameter name "
-                                                        "(printable characters but '>')")
+                raise BlockError("E014", _col(self.cols, pos), f"#<{name}> is not a parameter name "
+                                                               "(printable characters but '>')")
             self.depth -= 1
-            return name, close + 1
+            return (lambda p, c: name if p is not None else _no_params(c, pos)), close + 1
         if pos + 1 >= len(s):
-            raise BlockError("E014", self.col(pos), "# needs a parameter number or <name> after it")
+            raise BlockError("E014", _col(self.cols, pos), "# needs a parameter number or <name> after it")
         value, end = self.unary(pos + 1)
         self.depth -= 1
-        return self.params.index(value, self.col(pos)), end
+        return (lambda p, c: p.index(value(p, c), _col(c, pos)) if p is not None else _no_params(c, pos)), end
 
-    def function(self, name: str, pos: int) -> tuple[float, int]:
+    def function(self, name: str, pos: int):
         if name == "EXISTS":
             return self.exists(pos)
         arg, after = self.bracket(pos + len(name))
@@ -159,23 +177,41 @@ class _Parser:
             if after >= len(self.s) or self.s[after] != "/":
                 self.fail(after, "ATAN needs two arguments: ATAN[y]/[x]")
             x, after = self.bracket(after + 1)
-            return math.degrees(math.atan2(arg, x)), after
-        try:
-            return _call(name, arg), after
-        except (ValueError, OverflowError):
-            self.fail(pos, f"{name}[{arg:g}] has no real value")
+            return (lambda p, c: math.degrees(math.atan2(arg(p, c), x(p, c)))), after
 
+        def call(p, c):
+            a = arg(p, c)
+            try:
+                return _call(name, a)
+            except (ValueError, OverflowError):
+                raise BlockError("E015", _col(c, pos), f"{name}[{a:g}] has no real value") from None
 
-    def exists(self, pos: int) -> tuple[float, int]:
+        return call, after
+
+    def exists(self, pos: int):
         start = pos + len("EXISTS")
-        if self.params is None:
-            raise BlockError("E014", self.col(pos), "# parameters are not available here")
         if not self.s.startswith("[#<", start):
             self.fail(start, "EXISTS needs a named parameter: EXISTS[#<name>]")
-        name, after = self.param_ref(start + 1)
+        ref, after = self.param_ref(start + 1)
         if after >= len(self.s) or self.s[after] != "]":
             self.fail(after, "EXISTS[#<name>] not closed with ']'")
-        return float(self.params.exists(name)), after + 1
+        return (lambda p, c: float(p.exists(ref(p, c)))), after + 1
+
+
+def _apply(op: str, left, right, pos: int):
+    fn = _OPS[op]
+
+    def apply(p, c):
+        a, b = left(p, c), right(p, c)
+        try:
+            return fn(a, b)
+        except ZeroDivisionError:
+            raise BlockError("E015", _col(c, pos), "MOD by zero" if op == "MOD" else
+                             "division by zero in expression") from None
+        except (OverflowError, ValueError, TypeError):
+            raise BlockError("E015", _col(c, pos), f"{op} gives no real number here") from None
+
+    return apply
 
 
 def _call(name: str, x: float) -> float:
@@ -198,5 +234,7 @@ def _call(name: str, x: float) -> float:
 
 def _mod(a: float, b: float) -> float:
     """LinuxCNC's MOD: fmod, made non-negative."""
+    if b == 0.0:
+        raise ZeroDivisionError
     result = math.fmod(a, b)
     return result + abs(b) if result < 0.0 else result

@@ -27,6 +27,7 @@ class OpenFileScreen(ModalScreen[str | None]):
     """Type a path (a directory browses into it) or pick a recent file or one from the tree; Esc cancels."""
 
     BINDINGS = [Binding("escape", "cancel", "Cancel"), Binding("backspace", "up_dir", "Up", show=False)]
+    AUTO_FOCUS = "#path"
 
     def __init__(self, start: str, recent: list[str] | None = None):
         super().__init__()
@@ -47,7 +48,17 @@ class OpenFileScreen(ModalScreen[str | None]):
             yield Label("", id="problem")
 
     def on_mount(self) -> None:
-        self.query_one("#path", Input).focus()      # typing a path is the first thing most people do
+        self._focus_path()
+
+    def on_screen_resume(self) -> None:
+        # typing a path is the first thing most people do; after the first refresh as well, because the
+        # tree (loading in its worker) may take the focus when it finishes on a busy machine
+        self._focus_path()
+        self.call_after_refresh(self._focus_path)
+
+    def _focus_path(self) -> None:
+        if not isinstance(self.focused, (Input, OptionList)) or self.focused is None:
+            self.query_one("#path", Input).focus()
 
     def on_input_submitted(self, event: Input.Submitted) -> None:
         self._choose(event.value.strip())
@@ -74,8 +85,7 @@ class OpenFileScreen(ModalScreen[str | None]):
         tree.path = directory
         self.query_one("#tree-root", Label).update(directory)
         self.query_one("#path", Input).value = directory.rstrip(os.sep) + os.sep
-        self.query_one("#problem", Label).update("")
-        tree.focus()
+        self.query_one("#problem", Label).update("")   # the focus stays: typing goes on where it was
 
     def action_up_dir(self) -> None:
         if not isinstance(self.focused, Input):

@@ -353,6 +353,9 @@ class Engine:
         self.ref[axis] += delta              # no jump in following error
         self.servo_ref[axis] += delta
         self.path_ref[axis] += delta
+        # The index defines where the motor is; a takeup an earlier program left (comp) is not
+        # carried into the new coordinates, as on the first homing (else the DRO reads the backlash).
+        self.comp[axis] = 0.0
         self.pitch.shift(axis, delta)
         if self.source is not None and hasattr(self.source, "shift"):
             self.source.shift(axis, delta)

@@ -2,18 +2,17 @@
 
 from __future__ import annotations
 
-import re
 import subprocess
 import sys
 
 import pytest
 
-from serial_helpers import fast_homing, stop_process
+from serial_helpers import NEAR_HOME, fast_homing, stop_process, write_near_home_profile
 
 from console.engine import TaskState as S
 from console.engine import connect
 from console.gcode.canon import Block, Kind, blocks_to_array
-from console.profile import load_profile, resolve_profile_path
+from console.profile import load_profile
 
 pytestmark = pytest.mark.realtime
 
@@ -22,18 +21,11 @@ pytestmark = pytest.mark.realtime
 # loopback both ends run SCHED_FIFO and nothing else sits between them. The pty is covered on
 # the virtual clock (test_serial_engine.py) and by the CLI tests.
 LINK = ("--tcp", "0")
-NEAR_HOME = {"x": -0.15, "y": -0.15, "z": 0.15}      # just off each home switch: homing is short
 
 
 @pytest.fixture
 def near_home_profile(tmp_path):
-    text = resolve_profile_path("lc30a").read_text()
-    for axis, start in NEAR_HOME.items():
-        text = re.sub(rf"(\[sim\.axes\.{axis}\][^\[]*?)^start = [^\n]*", rf"\g<1>start = {start}", text,
-                      flags=re.S | re.M)
-    path = tmp_path / "lc30a-near-home.toml"
-    path.write_text(text)
-    return str(path)
+    return write_near_home_profile(tmp_path)
 
 
 @pytest.fixture

@@ -10,6 +10,7 @@ from multiprocessing import shared_memory
 import numpy as np
 
 from console.engine.status_layout import VECTOR_LEN
+from console.pids import pid_alive
 from console.engine.trace import TraceRing, trace_nbytes, trace_rows
 
 # control words (int64)
@@ -173,18 +174,6 @@ def owner_of(name: str) -> int | None:
         return int(rest[len(SEGMENT_PREFIX):].split("-", 1)[0])
     except ValueError:
         return None
-
-
-def pid_alive(pid: int | None) -> bool:
-    if pid is None:
-        return True                        # not one of ours: never judged stale
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    return True
 
 
 def remove_stale_segments() -> list[str]:

@@ -10,6 +10,8 @@ import shutil
 import tempfile
 from pathlib import Path
 
+from console.pids import pid_alive
+
 TEMP_SUFFIX = ".tmp"
 
 
@@ -79,15 +81,8 @@ def clean_stale_temps(directory: Path, name: str) -> list[str]:
 
 
 def _alive(pid: int) -> bool:
-    if pid == os.getpid():
-        return False                 # ours, from an earlier save that was interrupted in this process
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    return True
+    """Ours counts as gone: a temp of this process is from an earlier save it did not finish."""
+    return pid != os.getpid() and pid_alive(pid)
 
 
 def fsync_dir(directory: Path) -> None:

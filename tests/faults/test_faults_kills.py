@@ -22,8 +22,9 @@ import pytest
 from faults_tally import FULL
 
 from console.engine import TaskState as S
-from console.engine.ipc import SEGMENT_PREFIX, SHM_DIR, EngineShm, owner_of, pid_alive, remove_stale_segments
+from console.engine.ipc import SEGMENT_PREFIX, SHM_DIR, EngineShm, owner_of, remove_stale_segments
 from console.engine.status_layout import IDX, STATES
+from console.pids import pid_alive
 from console.profile import resolve_profile_path
 
 pytestmark = pytest.mark.realtime

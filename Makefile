@@ -7,7 +7,7 @@ STAMP_TEST := $(VENV)/.stamp-test
 STAMP_BENCH := $(VENV)/.stamp-bench
 ARGS ?=
 
-.PHONY: run test bench clean
+.PHONY: run test bench soak clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -33,6 +33,13 @@ test: $(STAMP_TEST)
 
 bench: $(STAMP_BENCH)
 	$(PY) -m console bench $(ARGS)
+
+# The long serial soak (issue 20): the real engine on the real clock, over a pty to the card
+# emulator, the whole task list ROUNDS times (the seed's logo included); prints runs, faults and
+# the largest frame gap per task state.
+ROUNDS ?= 3
+soak: $(STAMP_TEST)
+	MILL_SOAK_ROUNDS=$(ROUNDS) $(PY) -m pytest -p no:xdist -s tests/serial/test_serial_soak.py $(ARGS)
 
 clean:
 	rm -rf $(VENV)

@@ -152,7 +152,7 @@ class MainScreen(MainActions, MainProgram, Screen):
         elif state == TaskState.AUTO and auto == AutoState.HELD and was_auto != AutoState.HELD:
             self.say(f"feed hold at line {status.line}: S or R resumes, Esc stops", "warning")
         elif state == TaskState.AUTO and auto == AutoState.STEP_WAIT and was_auto != AutoState.STEP_WAIT:
-            self.say(f"single block: next is line {status.line}; T steps, R runs on")
+            self.say(f"single block: waiting (line {status.line}); T steps one more, R runs on")
 
     def _on_engine_event(self, event) -> None:
         if event.kind in ("block", "ack"):

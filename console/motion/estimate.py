@@ -7,7 +7,6 @@ import numpy as np
 from console.gcode.canon import Kind
 from console.motion import ops as O
 from console.motion.backlash import offset_for
-from console.gcode.canon import Kind
 from console.motion.estimate_fast import dwell_samples, fast_count
 from console.motion.path import end_dirs_of
 from console.motion.stream import MotionParams, OpStream, as_block_array
@@ -44,13 +43,15 @@ def blends(params, blocks) -> bool:
 def _planner_count(p, blocks, start) -> int:
     """Blended runs: the planner's own samples (the look-ahead's queue depends on the samples run)."""
     from console.motion.planner import Planner, PlannerState
+    need = (max(p.ramp_samples()) if p.offset_ramps else 0) + 2
+    blocks, skipped = _short_dwells(blocks, need, p.sample_hz)      # a dwell ends every look-ahead run
     planner = Planner(p.profile, blocks, start, dialect=p.dialect)
     tick = planner.tick
     stopped = (PlannerState.STOPPED, PlannerState.STEP_WAIT)
     while tick():
         if planner.state in stopped:
             planner.resume()
-    return planner.samples
+    return planner.samples + skipped
 
 
 def _scalar_count(p, blocks, start):
@@ -119,7 +120,9 @@ def _short_dwells(blocks, need: int, sample_hz: float):
     A ramp lasts fewer than `need` samples and none starts while the machine stands, so
     the rest of a long dwell only adds its own samples: counted, not walked.
     """
-    dwells = np.nonzero(blocks["kind"] == int(Kind.DWELL))[0]
+    kinds = blocks["kind"]
+    ends = np.nonzero(kinds == int(Kind.END))[0]
+    dwells = np.nonzero(kinds[:ends[0] if len(ends) else len(kinds)] == int(Kind.DWELL))[0]   # M2 ends the run
     lengths = [dwell_samples(float(blocks["p"][i]), sample_hz) for i in dwells]
     long = [(i, n) for i, n in zip(dwells, lengths) if n > need]
     if not long:

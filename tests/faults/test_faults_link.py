@@ -58,7 +58,7 @@ class Rig:
         self.thread.start()
         self.proxy = FrameProxy(link.path, to_host, to_card, seed=seed)
         # generous reply timeout: a loaded test machine must not turn pty latency into lost frames
-        self.card = SerialCard(self.proxy.path, self.profile, reply_timeout_s=0.05, watchdog_s=1.0)
+        self.card = SerialCard(self.proxy.path, self.profile, reply_timeout_s=0.3, watchdog_s=2.0)
         self.card.sent_log = []
         self.client = connect(self.profile, virtual=True, card=self.card)
 

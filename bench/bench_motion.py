@@ -1,14 +1,23 @@
-"""Planner throughput (samples/s) and estimate speed on a generated 100,000-line program."""
+"""Planner throughput (samples/s), estimate speed, and continuous contouring (issue 13): stellabee1, a polygon."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
+from pathlib import Path
+
+import numpy as np
 
 from console.gcode.canon import Block, Kind, Plane, blocks_to_array
 from console.motion import Planner, estimate_time_s
 from console.motion.chord import profile_chord_bound
+from console.motion.lower_bound import lower_bound_s
+from console.offline.reference import path_deviation, planner_figures
 from console.profile import load_profile
+
+STELLABEE = (Path(__file__).resolve().parents[2] / "shared" / "corpus" / "linuxcnc" / "tests" / "trajectory-planner"
+             / "circular-arcs" / "nc_files" / "performance" / "stellabee1.ngc")
 
 
 def make_program(n_lines: int, size: float, feed: float, seed: int = 1) -> "np.ndarray":
@@ -34,8 +43,11 @@ def make_program(n_lines: int, size: float, feed: float, seed: int = 1) -> "np.n
     return blocks_to_array(blocks)
 
 
-def _measure(name: str, n_lines: int, size: float, feed: float) -> None:
+def _measure(name: str, n_lines: int, size: float, feed: float, mode: str | None = None) -> None:
     prof = load_profile(name)
+    if mode is not None:
+        prof = dataclasses.replace(prof, path_mode=mode)
+        name = f"{name} {mode}"
     blocks = make_program(n_lines, size, feed)
     t0 = time.process_time()
     est = estimate_time_s(prof, blocks, (0.0, 0.0, 0.0))
@@ -84,11 +96,101 @@ def _measure(name: str, n_lines: int, size: float, feed: float) -> None:
           f"{cb.min_radius_chord:.4f} (our chords)")
 
 
+def _without_path_modes(blocks):
+    return blocks[blocks["kind"] != int(Kind.PATH_MODE)]
+
+
+def stellabee(quick: bool) -> None:
+    """stellabee1.ngc on bench-mill-mm: G61.1 and G64 estimates beside the no-acceleration lower bound."""
+    from console.gcode import decode_file
+    prof = load_profile("bench-mill-mm")
+    start = tuple(prof.sim.axes[a].start for a in "xyz")
+    if not STELLABEE.is_file():
+        print(f"stellabee1.ngc not found at {STELLABEE}: skipped")
+        return
+    blocks = decode_file(STELLABEE, prof, start=start).blocks
+    if quick:
+        blocks = blocks[:3000]
+    exact = dataclasses.replace(prof, path_mode="G61.1")
+    t0 = time.process_time()
+    t_exact = estimate_time_s(exact, _without_path_modes(blocks), start)
+    c_exact = time.process_time() - t0
+    t0 = time.process_time()
+    t_blend = estimate_time_s(prof, blocks, start)          # the program's G64 (no P): the profile's tolerance
+    c_blend = time.process_time() - t0
+    bound = lower_bound_s(prof, blocks, start)
+    print(f"stellabee1.ngc on bench-mill-mm ({len(blocks)} blocks{', first 3000' if quick else ''}): "
+          f"lower bound sum(length / min(F, limits)) {bound:.1f} s")
+    print(f"  G61.1 estimate {t_exact:9.1f} s = {t_exact / bound:5.2f}x the bound   ({c_exact:.1f} s CPU)")
+    print(f"  G64 P{prof.path_tolerance:g} estimate {t_blend:7.1f} s = {t_blend / bound:5.2f}x the bound   "
+          f"({c_blend:.1f} s CPU; goal 1.3x)")
+
+
+def polygon(n_sides: int = 360, radius: float = 50.0, feed: float = 1000.0):
+    """A circle of n_sides lines at `feed` on bench-mill-mm in G64 with the profile's tolerance."""
+    prof = load_profile("bench-mill-mm")
+    c = (150.0, 100.0, -20.0)
+    pts = [(c[0] + radius * math.cos(2 * math.pi * k / n_sides), c[1] + radius * math.sin(2 * math.pi * k / n_sides),
+            c[2]) for k in range(n_sides + 1)]
+    blocks = blocks_to_array([Block(Kind.LINE, k + 1, end=p, feed=feed) for k, p in enumerate(pts[1:])])
+    for mode in ("G61.1", "G64"):
+        pr = dataclasses.replace(prof, path_mode=mode)
+        pl = Planner(pr, blocks, pts[0])
+        path, idx, feeds = [], [], []
+        while pl.tick():
+            path.append(pl.path_ref_tuple), idx.append(pl.block_index), feeds.append(pl.feed_per_min)
+        path = np.array(path)
+        dev = path_deviation(blocks, pts[0], np.array(idx), path)
+        held = np.array(feeds[len(feeds) // 10: -len(feeds) // 10])
+        tol = f" P{pr.path_tolerance:g}" if mode == "G64" else ""
+        print(f"  {n_sides}-gon r={radius:g} mm F{feed:g} {mode}{tol}: {pl.samples * pr.period_s:7.2f} s "
+              f"(path {2 * radius * math.sin(math.pi / n_sides) * n_sides / feed * 60:.2f} s at F), "
+              f"path deviation {dev:.4f} mm, speed held {held.min():7.1f}..{held.max():.1f} mm/min")
+
+
+def corpus(quick: bool) -> None:
+    """LinuxCNC's trajectory-planner programs the decoder accepts: deviation within their P, path accel in limits."""
+    from console.gcode import decode_file
+    prof = load_profile("bench-mill-mm")
+    start = tuple(prof.sim.axes[a].start for a in "xyz")
+    root = STELLABEE.parents[1]
+    files = sorted(root.rglob("*.ngc"))
+    files = [f for f in files if f.stat().st_size < (5_000 if quick else 60_000)]
+    ran = refused = 0
+    bad = []
+    worst = (0.0, "")
+    t0 = time.process_time()
+    for f in files:
+        prog = decode_file(f, prof, start=start)
+        if prog.errors:
+            refused += 1
+            continue
+        got = planner_figures(prof, prog.blocks, start, limit_samples=2_000_000)
+        ran += 1
+        tol = got["tolerance"]
+        acc_ok = all(got["path_acceleration"][a] <= prof.axes[a].max_accel * (1 + 1e-6) for a in "xyz")
+        if got["max_path_deviation"] > tol + 1e-9 or not acc_ok:
+            bad.append(f"{f.relative_to(root)} dev {got['max_path_deviation']:.5f} P {tol:g} "
+                       f"acc {got['path_acceleration']}")
+        if tol > 0 and got["max_path_deviation"] / tol > worst[0]:
+            worst = (got["max_path_deviation"] / tol, str(f.relative_to(root)))
+    print(f"trajectory-planner corpus ({len(files)} files under {'5' if quick else '60'} kB): {ran} ran, "
+          f"{refused} refused by the decoder, {len(bad)} outside P or an axis limit, "
+          f"largest deviation/P {worst[0]:.3f} ({worst[1]}), {time.process_time() - t0:.0f} s CPU")
+    for line in bad:
+        print(f"  OUTSIDE: {line}")
+
+
 def run(quick: bool = False) -> None:
     n = 5_000 if quick else 100_000
     print(f"planner throughput on a generated {n}-line program (lines + arcs, 20% arcs)")
     _measure("lc30a", n, 2.0, 18.0)              # moves of ~0.04 in: ~100 samples each at 150 Hz
-    _measure("bench-mill-mm", n, 50.0, 3000.0)   # moves of ~1 mm: ~50 samples each at 1 kHz
+    _measure("bench-mill-mm", n, 50.0, 3000.0, "G61.1")   # moves of ~1 mm: ~50 samples each at 1 kHz
+    _measure("bench-mill-mm", n, 50.0, 3000.0, "G64")     # the same blended: per-sample cost beside it
+    print("continuous contouring (issue 13)")
+    stellabee(quick)
+    polygon()
+    corpus(quick)
 
 
 if __name__ == "__main__":

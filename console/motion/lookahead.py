@@ -43,7 +43,9 @@ class Run:
         self.pieces: list = []
         self.i = 0
         self.s = self.v = 0.0
-        self._up = self._down = math.inf        # acceleration budget of the last sample
+        # acceleration budget of the last sample: none for the first, which stands (as the seed's
+        # trapezoids start), so a move that ended decelerating and this one's start never add up
+        self._up = self._down = 0.0
         self.queued = 0.0                  # BLU from the start of pieces[i] to the end of the queue
         self.more = True
         self._last_op = None

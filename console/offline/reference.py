@@ -59,3 +59,34 @@ def reference_figures(blocks, start, block_index, ref, path_ref, hz: float) -> d
     return {"max_path_deviation": path_deviation(blocks, start, block_index, path_ref),
             "max_axis_velocity": per_axis(axis_velocity_per_min(ref, hz)),
             "max_axis_acceleration": per_axis(axis_acceleration(ref, hz, start))}
+
+
+def program_tolerance(profile, blocks) -> float:
+    """The largest G64 P in effect anywhere in the program (0 if it never blends)."""
+    from console.gcode.canon import Kind
+    modes = blocks[blocks["kind"] == int(Kind.PATH_MODE)]
+    tol = profile.path_tolerance if profile.path_mode == "G64" else 0.0
+    for m in modes:
+        if round(float(m["p"]) * 10) == 640:
+            p = float(m["center"][0])
+            tol = max(tol, p if p >= 0.0 else profile.path_tolerance)
+    return tol
+
+
+def planner_figures(profile, blocks, start, limit_samples: int = 5_000_000) -> dict:
+    """Run the planner alone (no mill) and measure its path: the reference figures and the tolerance."""
+    from console.motion import Planner, PlannerState
+    planner = Planner(profile, blocks, start)
+    path, ref, idx = [], [], []
+    wait = (PlannerState.STOPPED, PlannerState.STEP_WAIT)
+    while planner.tick() and len(path) < limit_samples:
+        path.append(planner.path_ref_tuple), ref.append(planner.ref_tuple), idx.append(planner.block_index)
+        if planner.state in wait:
+            planner.resume()
+    path = np.array(path).reshape(-1, 3)
+    out = reference_figures(blocks, start, np.array(idx, dtype=np.int64), np.array(ref).reshape(-1, 3), path,
+                            profile.sample_hz)
+    out["path_acceleration"] = per_axis(axis_acceleration(path, profile.sample_hz, start))
+    out["tolerance"] = program_tolerance(profile, blocks)
+    out["samples"] = planner.samples
+    return out

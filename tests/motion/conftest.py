@@ -1,6 +1,8 @@
-"""Fixtures for the motion tests: the two shipped profiles."""
+"""Fixtures for the motion tests: the two shipped profiles (bench-mill-mm in exact stop: the seed's invariants)."""
 
 from __future__ import annotations
+
+import dataclasses
 
 import pytest
 
@@ -14,4 +16,5 @@ def lc30a():
 
 @pytest.fixture(scope="session")
 def mm():
-    return load_profile("bench-mill-mm")
+    """bench-mill-mm as the seed's planner runs it (G61.1); tests/motion/*blend* test its G64."""
+    return dataclasses.replace(load_profile("bench-mill-mm"), path_mode="G61.1")

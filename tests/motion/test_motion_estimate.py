@@ -97,3 +97,18 @@ def test_a_list_of_blocks_works_like_the_array(lc30a):
     pl = Planner(lc30a, blocks, (0, 0, 0))
     run(pl)
     assert pl.samples == count_samples(lc30a, blocks) == count_samples(lc30a, program(*blocks)) > 0
+
+
+@pytest.mark.parametrize("mode", ["takeup", "offset", "none"])
+@pytest.mark.parametrize("name", ["lc30a", "bench-mill-mm"])
+def test_blended_estimate_equals_the_planners_samples(name, mode, lc30a, mm):
+    """G64 (issue 13): the estimate counts what the planner produces, in every backlash mode."""
+    prof = replace(lc30a if name == "lc30a" else mm, backlash_mode=mode, path_mode="G64",
+                   path_tolerance=0.001 if name == "lc30a" else 0.02)
+    scale = 0.4 if name == "lc30a" else 10.0
+    rnd = random.Random(hash((name, mode, "g64")) & 0xFFFF)
+    for _ in range(3):
+        blocks = random_program(rnd, scale, prof.max_feed)
+        pl = Planner(prof, blocks, (0, 0, 0))
+        run(pl)
+        assert count_samples(prof, blocks) == pl.samples

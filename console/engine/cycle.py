@@ -145,7 +145,7 @@ class Engine:
         self.text_gen += 1
 
     # ------------------------------------------------------------------ cycle
-    def cycle(self, now_s: float, overrun: bool = False) -> None:
+    def cycle(self, now_s: float, overrun: bool = False, late_s: float = 0.0) -> None:
         self.sample += 1
         self.time_s = now_s
         # 1. read the card
@@ -168,7 +168,7 @@ class Engine:
                           unwrap[2].update(raw[2]) * upc[2])
         self.table_pos = rd.table_pos
         # 3. faults: each zeroes the DAC and drops enable in this same sample
-        self._check_faults(rd, error, overrun)
+        self._check_faults(rd, error, overrun, late_s)
         # 4. advance the motion source
         if self.enabled:
             self._advance()
@@ -220,7 +220,7 @@ class Engine:
         self.actual[:] = 0.0
         self.seated = True
 
-    def _check_faults(self, rd, error: str, overrun: bool) -> None:
+    def _check_faults(self, rd, error: str, overrun: bool, late_s: float = 0.0) -> None:
         monitor = self.faults
         reason = monitor.check_card(rd, error)
         if reason:
@@ -241,7 +241,7 @@ class Engine:
                 reason = monitor.check_ferror((r[0] - act[0], r[1] - act[1], r[2] - act[2]), vel, skip)
         else:
             monitor.check_limits(rd, (0.0, 0.0, 0.0))   # keep the edge memory current
-        reason = monitor.check_overrun(overrun) or reason
+        reason = monitor.check_overrun(overrun, late_s) or reason
         if reason:
             self.enter_fault(reason)
 

@@ -18,6 +18,7 @@ class FaultMonitor:
         self.min_ferror = profile.min_ferror
         self.max_vel_per_s = [axis_max_feed(profile, a) / 60.0 for a in profile.axes.values()]
         self.max_overruns = profile.max_overruns
+        self.max_late_s = profile.max_lateness_periods * profile.period_s
         self.overruns_in_row = 0
         self.overruns_total = 0
         self.limits_before = [[False, False] for _ in range(3)]
@@ -69,9 +70,13 @@ class FaultMonitor:
                         f"at {abs(vel[i]) * 60.0:.2f}/min")
         return ""
 
-    def check_overrun(self, overrun: bool) -> str:
+    def check_overrun(self, overrun: bool, late_s: float = 0.0) -> str:
+        """K overruns in a row, or one sample that started too late (the loop was blind that long)."""
         self.overruns_in_row = self.overruns_in_row + 1 if overrun else 0
         self.overruns_total += overrun
         if self.overruns_in_row >= self.max_overruns:
             return f"loop overruns: {self.overruns_in_row} samples in a row missed their deadline"
+        if late_s > self.max_late_s:
+            return (f"loop lateness: a sample started {late_s * 1e3:.1f} ms after its deadline "
+                    f"(limit {self.max_late_s * 1e3:.1f} ms, safety.max_lateness_periods)")
         return ""

@@ -128,7 +128,7 @@ def _loop(eng, shm, conn) -> None:
     while not ctrl[STOP]:
         start = wait_until(deadline, clock)
         cpu0 = cpu_clock()
-        eng.cycle(start - t0, overrun)                   # steps 1-6
+        eng.cycle(start - t0, overrun, start - deadline)  # steps 1-6
         pending = int(ctrl[CMDS_SENT]) - received
         running = True
         if pending:                                      # step 7: a few commands, then publish

@@ -73,6 +73,7 @@ BOUNDS: dict[str, Bound] = {
     "safety.ferror": _b(maxval=10, above=0, scaled=True),
     "safety.min_ferror": _b(maxval=10, above=0, scaled=True),
     "safety.max_overruns": _b(1, 100000),
+    "safety.max_lateness_periods": _b(0.5, 1000),
     # 1e-300 would make one count a 1e300-inch move; no real reduction is outside 1:100 .. 1000:1
     "axis.gear_ratio": _b(0.01, 1000),
     "axis.pitch": _b(maxval=2, above=0, scaled=True),

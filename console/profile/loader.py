@@ -12,7 +12,8 @@ from console.profile.input_files import read_bounded
 from console.profile.opcua_section import read_opcua
 from console.profile.reader import Section, check_unread
 from console.profile.user_dir import user_profile_path
-from console.profile.schema import (AXES, Axis, AxisHoming, Drive, Encoder, Pid, PitchPoint,
+from console.profile.schema import (AXES, DEFAULT_MAX_LATENESS_PERIODS, Axis, AxisHoming, Drive, Encoder, Pid,
+                                    PitchPoint,
                                     Profile, Sim, SimAxis)
 
 PROFILE_DIR = Path(__file__).resolve().parents[2] / "machine_profiles"
@@ -127,6 +128,8 @@ def _build(root: Section, path: str, problems: list[str]) -> Profile:
         ferror=safety.get_float("ferror", **bound("safety.ferror", scale)),
         min_ferror=safety.get_float("min_ferror", **bound("safety.min_ferror", scale)),
         max_overruns=safety.get_int("max_overruns", **_int(bound("safety.max_overruns"))),
+        max_lateness_periods=safety.get_float("max_lateness_periods", DEFAULT_MAX_LATENESS_PERIODS,
+                                              **bound("safety.max_lateness_periods")),
         homing_order=tuple(order),
         axes=axes,
         sim=_sim(sim_sec, scale) if sim_sec is not None else None,

@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 from console.profile.opcua_section import OpcUaSettings
 
 AXES = ("x", "y", "z")
+DEFAULT_MAX_LATENESS_PERIODS = 10.0       # when the profile does not say: 10 ms at 1 kHz
 
 
 @dataclass(frozen=True)
@@ -134,6 +135,7 @@ class Profile:
     axes: dict[str, Axis] = field(default_factory=dict)
     sim: Sim | None = None
     opcua: OpcUaSettings = field(default_factory=OpcUaSettings)
+    max_lateness_periods: float = DEFAULT_MAX_LATENESS_PERIODS   # [safety]: a sample this late latches a fault
     max_program_mb: float = 256.0    # a program file above this is refused before reading
     subroutine_path: tuple[str, ...] = ()   # [gcode]: directories searched for O<name> call files
     loop_limit: int = 1_000_000             # [gcode]: lines run beyond one pass of the file before E080

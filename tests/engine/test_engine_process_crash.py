@@ -17,9 +17,9 @@ def test_a_cycle_that_raises_still_zeroes_and_closes_the_card(profile, monkeypat
     real_cycle = Engine.cycle
     calls = []
 
-    def cycle_then_raise(eng, now_s, overrun=False):
+    def cycle_then_raise(eng, now_s, overrun=False, late_s=0.0):
         calls.append(now_s)
-        real_cycle(eng, now_s, overrun)
+        real_cycle(eng, now_s, overrun, late_s)
         if len(calls) == 20:
             eng.enabled, eng.dac = True, [5, 5, 5]     # as if driving when the loop dies
             raise RuntimeError("boom")

@@ -1,4 +1,4 @@
-"""The engine's fixed cycle (DESIGN.md "The engine process"), one call per sample, for both clocks."""
+"""The engine's fixed cycle (docs/ARCHITECTURE.md "The engine cycle"), one call per sample, for both clocks."""
 
 from __future__ import annotations
 

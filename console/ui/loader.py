@@ -19,6 +19,9 @@ def default_verifier(path, profile, dialect=None, *, progress=None, work_offset=
         extra["work_offsets"] = [tuple(work_offset)]
     if start is not None and "start" in accepted:
         extra["start"] = tuple(start)
+    if "machine" in accepted:            # the tool table and stored offsets, as the CLI reads them
+        from console.commands.machine_files import machine_data
+        extra["machine"] = machine_data(profile)
     return verify_program(path, profile, dialect, progress=progress, **extra)
 
 

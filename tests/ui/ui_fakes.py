@@ -54,7 +54,7 @@ class FakeEngineClient:
         reason = getattr(self, f"_c_{name}", self._unknown)(**args) or ""
         return Ack(self.seq, not reason, reason)
 
-    def load_program(self, blocks, name: str = "program") -> Ack:
+    def load_program(self, blocks, name: str = "program", tools=None) -> Ack:
         return self.command("program", blocks=blocks, program_name=name)
 
     def mdi(self, blocks) -> Ack:

@@ -112,7 +112,9 @@ class MainProgram:
 
     def _send_program(self) -> None:
         self._sent_name = os.path.basename(self.program.path)
-        self.link.send("load_program", blocks=self.program.report.program.blocks, name=self._sent_name)
+        program = self.program.report.program
+        self.link.send("load_program", blocks=program.blocks, name=self._sent_name,
+                       tools=getattr(program, "tool_comments", None))   # the M6 event names the tool
 
     def on_verify_report_jump_to_line(self, message: VerifyReport.JumpToLine) -> None:
         self.query_one(ProgramListing).select_line(message.line)

@@ -53,9 +53,11 @@ class MdiScreen(ModalScreen[None]):
         try:
             session = self.main.mdi_session
             if session is None:
+                from console.commands.machine_files import machine_data
                 from console.gcode import MdiSession
                 session = self.main.mdi_session = MdiSession(
-                    self.main.profile, self.main.mdi_dialect, work_offsets=[self.main.status.work_offset])
+                    self.main.profile, self.main.mdi_dialect, work_offsets=[self.main.status.work_offset],
+                    machine=machine_data(self.main.profile))
             program = session.execute(text, self.main.status.commanded_pos)
         except Exception as exc:  # a decoder problem is shown, never raised
             self.app.call_from_thread(self._problem, f"MDI unavailable: {type(exc).__name__}: {exc}")

@@ -52,17 +52,26 @@ class _Scan:
     example: _Word | None = None      # the first fixed word that is not zero (to show what it means)
 
 
-def _words(lines: list[str], letters: frozenset[str]):
-    """(line, col, text) of each word with one of `letters`, comments and spaces removed."""
+def compact_lines(lines: list[str]):
+    """(line number, compact text, source columns, block delete) of each line that holds words.
+
+    Blank, comment-only and % lines are skipped, and so are lines whose comment is broken
+    (the interpreter reports those).
+    """
     for n, raw in enumerate(lines, start=1):
         if not raw or raw.isspace():
             continue
         try:
-            text, cols, _, tape = clean(raw)
+            text, cols, block_delete, tape = clean(raw)
         except BlockError:
-            continue                   # the interpreter reports the bad comment
-        if tape or not text:
             continue
+        if text and not tape:
+            yield n, text, cols, block_delete
+
+
+def _words(lines: list[str], letters: frozenset[str]):
+    """(line, col, text) of each word with one of `letters`, comments and spaces removed."""
+    for n, text, cols, _ in compact_lines(lines):
         m = _NGC_SYNTAX.search(text)
         if m is not None:
             yield n, source_col(cols, m.start()), None

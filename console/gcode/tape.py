@@ -11,8 +11,8 @@ import re
 from dataclasses import dataclass
 
 from console.gcode.canon import Kind
+from console.gcode.dialect import compact_lines, source_col
 from console.gcode.errors import BlockError, GcodeError
-from console.gcode.dialect import source_col
 from console.gcode.lexer import clean
 
 BOM = b"\xef\xbb\xbf"
@@ -76,14 +76,8 @@ def first_words_after(lines: list[str], i: int) -> int | None:
 
 def motion_words_line(lines: list[str]) -> tuple[int, int] | None:
     """(line, col) of the first axis word that should move something (not G92/G10, not block-deleted)."""
-    for n, raw in enumerate(lines, start=1):
-        if not raw or raw.isspace():
-            continue
-        try:
-            text, cols, block_delete, tape = clean(raw)
-        except BlockError:
-            continue
-        if block_delete or tape or _OFFSET_SETTING.search(text):
+    for n, text, cols, block_delete in compact_lines(lines):
+        if block_delete or _OFFSET_SETTING.search(text):
             continue
         m = _AXIS.search(text)
         if m is not None:

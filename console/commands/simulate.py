@@ -24,11 +24,8 @@ def add_arguments(parser) -> None:
 @guarded
 def run(args) -> int:
     profile = profile_or_exit(args.profile)
-    try:
-        from console.gcode import decode_file
-        from console.offline.runner import default_start, simulate
-    except ImportError as exc:
-        raise CliError(f"cannot simulate yet: {exc}", EXIT_USAGE) from None
+    from console.gcode import decode_file
+    from console.offline.runner import default_start, simulate
     start = default_start(profile)
     machine = machine_data(profile, args.tool_table)
     try:
@@ -66,3 +63,9 @@ def _print(result, profile) -> None:
     out.write(f"contour error        max {result.max_contour_error:.5f}  rms {result.rms_contour_error:.5f} {u} "
               f"(true table position)\n")
     out.write(f"final position error x {fp['x']:+.5f}  y {fp['y']:+.5f}  z {fp['z']:+.5f} {u} (dial gauge)\n")
+    ref = result.reference
+    if ref:
+        v, a = ref["max_axis_velocity"], ref["max_axis_acceleration"]
+        out.write(f"reference            path deviation {ref['max_path_deviation']:.5f} {u}; "
+                  f"max velocity x {v['x']:.1f} y {v['y']:.1f} z {v['z']:.1f} {u}/min; "
+                  f"max acceleration x {a['x']:.3g} y {a['y']:.3g} z {a['z']:.3g} {u}/s^2\n")

@@ -41,21 +41,9 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name, (module_name, help_text) in SUBCOMMANDS.items():
         p = sub.add_parser(name, help=help_text, description=help_text)
-        if only is None or name == only:
-            module = _module(module_name)
-            if module is not None:
-                module.add_arguments(p)
+        if only is None or name == only:      # only the chosen command's module is imported: a fast start
+            importlib.import_module(module_name).add_arguments(p)
     return parser
-
-
-def _module(module_name: str):
-    """The subcommand's module, or None while that part of the product is not built yet."""
-    try:
-        return importlib.import_module(module_name)
-    except ModuleNotFoundError as exc:
-        if exc.name != module_name:
-            raise
-        return None
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -69,10 +57,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.command is None:
         parser.print_help(sys.stderr)
         return EXIT_USAGE
-    module = _module(SUBCOMMANDS[args.command][0])
-    if module is None:
-        print(f"mill-console {args.command}: not built yet in this version", file=sys.stderr)
-        return EXIT_USAGE
+    module = importlib.import_module(SUBCOMMANDS[args.command][0])
     from console.commands.outcome import finish, install_sigterm
     install_sigterm()
     return finish(module.run, args)

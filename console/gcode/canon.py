@@ -89,8 +89,4 @@ def blocks_to_array(blocks: list[Block]) -> np.ndarray:
     return np.array([b.to_tuple() for b in blocks], dtype=BLOCK_DTYPE)
 
 
-def array_to_blocks(array: np.ndarray) -> list[Block]:
-    return [Block.from_record(r) for r in array]
-
-
 MOTION_KINDS = (Kind.RAPID, Kind.LINE, Kind.ARC)

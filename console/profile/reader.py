@@ -94,15 +94,6 @@ class Section:
             self.problem(key, f"{value} is out of range (expected {_range_text(minval, maxval, None, None)})")
         return value
 
-    def get_bool(self, key: str, default: Any = _MISSING) -> bool:
-        if self._absent(key, default):
-            return None if default is _MISSING else default
-        value = self._data[key]
-        if not isinstance(value, bool):
-            self.problem(key, f"expected true or false, got {value!r}")
-            return bool(default) if isinstance(default, bool) else False
-        return value
-
     def get_str(self, key: str, default: Any = _MISSING, *, choices: Sequence[str] | None = None) -> str:
         if self._absent(key, default):
             return None if default is _MISSING else default

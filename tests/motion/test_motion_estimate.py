@@ -81,10 +81,8 @@ def test_seed_one_inch_at_24_ipm(lc30a):
 
 def test_fig3_10_logo_estimate_matches_the_planner(lc30a):
     from pathlib import Path
-    try:
-        from console.gcode import decode_text
-    except ImportError:
-        pytest.skip("decoder not landed")
+
+    from console.gcode import decode_text
     prog = decode_text((Path(__file__).resolve().parents[1] / "data" / "fig3_10_logo.nc").read_text(), lc30a)
     assert not prog.errors
     pl = Planner(lc30a, prog.blocks, (0, 0, 0), dialect=prog.dialect)

@@ -108,23 +108,24 @@ def _long_program(tmp_path):
     return str(path)
 
 
-def _segments():
-    return {n for n in os.listdir("/dev/shm") if n.startswith(("psm_", "mill-"))}
+def _segments(owner: int):
+    """This run's shared memory (other tests may be starting engines at the same time)."""
+    from console.engine.ipc import owner_of
+    return {n for n in os.listdir("/dev/shm") if owner_of(n) == owner}
 
 
 @pytest.mark.parametrize("sig, words", [(signal.SIGINT, "interrupted"), (signal.SIGTERM, "terminated")])
 def test_a_signal_ends_run_cleanly_with_one_object_and_no_segment_left(tmp_path, sig, words):
-    before = _segments()
     proc = subprocess.Popen([sys.executable, "-m", "console", "run", _long_program(tmp_path), "--json"],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + TIMEOUT_S
-    while time.monotonic() < deadline and not (_segments() - before):
+    while time.monotonic() < deadline and not _segments(proc.pid):
         time.sleep(0.05)                                   # the engine is up once its memory exists
-    assert _segments() - before, "the engine never started"
+    assert _segments(proc.pid), "the engine never started"
     time.sleep(1.0)
     proc.send_signal(sig)
     out, err = proc.communicate(timeout=TIMEOUT_S)
     assert proc.returncode == 2, err
     assert words in _one_object(out)["error"]
     assert "Traceback" not in err
-    assert not (_segments() - before), "shared memory left behind"
+    assert not _segments(proc.pid), "shared memory left behind"

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import ctypes
 import gc
+import glob
 import os
 import time
 
@@ -20,7 +21,7 @@ def setup_realtime(cpu: int | None = None, priority: int = FIFO_PRIORITY) -> tup
     problems = []
     try:
         cpus = sorted(os.sched_getaffinity(0))
-        chosen = cpus[-1] if cpu is None else cpu        # the last CPU: usually the least busy
+        chosen = least_crowded_cpu(cpus, _realtime_threads()) if cpu is None else cpu
         os.sched_setaffinity(0, {chosen})
         pinned = f", cpu {chosen}"
     except (AttributeError, OSError, ValueError) as exc:
@@ -35,6 +36,35 @@ def setup_realtime(cpu: int | None = None, priority: int = FIFO_PRIORITY) -> tup
         policy = f"normal{pinned}"
     warning = "; ".join(problems)
     return (policy if not warning else f"{policy} (warning: {warning})"), warning
+
+
+def least_crowded_cpu(cpus: list[int], threads) -> int:
+    """The allowed CPU with the fewest real-time threads on it now; ties go to the last CPU.
+
+    threads: (policy, cpu) of every thread. SCHED_FIFO does not time-slice equal priorities: an
+    engine on a CPU with other engines (or cards) busy there waits for them (issue 20: 35-80 ms
+    stalls with every engine on the last CPU; none above 8 ms on the other one under the same load).
+    """
+    crowd = {c: 0 for c in cpus}
+    for policy, on_cpu in threads:
+        if policy in (os.SCHED_FIFO, os.SCHED_RR) and on_cpu in crowd:
+            crowd[on_cpu] += 1
+    return min(reversed(cpus), key=lambda c: crowd[c])
+
+
+PF_KTHREAD = 0x00200000      # kernel threads (per-CPU migration, irq threads) are on every CPU alike
+
+
+def _realtime_threads():
+    """(policy, cpu) of every user thread, from /proc/*/task/*/stat (fields 41, 39; flags 9)."""
+    for stat in glob.glob("/proc/[0-9]*/task/[0-9]*/stat"):
+        try:
+            with open(stat) as f:
+                fields = f.read().rsplit(")", 1)[1].split()
+            if not int(fields[6]) & PF_KTHREAD:
+                yield int(fields[38]), int(fields[36])
+        except (OSError, IndexError, ValueError):
+            continue
 
 
 def leave_realtime() -> None:

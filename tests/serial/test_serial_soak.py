@@ -3,10 +3,11 @@
 - On the virtual clock (deterministic, the whole list with the seed's Fig. 3.8 program): the link,
   the protocol and the emulator are the real ones; the card watchdog and the reply deadline are
   lengthened, as every virtual-clock host must (docs/decisions-serial.md): virtual time waits.
-- On the real clock, the engine process (short, for CI): the card's own watchdog (5 periods), and
-  the engine's longest gap between two frames must stay below half of it in every task state.
-- `make soak` (MILL_SOAK_ROUNDS=N): the real clock, the whole list with the seed's logo, N rounds;
-  prints runs, faults and the largest frame gap per task state.
+- On the real clock, the engine process (short, for CI, over TCP loopback): the card's own watchdog
+  (5 periods), and the engine's longest gap between two frames must stay below half of it in every
+  task state.
+- `make soak` (MILL_SOAK_ROUNDS=N): the real clock over a pty, the whole list with the seed's logo,
+  N rounds; prints runs, faults and the largest frame gap per task state.
 """
 
 from __future__ import annotations
@@ -34,13 +35,19 @@ def near_home(tmp_path):
 
 
 @pytest.fixture
-def emulator(near_home, tmp_path):
-    """The card-emulator process on a pty; yields (path, counts()) where counts() stops it and reads its tally."""
+def link():
+    return ("--pty",)
+
+
+@pytest.fixture
+def emulator(near_home, tmp_path, link):
+    """The card-emulator process (a pty unless the test says --tcp); yields (path, counts()) where
+    counts() stops it and reads its tally."""
     log = open(tmp_path / "emulator.err", "w+")
-    proc = subprocess.Popen([sys.executable, "-m", "console", "card-emulator", "--profile", near_home, "--pty"],
+    proc = subprocess.Popen([sys.executable, "-m", "console", "card-emulator", "--profile", near_home, *link],
                             stdout=subprocess.PIPE, stderr=log, text=True)
     path = proc.stdout.readline().strip()
-    assert path.startswith("/dev/"), path
+    assert path.startswith(("/dev/", "socket://")), path
 
     def counts() -> dict:
         stop_process(proc)
@@ -76,9 +83,14 @@ def test_soak_on_the_virtual_clock_over_a_real_pty(emulator, near_home):
 
 
 @pytest.mark.realtime
+@pytest.mark.parametrize("link", [("--tcp", "0")])
 def test_soak_on_the_real_clock_keeps_every_frame_gap_under_half_the_watchdog(emulator, near_home):
+    # TCP loopback in the suite: what is asserted is the host's own frame gaps; over a pty a loaded
+    # machine delays the pty's kernel worker by up to ~90 ms (decisions-serial.md, issue 20), which
+    # trips the card whatever the host does. The long soak (make soak) runs the real clock on a pty.
     path, counts = emulator
     profile = fast_homing(load_profile(near_home))
+    # The default CPU choice (rt.least_crowded_cpu): not the one other engines crowd at our priority.
     client = connect(profile, f"serial:{path}", virtual=False)
     try:
         soak = Soak(client, profile, timeout_s=60.0)

@@ -11,6 +11,7 @@ from console.profile import load_profile
 
 GOAL_REFRESH_HZ = 20.0
 GOAL_CPU_PCT = 30.0
+KEY_REPEAT_S = 1 / 30     # a keyboard's auto-repeat (25-33 Hz); each repeat renews the 0.15 s jog keep-alive
 
 
 def _client(profile):
@@ -82,7 +83,7 @@ async def _measure(profile, size, seconds: float) -> dict:
                 # a key repeat renews the jog; simulate_key posts it like a terminal would (pilot.press waits
                 # for the app to go idle, which a live DRO never does, and would pace the test itself)
                 app.simulate_key("right" if direction > 0 else "left")
-                await asyncio.sleep(0.1)
+                await asyncio.sleep(KEY_REPEAT_S)
                 xs.append(app.link.snapshot.status.machine_pos[0])
             wall = time.perf_counter() - wall0
             cpu = time.process_time() - cpu0
@@ -94,7 +95,8 @@ async def _measure(profile, size, seconds: float) -> dict:
                     "dro_hz": (dro.renders - renders0) / wall, "plot_hz": (plot.redraws - redraws0) / wall,
                     "cpu_pct": 100.0 * cpu / wall, "poll_hz": (polls - polls0) / wall,
                     "travel": travel, "engine_hz": status.loop.rate_hz,
-                    "policy": status.loop.policy, "state": status.state.value, "predicting": predicting}
+                    "policy": status.loop.policy, "state": status.state.value, "predicting": predicting,
+                    "fault": status.fault}
     finally:
         client.close()
 
@@ -112,6 +114,8 @@ def run(quick: bool = False) -> None:
         pred = "prediction running throughout" if r["predicting"] else "PREDICTION NOT RUNNING throughout"
         print(f"{r['size']:>8} {r['dro_hz']:>14.1f} {r['plot_hz']:>14.1f} {r['cpu_pct']:>14.1f} "
               f"{r['engine_hz']:>10.0f} {r['travel']:>8.2f}  {where}; state {r['state']}; {pred}")
+        if r["fault"]:   # a faulted engine stops the jog, so the DRO has nothing to repaint: say why
+            print(f"{'':>8} engine fault during the run: {r['fault']}")
     worst_hz = min(r["dro_hz"] for r in rows)
     worst_cpu = max(r["cpu_pct"] for r in rows)
     print("(DRO refresh = repaints of the DRO widget, which repaints only when a shown value changes; "

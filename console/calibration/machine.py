@@ -5,14 +5,10 @@ from __future__ import annotations
 from typing import Callable, Iterator
 
 from console.calibration.wizard import WizardError
-from console.profile import AXES
+from console.profile.schema import axis_index  # noqa: F401  (the wizards import it from here)
 
 POLL_S = 0.02          # how often a waiting step looks at the status
 STILL_VEL = 1e-9
-
-
-def axis_index(axis: str) -> int:
-    return AXES.index(axis)
 
 
 def units_per_inch(profile) -> float:

@@ -15,6 +15,7 @@ from console.engine.openloop import OpenLoopSource
 from console.engine.pitch import validate_pitch_map
 from console.engine.validate import check_axis_params
 from console.profile import AXES
+from console.profile.schema import axis_index as profile_axis_index
 
 S = TaskState
 AMPS_ON = (S.IDLE, S.JOG, S.HOMING, S.AUTO, S.MDI)
@@ -49,11 +50,10 @@ def need(eng, *allowed) -> None:
 
 
 def axis_index(axis) -> int:
-    if isinstance(axis, str) and axis.lower() in AXES:
-        return AXES.index(axis.lower())
-    if isinstance(axis, int) and not isinstance(axis, bool) and 0 <= axis < 3:
-        return axis
-    raise Refused(f"unknown axis {axis!r} (expected x, y or z)")
+    try:
+        return profile_axis_index(axis)
+    except ValueError as exc:
+        raise Refused(str(exc)) from None
 
 
 def number(value, name: str, lo: float, hi: float) -> float:

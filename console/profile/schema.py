@@ -11,6 +11,15 @@ AXES = ("x", "y", "z")
 DEFAULT_MAX_LATENESS_PERIODS = 10.0       # when the profile does not say: 10 ms at 1 kHz
 
 
+def axis_index(axis) -> int:
+    """"x"/"y"/"z" (any case) or 0..2 -> 0..2; ValueError naming what was given otherwise."""
+    if isinstance(axis, str) and axis.lower() in AXES:
+        return AXES.index(axis.lower())
+    if isinstance(axis, int) and not isinstance(axis, bool) and 0 <= axis < len(AXES):
+        return axis
+    raise ValueError(f"unknown axis {axis!r} (expected x, y or z)")
+
+
 @dataclass(frozen=True)
 class Encoder:
     ppr: int                    # pulses per motor revolution

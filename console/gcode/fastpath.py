@@ -6,6 +6,13 @@ modal motion and feed are forward-filled, end points come from the last given va
 centres and LinuxCNC's radius checks are computed on whole arrays. Anything unusual in a run (an error,
 an arc that fails its check, a zero feed) sends that run back to the full interpreter, which then
 reports it exactly as it would have without the fast path.
+
+Contract: not an entry point. `gcode.decode_file` / `decode_text` are the only
+ones; they use this for the runs it covers and the interpreter (interp.py, the
+reference) for everything else. Output must be identical to the interpreter's,
+block for block and error for error (tests/gcode/test_gcode_fastpath.py
+compares them on generated programs, the corpus and word soup); change the
+interpreter first.
 """
 
 from __future__ import annotations

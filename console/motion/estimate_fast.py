@@ -5,6 +5,11 @@ order of operations as trapezoid.plan, so the counts are identical); arcs and
 backlash takeups go through the planner's own scalar code. Returns None when a
 program has a move shorter than trapezoid.MIN_DELTA_BLU but not zero (the
 scalar path then handles where the next block starts).
+
+Contract: not an entry point. `motion.estimate_time_s` is the only one; it
+tries this and falls back to the scalar walk in estimate.py. Both must give
+exactly the planner's sample count (tests/motion/test_motion_estimate.py
+compares the three); change the planner first, then both counters.
 """
 
 from __future__ import annotations

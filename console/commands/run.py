@@ -75,7 +75,7 @@ def _verify(args, profile, start):
 def _connect(profile, args):
     from console.cards.factory import CardSpecError
     from console.engine import connect
-    if args.virtual and args.card != "sim":
+    if args.virtual and args.card.startswith("serial"):
         raise CliError(f"--virtual runs the engine on a virtual clock, faster than real time: only the simulated "
                        f"card follows it (use --card sim, or drop --virtual for {args.card})", EXIT_USAGE)
     try:

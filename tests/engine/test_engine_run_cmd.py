@@ -61,7 +61,8 @@ def test_run_refuses_a_program_with_errors(capsys, tmp_path):
     bad = tmp_path / "bad.ngc"
     bad.write_text("G20 G90\nG1 X1 Y1 Q7 F10 G0\nM2\n")
     code, out, err = _run(capsys, bad, "--dialect", "ngc", "--virtual", "--json")
-    assert code == 1 and out == "" and "not run" in err
+    assert code == 1 and "not run" in err
+    assert json.loads(out) == {"ok": False, "error": "1 error(s) in the program: not run", "exit_code": 1}
 
 
 def test_run_refuses_leaving_soft_limits(capsys):

@@ -7,14 +7,16 @@ from console.gcode.canon import Block, Kind, blocks_to_array
 
 
 def _program():
+    """As the decoder writes it: the SPINDLE block, and every block after it, carry the spindle state."""
+    on = dict(spindle_rpm=1500.0, spindle_dir=1)
     return blocks_to_array([
         Block(Kind.RAPID, 1, end=(0.5, 0.5, -0.1), feed=24.0),
-        Block(Kind.SPINDLE, 2, p=1500.0, direction=1),
-        Block(Kind.LINE, 3, end=(1.0, 0.5, -0.1), feed=12.0),
-        Block(Kind.LINE, 4, end=(1.0, 1.0, -0.1), feed=12.0),
-        Block(Kind.STOP, 5),
-        Block(Kind.LINE, 6, end=(0.5, 1.0, -0.1), feed=12.0),
-        Block(Kind.END, 7),
+        Block(Kind.SPINDLE, 2, p=1500.0, direction=1, **on),
+        Block(Kind.LINE, 3, end=(1.0, 0.5, -0.1), feed=12.0, **on),
+        Block(Kind.LINE, 4, end=(1.0, 1.0, -0.1), feed=12.0, **on),
+        Block(Kind.STOP, 5, **on),
+        Block(Kind.LINE, 6, end=(0.5, 1.0, -0.1), feed=12.0, **on),
+        Block(Kind.END, 7, **on),
     ])
 
 

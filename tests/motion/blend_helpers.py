@@ -8,7 +8,7 @@ import numpy as np
 
 from console.gcode.canon import Block, Kind
 from console.motion import Planner, PlannerState
-from console.offline.contour import contour_errors
+from console.offline import reference
 from console.profile import load_profile
 
 AXIS_FEED = {"x": 3000.0, "y": 2500.0, "z": 1500.0}       # mm/min
@@ -61,9 +61,8 @@ def axis_acceleration(points, hz, start):
 
 
 def path_deviation(blocks, start, idx, points):
-    """Largest distance of the samples from the programmed path (block and the motion before it)."""
-    err = contour_errors(blocks, start, idx, points)
-    return float(np.abs(err).max()) if len(err) else 0.0
+    """Largest distance of the samples from the programmed path (block and the last move with a length)."""
+    return reference.path_deviation(blocks, start, idx, points)
 
 
 def limits_of(profile):

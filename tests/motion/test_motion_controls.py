@@ -158,7 +158,10 @@ def test_dwell_and_events(flat):
     assert ev == [("spindle", 1, -1200.0), ("coolant", 2, 1.0), ("dwell", 4, 0.5), ("tool", 5, 3.0),
                   ("end", 6, 0.0)]
     dwell = [r for r in recs if r[3] == 4]
-    assert len(dwell) == 75 and all(r[1] == (0.1, 0.0, 0.0) for r in dwell)     # 0.5 s at 150 Hz
+    tool = [r for r in recs if r[3] == 5]
+    # 0.5 s at 150 Hz: the dwell's last sample is the one the M6 stop takes over, as after an M0
+    assert len(dwell) + len(tool) == 75 and all(r[1] == (0.1, 0.0, 0.0) for r in dwell + tool)
+    assert [r[5] for r in tool] == [PlannerState.STOPPED]                       # M6 pauses like M0
     assert recs[-1][1] == (0.1, 0.0, 0.0)                                        # M2 ends it
 
 

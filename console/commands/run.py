@@ -172,8 +172,10 @@ def _execute(client, profile, report, args, shop=None) -> dict:
         if not all(client.status().homed):
             return _result(False, blocks, 0.0, np.zeros(3), client.status(), faults or ["homing failed"])
         ack = client.load_program(blocks, args.file, tools=report.program.tool_comments)
-        if ack.ok and shop is not None and args.remote_start:
-            shop[1].arm(True)
+        if ack.ok and shop is not None:
+            shop[1].announce(args.file, report.estimated_time_s)
+            if args.remote_start:
+                shop[1].arm(True)
         if ack.ok:
             ack = _start(client, shop)
         if not ack.ok:

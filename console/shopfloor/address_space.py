@@ -22,7 +22,7 @@ class MachineNodes:
     last: dict = field(default_factory=dict)
 
 
-def status_values(st: Status, remote_armed: bool, last_fault: tuple[str, float]) -> dict:
+def status_values(st: Status, remote_armed: bool, last_fault: tuple[str, float], time_left_s: float = -1.0) -> dict:
     """The flat name -> value map the address space shows for one status snapshot."""
     values = {
         "Monitoring.MachineTool.EStop": st.state.value == "ESTOP",
@@ -45,6 +45,7 @@ def status_values(st: Status, remote_armed: bool, last_fault: tuple[str, float])
         "Production.ActiveProgram.BlocksTotal": int(st.blocks_total),
         "Production.ActiveProgram.Progress": (100.0 * st.block_index / st.blocks_total) if st.blocks_total else 0.0,
         "Production.ActiveProgram.DistanceToGo": float(st.distance_to_go),
+        "Production.ActiveProgram.EstimatedTimeLeftS": float(time_left_s),     # -1: no estimate
         "Notification.LastFault.Text": last_fault[0],
         "Notification.LastFault.TimeS": float(last_fault[1]),
     }

@@ -33,7 +33,7 @@ def verify_for_remote(profile, start):
             return [], "leaves the soft limits"
         if len(report.program.blocks) == 0:
             return [], "no blocks"
-        return report.program.blocks, ""
+        return report.program.blocks, "", report.estimated_time_s
 
     return verify
 

@@ -40,6 +40,10 @@ class RemoteGate:
         self.armed = False
         self.last_sender = ""
 
+    def announce(self, program: str, estimate_s: float | None) -> None:
+        """The loaded program and its verify estimate, for the server's estimated time left."""
+        self.conn.send(("estimate", program, estimate_s))
+
     def arm(self, on: bool) -> None:
         self.armed = bool(on)
         self.conn.send(("armed", self.armed))
@@ -81,10 +85,13 @@ class RemoteGate:
             return False, f"refused: {name!r} is not a file name in the program store {store}"
         if not path.is_file():
             return False, f"refused: {name!r} is not in the program store {store}"
-        blocks, error = self.verify(path, self.client.status().work_offset)
+        result = self.verify(path, self.client.status().work_offset)
+        blocks, error = result[0], result[1]
         if error:
             return False, f"refused: {name} does not verify: {error}"
         ok, text = _ack(self.client.load_program(blocks, str(path)))
+        if ok and len(result) > 2:
+            self.announce(str(path), result[2])
         return ok, (f"loaded {name}: {len(blocks)} blocks, verified" if ok else text)
 
 

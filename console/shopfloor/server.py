@@ -9,6 +9,7 @@ import logging
 from console.shopfloor.access import (APPLICATION_URI, MachineRules, MachineUsers, make_certificate_validator, server_certificate,
                                       trusted_dir)
 from console.shopfloor.address_space import NAMESPACE_URI, build, status_values, update
+from console.shopfloor.time_left import TimeLeft
 
 log = logging.getLogger("mill-console.opcua")
 REPLY_TIMEOUT_S = 10.0
@@ -27,6 +28,7 @@ class ConsoleLink:
         self._ids = itertools.count(1)
         self._waiting: dict[int, asyncio.Future] = {}
         self.stopping = asyncio.Event()      # the console is closing: publish the last status, then go
+        self.time_left = TimeLeft()
 
     async def pump(self) -> None:
         while True:
@@ -41,6 +43,8 @@ class ConsoleLink:
     def _handle(self, msg) -> None:
         if msg[0] == "armed":
             self.armed = bool(msg[1])
+        elif msg[0] == "estimate":
+            self.time_left.announce(str(msg[1]), msg[2])
         elif msg[0] == "stop":
             self.stopping.set()
         elif msg[0] == "reply" and msg[1] in self._waiting:
@@ -104,7 +108,7 @@ async def _refresh(nodes, source, link, last_fault: list) -> None:
     if st is not None:
         if st.fault and st.fault != last_fault[0]:
             last_fault[:] = [st.fault, st.time_s]
-        await update(nodes, status_values(st, link.armed, tuple(last_fault)))
+        await update(nodes, status_values(st, link.armed, tuple(last_fault), link.time_left.update(st)))
 
 
 async def _add_methods(control, idx, link: ConsoleLink, rules: MachineRules) -> None:

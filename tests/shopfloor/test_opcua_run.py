@@ -100,6 +100,8 @@ def test_subscriber_sees_the_logo_run_started_by_a_listed_user(tmp_path):
     climb = lines[:lines.index(max(lines)) + 1]
     assert max(lines) > 10 and climb == sorted(climb)       # the line only moves forward while it runs
     assert len(set(round(x, 4) for x in xs)) > 5
+    left = [v for n, v in seen if n == "Left" and v >= 0]
+    assert left and left[0] > 10.0 and min(left) < left[0] / 2     # the estimate runs down as it cuts
     assert "remote start by operator: ok" in err
 
 
@@ -116,6 +118,8 @@ async def _session(url, tmp, proc, machine_name):
                                                                 f"{idx}:Line"]),
         "X": await reader.nodes.objects.get_child(machine + [f"{idx}:Monitoring", f"{idx}:Axes", f"{idx}:X",
                                                              f"{idx}:MachinePosition"]),
+        "Left": await reader.nodes.objects.get_child(machine + [f"{idx}:Production", f"{idx}:ActiveProgram",
+                                                                f"{idx}:EstimatedTimeLeftS"]),
     }
     armed = await reader.nodes.objects.get_child(machine + [f"{idx}:Monitoring", f"{idx}:MachineTool",
                                                             f"{idx}:RemoteArmed"])

@@ -12,7 +12,7 @@ from console.engine.ipc import OVERRUNS, TIMING_WRITTEN
 from console.engine.rt import freeze_collector, setup_realtime, wait_until
 
 HISTOGRAM_EDGES_US = (0, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000, float("inf"))
-# Verdict thresholds, as fractions of the sample period (docs/decisions-engine.md "latency verdict")
+# Verdict thresholds, as fractions of the sample period (docs/decisions.md "latency verdict")
 FIT_FRACTION = 0.5          # worst lateness + worst CPU inside half the period: the PC closes the loops
 CARD_FRACTION = 1.0         # p99.9 lateness inside one period: a card that closes its own loop can be fed
 

@@ -10,7 +10,7 @@ AREA_quantized = 0.5*RATE per phase (eq. 3.5) comes from:
     deceleration  j = 1..n3:           v   = RATE - j*DCLMOD'     (n3 = floor(PT3MOD))
 
 and the position advances by v_k each sample, so the block is exactly
-n1 + n2 + n3 samples long and sum(v_k) == DELTA (see docs/decisions-motion.md).
+n1 + n2 + n3 samples long and sum(v_k) == DELTA (see docs/decisions.md).
 """
 
 from __future__ import annotations

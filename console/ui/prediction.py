@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 # The profile has no contour tolerance key: a machining tolerance of 0.001 in (0.025 mm) is used
-# (docs/decisions-ui.md); shown beside every figure so the machinist sees what it was compared with.
+# (docs/decisions.md); shown beside every figure so the machinist sees what it was compared with.
 TOLERANCE = {"inch": 0.001, "mm": 0.025}
 PREVIEW_POINTS = 4000
 

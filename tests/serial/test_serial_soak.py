@@ -2,7 +2,7 @@
 
 - On the virtual clock (deterministic, the whole list with the seed's Fig. 3.8 program): the link,
   the protocol and the emulator are the real ones; the card watchdog and the reply deadline are
-  lengthened, as every virtual-clock host must (docs/decisions-serial.md): virtual time waits.
+  lengthened, as every virtual-clock host must (docs/decisions.md): virtual time waits.
 - On the real clock, the engine process (short, for CI, over TCP loopback): the card's own watchdog
   (5 periods), and the engine's longest gap between two frames must stay below half of it in every
   task state.
@@ -86,7 +86,7 @@ def test_soak_on_the_virtual_clock_over_a_real_pty(emulator, near_home):
 @pytest.mark.parametrize("link", [("--tcp", "0")])
 def test_soak_on_the_real_clock_keeps_every_frame_gap_under_half_the_watchdog(emulator, near_home):
     # TCP loopback in the suite: what is asserted is the host's own frame gaps; over a pty a loaded
-    # machine delays the pty's kernel worker by up to ~90 ms (decisions-serial.md, issue 20), which
+    # machine delays the pty's kernel worker by up to ~90 ms (docs/decisions.md), which
     # trips the card whatever the host does. The long soak (make soak) runs the real clock on a pty.
     path, counts = emulator
     profile = fast_homing(load_profile(near_home))

@@ -37,7 +37,7 @@ def test_g64_figures_are_within_p_and_the_axis_limits():
     assert 0.0005 < out["max_path_deviation"] <= 0.005       # the corners are rounded, within P
     assert max(out["max_axis_velocity"].values()) <= 1500.0 * (1 + 1e-9)
     assert set(out["max_axis_acceleration"]) == {"x", "y", "z"}
-    # the offset-mode backlash ramp comes on top of the path's acceleration (docs/decisions-motion.md)
+    # the offset-mode backlash ramp comes on top of the path's acceleration (docs/decisions.md)
     path_only = _sim(dataclasses.replace(prof, backlash_mode="none"), _polygon("G64 P0.005"))
     assert all(v <= 400.0 * (1 + 1e-6) for v in path_only["max_axis_acceleration"].values())
 

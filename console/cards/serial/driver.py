@@ -53,7 +53,7 @@ class SerialCard:
         self._t0 = time.monotonic()
         self.good_frames = 0
         self.missing_frames = 0
-        self.stale_frames = 0               # discarded: not the answer to the tick awaited (decisions-serial)
+        self.stale_frames = 0               # discarded: not the answer to the tick awaited (docs/decisions.md)
         self._last_card_seq: int | None = None
 
     # --- Card interface -------------------------------------------------

@@ -1,6 +1,6 @@
 """The card side of docs/card-protocol.md: wraps any Card (the simulated mill) behind the serial protocol.
 
-Timing (docs/decisions-serial.md): host-synchronous. Each good HOST_CYCLIC frame
+Timing (docs/decisions.md): host-synchronous. Each good HOST_CYCLIC frame
 applies its setpoints and advances the wrapped card by one period (plus held
 periods for skipped ticks), then the card answers with the inputs after that
 period. The card's own clock only runs the watchdog, the stall and, after a

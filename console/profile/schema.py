@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 from console.profile.opcua_section import OpcUaSettings
 
 AXES = ("x", "y", "z")
-DEFAULT_MAX_LATENESS_PERIODS = 10.0       # when the profile does not say: 10 ms at 1 kHz
+DEFAULT_MAX_LATENESS_PERIODS = 30.0       # when the profile does not say: 30 ms at 1 kHz, 200 ms at 150 Hz
 
 
 def axis_index(axis) -> int:

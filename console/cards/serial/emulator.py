@@ -122,7 +122,7 @@ class CardEmulator:
         self._clock(time.monotonic())
 
     def _wait_s(self) -> float:
-        if not self.started or self.stalled or self.link.closed:
+        if not self.started or self.stalled:
             return IDLE_WAIT_S
         now = time.monotonic()
         if self._last_host_time is None:
@@ -135,8 +135,11 @@ class CardEmulator:
         return self._last_host_time is not None and now - self._last_host_time > self.watchdog_s
 
     def _clock(self, now: float) -> None:
-        """Card-clock duties: stall, watchdog, and free-running periods while the host is silent."""
-        if not self.started or self.stalled or self.link.closed:
+        """Card-clock duties: stall, watchdog, and free-running periods while the host is silent.
+
+        A closed link is the most silent host of all: the watchdog still zeroes the DAC and drops enable.
+        """
+        if not self.started or self.stalled:
             return
         if self.stall_after_s is not None and now - self._start_time >= self.stall_after_s:
             self.stalled = True          # a hung card: no more reading, answering or advancing

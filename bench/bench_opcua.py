@@ -12,6 +12,7 @@ import numpy as np
 
 from console.engine import connect
 from console.engine.ipc import OVERRUNS
+from console.engine.latency import jog_back_and_forth
 from console.profile import load_profile
 from console.shopfloor.watch import watch_process_main
 
@@ -43,13 +44,7 @@ def _measure(profile, seconds: float, with_server: bool) -> dict:
         client.estop_reset()
         client.machine_on()
         start_overruns = int(client.shm.ctrl[OVERRUNS])
-        direction, t_end = 1, time.monotonic() + seconds
-        flip = time.monotonic() + 1.0
-        while time.monotonic() < t_end:             # keep the cycle busy: jog x back and forth
-            client.jog("x", direction)
-            if time.monotonic() > flip:
-                direction, flip = -direction, time.monotonic() + 1.0
-            time.sleep(0.05)
+        jog_back_and_forth(client, seconds)
         timing = client.shm.recent_timing()
         n = min(len(timing), int(seconds * profile.sample_hz))
         timing = timing[-n:]

@@ -58,6 +58,19 @@ def run_bare_clock(rate_hz: float, seconds: float) -> tuple[str, np.ndarray]:
     return policy, late
 
 
+def jog_back_and_forth(client, seconds: float, each=None) -> None:
+    """Keep the cycle busy for `seconds`: x jogs, renewed every 50 ms, reversing each second."""
+    direction, t0 = 1, time.monotonic()
+    flip = t0 + 1.0
+    while time.monotonic() - t0 < seconds:
+        client.jog("x", direction)
+        if time.monotonic() > flip:
+            direction, flip = -direction, time.monotonic() + 1.0
+        time.sleep(0.05)
+        if each is not None:
+            each(time.monotonic() - t0)
+
+
 def run_cycle(profile, seconds: float, progress=None) -> dict:
     """The engine process on the simulated card, x jogging back and forth; every sample's timing row."""
     from console.engine import connect
@@ -68,17 +81,15 @@ def run_cycle(profile, seconds: float, progress=None) -> dict:
         client.machine_on()
         read = int(client.shm.ctrl[TIMING_WRITTEN])
         start_overruns = int(client.shm.ctrl[OVERRUNS])
-        direction, t0 = 1, time.monotonic()
-        flip = t0 + 1.0
-        while time.monotonic() - t0 < seconds:
-            client.jog("x", direction)
-            if time.monotonic() > flip:
-                direction, flip = -direction, time.monotonic() + 1.0
-            time.sleep(0.05)
-            read = _collect(client.shm, read, rows, lat, cpu)
+        state = {"read": read}
+
+        def each(elapsed_s):
+            state["read"] = _collect(client.shm, state["read"], rows, lat, cpu)
             if progress is not None:
-                progress(time.monotonic() - t0)
-        _collect(client.shm, read, rows, lat, cpu)
+                progress(elapsed_s)
+
+        jog_back_and_forth(client, seconds, each)
+        _collect(client.shm, state["read"], rows, lat, cpu)
         overruns = int(client.shm.ctrl[OVERRUNS]) - start_overruns
         policy = client.status().loop.policy
     finally:

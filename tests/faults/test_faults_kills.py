@@ -30,10 +30,11 @@ from console.profile import resolve_profile_path
 pytestmark = pytest.mark.realtime
 
 NEAR_HOME = {"x": -0.15, "y": -0.15, "z": 0.15}
-# the short share kills the engine (its frames stop: the card must zero itself); killing client, engine and
-# tracker at once left the card driving (DAC -5, enabled) in the last full run: a known bug being chased,
-# so "all" runs only with MILL_FAULTS_FULL=1 until it is fixed
-VICTIMS = ("client", "engine", "tracker", "all") if FULL else ("engine",)
+# the short share kills everything at once (the hardest case: nobody is left to zero the card but its watchdog)
+VICTIMS = ("client", "engine", "tracker", "all") if FULL else ("all",)
+# the card's watchdog is 5 periods (33 ms at 150 Hz); the emulator is asked for its summary well after that,
+# or a run whose processes all die within a few ms would be judged before the card had time to trip
+CARD_TRIP_WAIT_S = 0.5
 PROGRAM = "G90 G0 X0.5 Y0.5\nG1 X2 F30\nG1 Y2\nG1 X0.5\nG1 Y0.5\nG4 P2\nM2\n"
 
 
@@ -141,6 +142,7 @@ def test_random_kills_leave_nothing_running_and_the_card_at_zero(near_home, tall
             tally["kills"] += len(targets)
             out, _ = client.communicate(timeout=60)      # a killed tracker does not stop the run
             assert _wait_gone([client.pid, *kids.values()], 15.0), f"left running after killing {victim}"
+            time.sleep(CARD_TRIP_WAIT_S)
         finally:
             for pid in [client.pid, *kids.values()]:
                 _kill(pid)

@@ -209,7 +209,15 @@ def _takeup_samples(params, kinds, midx, real, sdir, arcs) -> np.ndarray:
     last = np.take_along_axis(seq, np.maximum.accumulate(idx, axis=0), axis=0)
     has_bl = np.asarray([b > 0 for b in params.backlash])
     take = (eff != 0) & (eff != last[0:-1:2]) & has_bl
-    subset = take[:, 0] * 1 + take[:, 1] * 2 + take[:, 2] * 4
+    # the offset moves only where the direction of the axis's previous takeup differs
+    tk = np.empty((len(owner) + 1, 3), dtype=np.int64)
+    tk[0] = 1
+    tk[1:] = np.where(take, eff, 0)
+    tidx = np.where(tk != 0, np.arange(len(tk))[:, None], 0)
+    prev = np.take_along_axis(tk, np.maximum.accumulate(tidx, axis=0), axis=0)[:-1]
+    moved = take & (eff != prev)
+    any_take = take.any(axis=1)
+    subset = np.where(any_take, moved[:, 0] * 1 + moved[:, 1] * 2 + moved[:, 2] * 4, 0)
     takeup_rate = params.rate_blu(params.profile.backlash_takeup_feed)
     cost = np.zeros(8, dtype=np.int64)
     for sub in range(1, 8):

@@ -90,5 +90,6 @@ CODES: dict[str, str] = {
     "W006": "time estimate unavailable",
     "W010": "dialect detected from the text (auto), not given",
     "W011": "the given dialect does not match how the numbers are written",
+    "W012": "no tool table: a tool is LinuxCNC rs274's standalone sample (T1-T3)",
     "W080": "M99 in the main program ends it (Fanuc and Mach3 would start it again)",
 }

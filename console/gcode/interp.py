@@ -29,7 +29,7 @@ class Interp:
         self.machine_metric = profile.units == "mm"
         self.machine: MachineData = machine or MachineData()
         self.state: ModalState = initial_state(profile, start, None)
-        self.state.tools = self.machine.tools
+        self.state.tools = self.machine.tools.or_rs274_sample(self.machine_metric)
         apply_params(self.state, self.machine.params)
         if work_offsets:                 # the command line's offsets win over the stored ones
             given = initial_state(profile, start, work_offsets).coord_offsets[:len(work_offsets)]
@@ -94,11 +94,18 @@ class Interp:
         except (ArithmeticError, ValueError) as exc:   # a number no check foresaw: still no traceback
             self.errors.append(GcodeError(line_no, 1, "E026", f"value out of range in this block ({exc})"))
             return "error"
+        self.sample_warnings(scratch, line_no)
         self.state = scratch
         params.commit()                  # settings take effect after the line (LinuxCNC)
         self.out.extend(out)
         self.warnings.extend(warns)
         return "ok"
+
+    def sample_warnings(self, scratch: ModalState, line_no: int) -> None:
+        """W012 for each rs274 sample tool this line used first (no tool table was found)."""
+        for number, col, letter in scratch.sample_used[len(self.state.sample_used):]:
+            text = tool_words.sample_warning(scratch.tools.get(number), letter, self.machine_metric)
+            self.warnings.append(GcodeError(line_no, col, "W012", text))
 
     def run_block(self, st: ModalState, block: Block, line: int, out: list, warns: list) -> None:
         w, g = block.w, block.g

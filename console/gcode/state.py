@@ -28,6 +28,7 @@ class ModalState:
     coolant: int = 0                 # bits: 1 flood (M8), 2 mist (M7)
     tool_in_spindle: int = 0         # after M6 / M61
     tools: object = None             # ToolTable (console/gcode/tools.py); G10 L1/L10 replace it, never mutate
+    sample_used: tuple = ()          # (tool, col, letter) of rs274 sample tools used so far (W012 once each)
     tlo: Vec3 = ZERO                 # tool length offset in effect (G43...), machine units
     pos: Vec3 = ZERO                 # machine coordinates, machine units
     coord_offsets: tuple[Vec3, ...] = field(default_factory=lambda: (ZERO,) * COORD_SYSTEMS)

@@ -7,7 +7,7 @@ from dataclasses import replace
 from console.gcode.canon import Kind
 from console.gcode.errors import BlockError
 from console.gcode.records import rec as _rec
-from console.gcode.tools import Tool
+from console.gcode.tools import SAMPLE_COMMENT, Tool
 
 TOOL_GROUP = 8          # G43, G43.1, G43.2, G49
 MAX_TOOL = 99999        # LinuxCNC's sample table holds T99999
@@ -19,7 +19,17 @@ def find_tool(st, number: float, col: int, letter: str = "T") -> Tool:
     tool = st.tools.get(n)
     if tool is None:
         raise BlockError("E060", col, f"{letter}{n}: tool {n} is not in the tool table ({st.tools.source})")
+    if st.tools.sample and tool.comment == SAMPLE_COMMENT and n not in {u[0] for u in st.sample_used}:
+        st.sample_used = st.sample_used + ((n, col, letter),)       # the interpreter warns once per tool
     return tool
+
+
+def sample_warning(tool: Tool, letter: str, metric: bool) -> str:
+    """W012's text: the program's tool is rs274's stand-in, not the user's (whose lengths we cannot know)."""
+    unit = "mm" if metric else "in"
+    return (f"{letter}{tool.number}: no tool table, so tool {tool.number} is LinuxCNC rs274's standalone sample "
+            f"(length Z {tool.offset[2]:.4g} {unit}, diameter {tool.diameter:.4g} {unit}), as rs274 reads it "
+            "without one; give --tool-table or [gcode] tool_table for the real tools")
 
 
 def select_and_change(st, block, line: int, out: list) -> None:

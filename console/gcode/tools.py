@@ -9,6 +9,10 @@ from dataclasses import dataclass, field, replace
 _FIELD = re.compile(r"([A-Za-z])\s*([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)")
 _USED = frozenset("TPXYZD")
 _IGNORED = frozenset("ABCUVWIJQ")      # rotary/lathe fields LinuxCNC allows; a 3-axis mill has no use for them
+# What LinuxCNC's standalone rs274 holds when it is given no tool table (probed: T1-T3, T4 "not found"):
+# number, Z length (in), diameter (in). The same three tools as its sim configs' tool.tbl.
+_RS274_SAMPLE_INCH = ((1, 0.511, 0.125), (2, 0.1, 0.0625), (3, 1.273, 0.201))
+SAMPLE_COMMENT = "rs274's standalone sample tool"
 
 
 class ToolTableError(ValueError):
@@ -35,6 +39,8 @@ class ToolTable:
 
     tools: dict[int, Tool] = field(default_factory=dict)
     source: str = "no tool table"
+    present: bool = False           # read from a file (an empty file is a table with no tools)
+    sample: bool = False            # no file: LinuxCNC rs274's standalone tools 1-3 stand in (with a warning)
 
     def get(self, number: int) -> Tool | None:
         if number == 0:
@@ -47,6 +53,15 @@ class ToolTable:
 
     def comments(self) -> dict[int, str]:
         return {n: t.comment for n, t in self.tools.items()}
+
+    def or_rs274_sample(self, metric: bool) -> "ToolTable":
+        """With no table file: what standalone rs274 uses then (tools 1-3), so lengths match LinuxCNC's."""
+        if self.present or self.sample:
+            return self
+        sc = 25.4 if metric else 1.0
+        tools = {n: Tool(n, n, (0.0, 0.0, z * sc), d * sc, SAMPLE_COMMENT) for n, z, d in _RS274_SAMPLE_INCH}
+        return replace(self, tools={**tools, **self.tools}, sample=True,
+                       source=f"{self.source}; only rs274's standalone sample tools 1-3")
 
 
 def parse_tool_table(text: str, source: str = "tool table") -> ToolTable:
@@ -67,7 +82,7 @@ def parse_tool_table(text: str, source: str = "tool table") -> ToolTable:
         tools[tool.number] = tool
     if problems:
         raise ToolTableError(source, problems)
-    return ToolTable(tools, source)
+    return ToolTable(tools, source, present=True)
 
 
 def _parse_line(body: str, comment: str) -> Tool:

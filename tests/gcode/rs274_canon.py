@@ -1,16 +1,18 @@
 """LinuxCNC's `rs274 -g` canonical calls (stored as rs274.txt in a golden folder) as moves in machine coordinates.
 
 rs274 prints positions in program coordinates of the active system; the machine position adds the active
-G5x origin (SET_G5X_OFFSET), the G92 offset and the tool length offset (USE_TOOL_LENGTH_OFFSET), all in the
+G5x origin (SET_G5X_OFFSET), the G92 offset turned by the rotation (SET_XY_ROTATION, G10 L2 R) and the tool
+length offset (USE_TOOL_LENGTH_OFFSET), all in the
 length units of the moment (USE_LENGTH_UNITS). Reading this text needs no LinuxCNC: the suite never runs it.
 """
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass, field
 
-_CALL = re.compile(r"^\s*\d+\s+N\.+\s+([A-Z_0-9]+)\((.*)\)\s*$")
+_CALL = re.compile(r"^\s*\d+\s+N\S*\s+([A-Z_0-9]+)\((.*)\)\s*$")     # N..... or the block\'s N word
 _NUM = re.compile(r"-?\d+(?:\.\d+)?")
 PLANES = {"XY": (0, 1, 2), "XZ": (2, 0, 1), "YZ": (1, 2, 0)}
 
@@ -18,6 +20,9 @@ PLANES = {"XY": (0, 1, 2), "XZ": (2, 0, 1), "YZ": (1, 2, 0)}
 @dataclass
 class Reference:
     moves: list = field(default_factory=list)   # ("L", end) or ("A", end, (c1, c2), signed turns)
+    planes: list = field(default_factory=list)  # the plane of each move ("XY", "XZ", "YZ")
+    feeds: list = field(default_factory=list)   # True for a feed move (STRAIGHT_FEED, ARC_FEED), False for a rapid
+    lengths: list = field(default_factory=list) # each move's path length (machine units), as the machine travels it
     error: str | None = None                    # LinuxCNC's message, when it refused a block
     error_block: str | None = None              # the text of the refused block
 
@@ -26,8 +31,9 @@ def read_rs274(text: str, machine_mm: bool = False) -> Reference:
     ref = Reference()
     scale_of = {"INCHES": 25.4 if machine_mm else 1.0, "MM": 1.0 if machine_mm else 1 / 25.4}
     sc = scale_of["MM"]
-    g5x = g92 = tlo = (0.0, 0.0, 0.0)
+    frame = _Frame()
     plane = "XY"
+    pos = (0.0, 0.0, 0.0)                       # machine coordinates
     lines = text.split("\n")
     for k, line in enumerate(lines):
         m = _CALL.match(line)
@@ -42,23 +48,73 @@ def read_rs274(text: str, machine_mm: bool = False) -> Reference:
         elif name == "SELECT_PLANE":
             plane = args.split("_")[-1]
         elif name == "SET_G5X_OFFSET":
-            g5x = tuple(v * sc for v in nums[1:4])
+            frame.g5x = tuple(v * sc for v in nums[1:4])
         elif name == "SET_G92_OFFSET":
-            g92 = tuple(v * sc for v in nums[0:3])
+            frame.g92 = tuple(v * sc for v in nums[0:3])
         elif name == "USE_TOOL_LENGTH_OFFSET":
-            tlo = tuple(v * sc for v in nums[0:3])
+            frame.tlo = tuple(v * sc for v in nums[0:3])
+        elif name == "SET_XY_ROTATION":
+            frame.rotation_deg = nums[0]
         elif name in ("STRAIGHT_TRAVERSE", "STRAIGHT_FEED", "ARC_FEED"):
-            off = tuple(a + b + c for a, b, c in zip(g5x, g92, tlo))
             if name == "ARC_FEED":
                 i1, i2, n = PLANES[plane]
-                end = [0.0, 0.0, 0.0]
-                end[i1], end[i2], end[n] = nums[0] * sc, nums[1] * sc, nums[5] * sc
-                end = tuple(e + o for e, o in zip(end, off))
-                centre = (nums[2] * sc + off[i1], nums[3] * sc + off[i2])
-                ref.moves.append(("A", end, centre, int(nums[4])))
+                prog = [0.0, 0.0, 0.0]
+                prog[i1], prog[i2], prog[n] = nums[0] * sc, nums[1] * sc, nums[5] * sc
+                start = frame.to_program(pos)
+                end = frame.to_machine(prog)
+                centre_prog = list(start)
+                centre_prog[i1], centre_prog[i2] = nums[2] * sc, nums[3] * sc
+                centre_m = frame.to_machine(centre_prog)
+                turns = int(nums[4])
+                ref.moves.append(("A", end, (centre_m[i1], centre_m[i2]), turns))
+                # the length in the program frame: a rotation keeps lengths, and a G18/G19 arc stays circular
+                ref.lengths.append(arc_length(start, prog, (nums[2] * sc, nums[3] * sc), turns, (i1, i2, n)))
             else:
-                ref.moves.append(("L", tuple(v * sc + o for v, o in zip(nums[:3], off))))
+                end = frame.to_machine([v * sc for v in nums[:3]])
+                ref.moves.append(("L", end))
+                ref.lengths.append(math.dist(pos, end))
+            ref.planes.append(plane)
+            ref.feeds.append(name != "STRAIGHT_TRAVERSE")
+            pos = end
     return ref
+
+
+@dataclass
+class _Frame:
+    """rs274's program frame: machine = G5x + rotation(program + G92) + tool offset (G92 turns with the frame)."""
+
+    g5x: tuple = (0.0, 0.0, 0.0)
+    g92: tuple = (0.0, 0.0, 0.0)
+    tlo: tuple = (0.0, 0.0, 0.0)
+    rotation_deg: float = 0.0
+
+    def to_machine(self, p) -> tuple:
+        x, y, z = (a + b for a, b in zip(p, self.g92))
+        c, s = math.cos(math.radians(self.rotation_deg)), math.sin(math.radians(self.rotation_deg))
+        if self.rotation_deg:
+            x, y = c * x - s * y, s * x + c * y
+        return (self.g5x[0] + x + self.tlo[0], self.g5x[1] + y + self.tlo[1], self.g5x[2] + z + self.tlo[2])
+
+    def to_program(self, m) -> tuple:
+        x, y, z = (a - b - c for a, b, c in zip(m, self.g5x, self.tlo))
+        if self.rotation_deg:
+            c, s = math.cos(math.radians(self.rotation_deg)), math.sin(math.radians(self.rotation_deg))
+            x, y = c * x + s * y, -s * x + c * y
+        return (x - self.g92[0], y - self.g92[1], z - self.g92[2])
+
+
+def arc_length(start, end, centre, rotation: int, axes) -> float:
+    """A helix's length, hypot(r * sweep, rise), from LinuxCNC's ARC_FEED numbers (centre in plane axes)."""
+    i1, i2, n = axes
+    r = math.hypot(start[i1] - centre[0], start[i2] - centre[1])
+    a0 = math.atan2(start[i2] - centre[1], start[i1] - centre[0])
+    a1 = math.atan2(end[i2] - centre[1], end[i1] - centre[0])
+    sweep = (a1 - a0) if rotation > 0 else (a0 - a1)
+    sweep %= 2 * math.pi
+    if sweep < 1e-12:
+        sweep = 2 * math.pi
+    sweep += 2 * math.pi * (abs(rotation) - 1)
+    return math.hypot(r * sweep, end[n] - start[n])
 
 
 def our_moves(blocks) -> list:

@@ -43,9 +43,14 @@ def test_tool_not_in_table_is_an_error_on_its_line(lc30a):
     assert "t.tbl" in program.errors[0].message
 
 
-def test_no_tool_table_refuses_tool_words_but_not_programs_without_them(lc30a):
+def test_no_tool_table_means_rs274s_standalone_sample_tools_with_a_warning(lc30a):
     assert decode_text("G20\nG0 X1\nM2\n", lc30a, "ngc").ok
-    assert [e.code for e in decode_text("G20\nT1 M6\nM2\n", lc30a, "ngc").errors] == ["E060"]
+    program = decode_text("G20\nT1 M6\nG43\nT1\nG0 Z0\nM2\n", lc30a, "ngc")
+    assert program.ok and [(w.line, w.code) for w in program.warnings] == [(2, "W012")]     # once per tool
+    assert float(program.blocks[program.blocks["kind"] == Kind.RAPID]["end"][0][2]) == pytest.approx(0.511)
+    assert [(e.line, e.code) for e in decode_text("G20\nT4 M6\nM2\n", lc30a, "ngc").errors] == [(2, "E060")]
+    empty_file = MachineData(parse_tool_table("", "t.tbl"))         # a table that exists but is empty: no samples
+    assert [e.code for e in decode_text("G20\nT1 M6\nM2\n", lc30a, "ngc", machine=empty_file).errors] == ["E060"]
 
 
 def test_spindle_and_coolant_ride_on_every_block(lc30a):

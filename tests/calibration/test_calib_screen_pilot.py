@@ -179,25 +179,39 @@ def test_result_rows_flatten_nested_results():
                    "X backlash (in)": "0.0041", "Y backlash (in)": "0.0036"}
 
 
-@pytest.mark.xfail(reason="known: on a fresh clone the live line stays empty (the backlash step is not seen "
-                   "running); under investigation, see the closing note", strict=False)
+class WatchedScreen(PacedScreen):
+    """Records the live line after every UI tick: what the machinist saw, frame by frame.
+
+    Polling it from the test is not enough: Pilot.press waits for the app to go
+    idle (up to 1 s, twice a key) and the wizard's tick keeps it busy, so on a
+    fast machine the whole step ran, and its live line was cleared, inside the
+    press of the confirming Enter.
+    """
+
+    def __init__(self, *args, **kw) -> None:
+        super().__init__(*args, **kw)
+        self.live_seen: list[tuple[str, int, str]] = []
+
+    def _tick(self) -> None:
+        super()._tick()
+        w = self.wizard
+        if w is not None:
+            self.live_seen.append((w.state, w.index, str(self.query_one("#cal-live").render())))
+
+
 async def test_results_named_progress_live_and_cleared_for_the_next_wizard(setup):
     path, profile, client = setup
-    app = Host(client, profile, PacedScreen)
+    app = Host(client, profile, WatchedScreen)
     async with app.run_test(size=(160, 48)) as pilot:
         screen = app.screen
         await pilot.press("z", "enter", "enter")        # backlash on Z, confirm the measuring step
         w = screen.wizard
-        seen = set()
-        for _ in range(6000):
-            seen.add(str(screen.query_one("#cal-live").render()))
-            if w.state == "waiting" and w.index == 1:
-                break
-            await pilot.pause(0.01)
-        # the live line says what step 1 is doing (the short gap search may fall between two ticks)
-        # (which reversals a UI tick catches depends on the machine's speed: at least one must show)
-        assert any("reversal 1 of 2" in t or "reversal 2 of 2" in t for t in seen), seen
-        assert all("engine time" in t for t in seen if "reversal" in t)
+        await _until(pilot, lambda: w.state == "waiting" and w.index == 1)
+        running = [text for state, index, text in screen.live_seen if state == "running" and index == 0]
+        # every tick of step 1 showed what it was doing; the reversals are the step's longest part
+        assert running and all(text.strip() and "engine time" in text for text in running), screen.live_seen
+        assert any("reversal 1 of 2" in t for t in running) and any("reversal 2 of 2" in t for t in running)
+        assert str(screen.query_one("#cal-live").render()).strip() == ""   # cleared when the step ended
         table = screen.query_one("#cal-results")
         names = [str(table.get_row_at(i)[0]) for i in range(table.row_count)]
         values = [str(table.get_row_at(i)[1]) for i in range(table.row_count)]

@@ -70,6 +70,7 @@ BOUNDS: dict[str, Bound] = {
     "motion.jog_ttl_s": _b(maxval=5.0, above=0.01),
     "motion.path_tolerance": _b(0, 0.1, scaled=True),          # G64 P when a program gives none
     "motion.naive_cam_tolerance": _b(0, 0.1, scaled=True),     # G64 Q when a program gives none
+    "motion.contour_tolerance": _b(maxval=0.1, above=0, scaled=True),   # the prediction's machining tolerance
     "safety.ferror": _b(maxval=10, above=0, scaled=True),
     "safety.min_ferror": _b(maxval=10, above=0, scaled=True),
     "safety.max_overruns": _b(1, 100000),

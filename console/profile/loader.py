@@ -125,6 +125,8 @@ def _build(root: Section, path: str, problems: list[str]) -> Profile:
         path_mode=motion.get_str("path_mode", "G61.1", choices=("G61.1", "G61", "G64")),
         path_tolerance=motion.get_float("path_tolerance", 0.0, **bound("motion.path_tolerance", scale)),
         naive_cam_tolerance=motion.get_float("naive_cam_tolerance", 0.0, **bound("motion.naive_cam_tolerance", scale)),
+        contour_tolerance=motion.get_float("contour_tolerance", 0.001 * scale,
+                                           **bound("motion.contour_tolerance", scale)),
         ferror=safety.get_float("ferror", **bound("safety.ferror", scale)),
         min_ferror=safety.get_float("min_ferror", **bound("safety.min_ferror", scale)),
         max_overruns=safety.get_int("max_overruns", **_int(bound("safety.max_overruns"))),

@@ -152,6 +152,7 @@ class Profile:
     path_mode: str = "G61.1"                # [motion]: the mode a program starts in: G61.1, G61 or G64
     path_tolerance: float = 0.0             # [motion]: G64 P when the program gives none (units)
     naive_cam_tolerance: float = 0.0        # [motion]: G64 Q when the program gives none (units)
+    contour_tolerance: float = 0.001        # [motion]: the prediction flags lines whose contour error exceeds it (units)
 
     # --- derived ---
     @property

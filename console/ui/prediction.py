@@ -15,9 +15,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-# The profile has no contour tolerance key: a machining tolerance of 0.001 in (0.025 mm) is used
-# (docs/decisions.md); shown beside every figure so the machinist sees what it was compared with.
-TOLERANCE = {"inch": 0.001, "mm": 0.025}
 PREVIEW_POINTS = 4000
 
 
@@ -37,7 +34,8 @@ class Prediction:
 
 
 def tolerance_for(profile) -> float:
-    return TOLERANCE.get(profile.units, TOLERANCE["inch"])
+    """The machining tolerance a predicted contour error is compared with: the profile's [motion] key."""
+    return profile.contour_tolerance
 
 
 def predict(profile, blocks, start, dialect=None) -> Prediction:

@@ -1,16 +1,18 @@
 """Vectorised sample count for whole programs: the same float operations as the planner, in numpy.
 
-Lines and rapids are planned as arrays (eqs 3.1-3.8 elementwise, in the same
-order of operations as trapezoid.plan, so the counts are identical); arcs and
-backlash takeups go through the planner's own scalar code. Returns None when a
-program has a move shorter than trapezoid.MIN_DELTA_BLU but not zero (the
-scalar path then handles where the next block starts).
+Lines, rapids and arcs (and the arcs' pieces where a takeup cuts them) are planned as
+arrays (eqs 3.1-3.8 elementwise, in the same order of operations as trapezoid.plan,
+so the counts are identical); arc geometry comes from arc_arrays (ArcPath's own
+float operations on arrays) and takeups from TakeupTracker's rules as arrays.
+Returns None when a program has a move shorter than trapezoid.MIN_DELTA_BLU but not
+zero (the scalar path then handles where the next block starts) or arcs of so many
+turns that their quadrant cuts do not fit in arrays.
 
 Contract: not an entry point. `motion.estimate_time_s` is the only one; it
 tries this and falls back to the scalar walk in estimate.py. Both must give
 exactly the planner's sample count (tests/motion/test_motion_estimate.py
-compares the three); change the planner first, then both counters.
-"""
+compares the three, tests/motion/test_motion_estimate_fast.py this and the
+scalar walk on larger programs); change the planner first, then both counters."""
 
 from __future__ import annotations
 
@@ -20,29 +22,31 @@ import numpy as np
 
 from console.gcode.canon import Kind
 from console.motion import trapezoid as T
-from console.motion.path import LinePath, end_dirs_of, path_of
-from console.motion.stream import LOOKAHEAD_BLOCKS, arc_pieces
+from console.motion.arc_arrays import ArcArrays
+from console.motion.path import LinePath
+from console.motion.stream import LOOKAHEAD_BLOCKS
 
 
 def plan_counts(delta, rate, acl: float, dcl: float) -> np.ndarray:
-    """trapezoid.plan(...).samples for arrays of DELTA and RATE (0 where there is no move)."""
+    """trapezoid.plan(...).samples for arrays of DELTA and RATE (0 where there is no move).
+
+    The 90% cuts repeat only on the moves that still need one (the same multiplications
+    as the scalar loop, so the same RATE), not on the whole array.
+    """
     delta = np.asarray(delta, dtype=np.float64)
     rate = np.array(rate, dtype=np.float64)
     ok = (delta >= T.MIN_DELTA_BLU) & (rate >= T.MIN_RATE_BLU)
     rate = np.where(ok, rate, 1.0)
-    red = np.zeros(len(delta), dtype=np.int64)
-    while True:
-        pt1 = rate / acl
-        pt3 = rate / dcl
-        area3 = 0.5 * pt3 * rate
-        n1 = np.maximum(np.ceil(pt1 - 1e-9), 1.0)
-        s1 = acl * n1 * (n1 - 1) / 2.0
-        area2 = delta - s1 - area3 - 0.5 * rate
-        need = ok & (area2 < 0.0) & (red < T.MAX_REDUCTIONS)
-        if not need.any():
-            break
-        rate = np.where(need, rate * T.FEED_REDUCTION, rate)
-        red += need
+    n1, s1, area2 = _phases(delta, rate, acl, dcl)
+    act = np.flatnonzero(ok & (area2 < 0.0))
+    reductions = 0
+    while len(act) and reductions < T.MAX_REDUCTIONS:
+        reductions += 1                  # every move still active has been cut this many times
+        r = rate[act] * T.FEED_REDUCTION
+        rate[act] = r
+        n1a, s1a, a2a = _phases(delta[act], r, acl, dcl)
+        n1[act], s1[act], area2[act] = n1a, s1a, a2a
+        act = act[a2a < 0.0]
     area2 = np.maximum(area2, 0.0)
     pt2 = area2 / rate
     n2 = np.floor(pt2 + 1e-12)
@@ -54,6 +58,16 @@ def plan_counts(delta, rate, acl: float, dcl: float) -> np.ndarray:
         n3 = np.maximum(np.floor(pt3mod + 1e-12), 1.0)
     total = n1 + n2 + n3
     return np.where(ok, total, 0.0).astype(np.int64)
+
+
+def _phases(delta, rate, acl: float, dcl: float):
+    """trapezoid._phases elementwise: (n1, s1, area2)."""
+    pt1 = rate / acl
+    pt3 = rate / dcl
+    area3 = 0.5 * pt3 * rate
+    n1 = np.maximum(np.ceil(pt1 - 1e-9), 1.0)
+    s1 = acl * n1 * (n1 - 1) / 2.0
+    return n1, s1, delta - s1 - area3 - 0.5 * rate
 
 
 def fast_count(params, blocks, start):
@@ -68,8 +82,7 @@ def fast_count(params, blocks, start):
     kind = kind[:n]
     end = np.asarray(blocks["end"][:n], dtype=np.float64)
     feed = np.asarray(blocks["feed"][:n], dtype=np.float64)
-    is_motion = kind <= int(Kind.ARC)
-    midx = np.nonzero(is_motion)[0]
+    midx = np.nonzero(kind <= int(Kind.ARC))[0]
     starts = np.empty((len(midx), 3))
     if len(midx):
         starts[0] = start
@@ -79,47 +92,38 @@ def fast_count(params, blocks, start):
     d = mend - starts
     length = np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1] + d[:, 2] * d[:, 2])    # LinePath
     is_arc = mkind == int(Kind.ARC)
-    arcs = {}
-    for k in np.nonzero(is_arc)[0]:
-        b = blocks[int(midx[k])]
-        path = path_of(int(Kind.ARC), tuple(starts[k]), tuple(mend[k]), b["center"], int(b["plane"]),
-                       int(b["direction"]), int(b["turns"]))
-        arcs[int(k)] = path
-        length[k] = path.length
+    arc_rows = np.flatnonzero(is_arc)
+    arcs = None
+    if len(arc_rows):
+        b = blocks[midx[arc_rows]]
+        arcs = ArcArrays(starts[arc_rows], mend[arc_rows], np.asarray(b["center"], dtype=np.float64), b["plane"],
+                         b["direction"], b["turns"])
+        length[arc_rows] = arcs.length
     blu = params.blu
     lblu = length / blu
     if np.any((lblu < T.MIN_DELTA_BLU) & (length > 0.0)):
         return None
-    rate = _rates(params, mkind, feed[midx], d, length, is_arc)
     real = lblu >= T.MIN_DELTA_BLU
-    per = plan_counts(np.where(is_arc, 0.0, lblu), rate, params.acl_blu, params.dcl_blu)
+    rate = _rates(params, mkind, feed[midx], d, length, is_arc, arcs, arc_rows)
     with np.errstate(divide="ignore", invalid="ignore"):
         dcos = np.where(length[:, None] > 0, d / np.where(length > 0, length, 1.0)[:, None], 0.0)
     sdir = np.where(dcos > 1e-12, 1, np.where(dcos < -1e-12, -1, 0))
     end_dirs = sdir.copy()
     takeup = params.mode == "takeup" and any(b > 0 for b in params.backlash)
-    offset = params.mode == "offset"
-    owner, lengths, rates = [], [], []          # every arc piece, planned together below
-    arc_kind = int(Kind.ARC)
-    for k, path in arcs.items():
-        if not real[k]:
-            continue
-        r = params.rate_blu(params.feed_for(arc_kind, float(feed[midx[k]]), path))
-        pieces = arc_pieces(path, params.backlash) if takeup else [path]
-        arcs[k] = pieces
-        for pc in pieces:
-            owner.append(k), lengths.append(pc.length / blu), rates.append(r)
-        if offset:                              # only the offset tail needs where arcs end
-            end_dirs[k] = end_dirs_of(path)
-        if takeup:                              # only the look-ahead needs where arcs start
-            sdir[k] = path.axis_dirs()[0]
-    if owner:
-        counts = plan_counts(lengths, rates, params.acl_blu, params.dcl_blu)
-        arc_rows = np.asarray(owner, dtype=np.int64)
-        per[np.unique(arc_rows)] = 0
-        np.add.at(per, arc_rows, counts)
+    pieces = _pieces(params, arcs, arc_rows, real, sdir, length, takeup)
+    if pieces is None:
+        return None
+    owner, piece_len, d0, d1 = pieces
+    per = _sum_by(owner, plan_counts(piece_len / blu, rate[owner], params.acl_blu, params.dcl_blu), len(midx))
+    if arcs is not None and params.mode == "offset":      # only the offset tail needs where arcs end
+        cuts = arcs.quadrant_cuts()
+        if cuts is None:
+            return None
+        end_dirs[arc_rows] = arcs.end_dirs(cuts)
     if takeup:
-        per = per + _takeup_samples(params, kind, midx, real, sdir, arcs)
+        if arcs is not None:                               # only the look-ahead needs where arcs start
+            sdir[arc_rows] = arcs.dirs_at(np.arange(len(arcs)), np.full(len(arcs), 1e-6))
+        per += _takeup_samples(params, kind, midx, real, sdir, owner, d0, d1)
     per = np.where(real, per, 0)
     dwell = kind == int(Kind.DWELL)
     dw = np.zeros(n, dtype=np.int64)
@@ -134,13 +138,67 @@ def fast_count(params, blocks, start):
     return total, info
 
 
+def _pieces(params, arcs, arc_rows, real, sdir, length, takeup):
+    """(owner row, length, start dirs, end dirs) of every piece of every real move, in program order.
+
+    A line is one piece; an arc is one piece, or with takeups (stream.arc_pieces) cut
+    where an axis with backlash reverses. None: too many cuts for arrays.
+    """
+    rows = np.flatnonzero(real)
+    n_pieces = np.ones(len(sdir), dtype=np.int64)
+    cut_arc = cut_u = np.zeros(0)
+    if arcs is not None and takeup:
+        cuts = arcs.quadrant_cuts()
+        if cuts is None:
+            return None
+        cut_arc, cut_u = cuts
+        bl = np.asarray(params.backlash) > 0
+        keep = bl[arcs.reversing_axis(cut_arc, cut_u)] & real[arc_rows[cut_arc]]
+        cut_arc, cut_u = cut_arc[keep], cut_u[keep]
+        n_pieces[arc_rows] += np.bincount(cut_arc, minlength=len(arcs))
+    count = np.where(real, n_pieces, 0)
+    owner = np.repeat(np.arange(len(sdir)), count)
+    first = np.cumsum(count) - count                 # index of each row's first piece
+    d0 = sdir[owner].copy()
+    d1 = d0.copy()
+    piece_len = length[owner]
+    if arcs is None:
+        return owner, piece_len, d0, d1
+    is_arc_row = np.zeros(len(sdir), dtype=np.int64) - 1
+    is_arc_row[arc_rows] = np.arange(len(arc_rows))
+    arc_of = is_arc_row[owner]
+    line_p = arc_of < 0
+    # piece bounds u0..u1: 0, the cuts, 1 (SubPath(parent, u0, u1); an uncut arc is the parent itself)
+    u0 = np.zeros(len(owner))
+    u1 = np.ones(len(owner))
+    if len(cut_u):
+        at = first[arc_rows[cut_arc]] + _rank(cut_arc)     # the piece each cut starts
+        u0[at + 1] = cut_u
+        u1[at] = cut_u
+    ap = np.flatnonzero(~line_p)
+    arc_i = arc_of[ap]
+    du = u1[ap] - u0[ap]
+    cut = n_pieces[owner[ap]] > 1
+    piece_len[ap] = np.where(cut, arcs.length[arc_i] * du, arcs.length[arc_i])
+    lo, hi = np.where(cut, u0[ap] + du * 0.0, 0.0), np.where(cut, u0[ap] + du * 1.0, 1.0)
+    d0[ap], d1[ap] = arcs.axis_dirs(arc_i, lo, hi)
+    return owner, piece_len, d0, d1
+
+
+def _rank(group: np.ndarray) -> np.ndarray:
+    """0, 1, 2, ... within each run of equal values of a sorted array."""
+    idx = np.arange(len(group))
+    starts = np.flatnonzero(np.r_[True, group[1:] != group[:-1]])
+    return idx - np.repeat(starts, np.diff(np.r_[starts, len(group)]))
+
+
 def dwell_samples(seconds: float, sample_hz: float) -> int:
     """Samples of a dwell, as the op stream counts them."""
     return max(0, math.ceil(seconds * sample_hz - 1e-9))
 
 
-def _rates(params, mkind, feed, d, length, is_arc) -> np.ndarray:
-    """MotionParams.feed_for and rate_blu, elementwise."""
+def _rates(params, mkind, feed, d, length, is_arc, arcs, arc_rows) -> np.ndarray:
+    """MotionParams.feed_for and rate_blu, elementwise (an arc: its in-plane axes' limits)."""
     prof = params.profile
     is_rapid = mkind == int(Kind.RAPID)
     if params.dialect != "ngc":           # as MotionParams.feed_for
@@ -154,8 +212,10 @@ def _rates(params, mkind, feed, d, length, is_arc) -> np.ndarray:
             continue
         c = np.abs(d[:, i] / safe)
         line_lim = np.where(c > 1e-12, lim / np.where(c > 1e-12, c, 1.0), np.inf)
-        r = np.where(is_arc, r, np.minimum(r, line_lim))
-    return r / 60.0 * params.period_s / params.blu      # arcs are redone by the scalar path
+        if arcs is not None:
+            line_lim[arc_rows] = np.where((arcs.a == i) | (arcs.b == i), lim / 1.0, np.inf)
+        r = np.minimum(r, line_lim)
+    return r / 60.0 * params.period_s / params.blu
 
 
 def _plan_samples(params, delta_blu: float, rate_blu: float) -> int:
@@ -163,7 +223,7 @@ def _plan_samples(params, delta_blu: float, rate_blu: float) -> int:
     return 0 if trap is None else trap.samples
 
 
-def _takeup_samples(params, kinds, midx, real, sdir, arcs) -> np.ndarray:
+def _takeup_samples(params, kinds, midx, real, sdir, owner, d0, d1) -> np.ndarray:
     """Samples of the takeup moves before each motion block: TakeupTracker's rules as arrays.
 
     Per axis the tracker's last direction is the latest non-zero value of the
@@ -171,6 +231,8 @@ def _takeup_samples(params, kinds, midx, real, sdir, arcs) -> np.ndarray:
     forward fill finds it; a takeup happens where the effective start direction
     differs from it. The effective start direction is the piece's own, or, for
     an axis idle in a block's first piece, the look-ahead block's (Fig. 3.8).
+    The offset itself moves only on the axes whose previous takeup went the
+    other way (an arc piece can reverse an axis without one).
     """
     n = len(kinds)
     rows = np.nonzero(real)[0]                    # real motion blocks (rows of midx)
@@ -184,46 +246,44 @@ def _takeup_samples(params, kinds, midx, real, sdir, arcs) -> np.ndarray:
     blocked = stops[np.maximum(mm, 0)] - stops[raw] > 0
     ok = has & (m <= raw + LOOKAHEAD_BLOCKS) & ~blocked
     after = np.where(ok[:, None], sdir[rows[np.minimum(nxt, len(raw) - 1)]], 0)
-    # pieces: (owner row, first?, d0, d1); a line is one piece, an arc its cuts
-    sd = sdir[rows]
-    count = np.ones(len(rows), dtype=np.int64)
-    arc_rows = [(r_i, arcs[k]) for r_i, k in enumerate(rows.tolist()) if k in arcs]
-    for r_i, pieces in arc_rows:
-        count[r_i] = len(pieces)
-    owner = np.repeat(np.arange(len(rows)), count)
-    start_of = np.cumsum(count) - count
-    first = np.zeros(len(owner), dtype=bool)
-    first[start_of] = True
-    d0 = sd[owner].astype(np.int64)
-    d1 = d0.copy()
-    for r_i, pieces in arc_rows:
-        for i, pc in enumerate(pieces):
-            d0[start_of[r_i] + i], d1[start_of[r_i] + i] = pc.axis_dirs()
-    eff = np.where((d0 == 0) & first[:, None], after[owner], d0)
+    after_of_row = np.zeros((len(sdir), 3), dtype=np.int64)
+    after_of_row[rows] = after
+    first = np.r_[True, owner[1:] != owner[:-1]] if len(owner) else np.zeros(0, dtype=bool)
+    eff = np.where((d0 == 0) & first[:, None], after_of_row[owner], d0)
     # interleave (eff, d1) per piece, forward-fill the non-zero values from the initial +1
     seq = np.empty((2 * len(owner) + 1, 3), dtype=np.int64)
     seq[0] = 1
     seq[1::2] = eff
     seq[2::2] = d1
-    idx = np.where(seq != 0, np.arange(len(seq))[:, None], 0)
-    last = np.take_along_axis(seq, np.maximum.accumulate(idx, axis=0), axis=0)
+    last = _ffill_nonzero(seq)
     has_bl = np.asarray([b > 0 for b in params.backlash])
     take = (eff != 0) & (eff != last[0:-1:2]) & has_bl
-    # the offset moves only where the direction of the axis's previous takeup differs
-    tk = np.empty((len(owner) + 1, 3), dtype=np.int64)
-    tk[0] = 1
-    tk[1:] = np.where(take, eff, 0)
-    tidx = np.where(tk != 0, np.arange(len(tk))[:, None], 0)
-    prev = np.take_along_axis(tk, np.maximum.accumulate(tidx, axis=0), axis=0)[:-1]
-    moved = take & (eff != prev)
-    any_take = take.any(axis=1)
-    subset = np.where(any_take, moved[:, 0] * 1 + moved[:, 1] * 2 + moved[:, 2] * 4, 0)
+    took = np.empty((len(owner) + 1, 3), dtype=np.int64)
+    took[0] = 1                                   # the offset starts taken up in + (backlash.offset_for)
+    took[1:] = np.where(take, eff, 0)
+    moved = take & (eff != _ffill_nonzero(took)[:-1])
+    subset = moved[:, 0] * 1 + moved[:, 1] * 2 + moved[:, 2] * 4
     takeup_rate = params.rate_blu(params.profile.backlash_takeup_feed)
     cost = np.zeros(8, dtype=np.int64)
     for sub in range(1, 8):
         d = [params.backlash[i] if sub >> i & 1 else 0.0 for i in range(3)]
         length = LinePath((0.0, 0.0, 0.0), d).length / params.blu
         cost[sub] = _plan_samples(params, length, takeup_rate)
-    out = np.zeros(len(midx), dtype=np.int64)
-    np.add.at(out, rows[owner], cost[subset])
+    return _sum_by(owner, cost[subset], len(midx))
+
+
+def _sum_by(owner: np.ndarray, values: np.ndarray, n: int) -> np.ndarray:
+    """Integer sums of values per owner (bincount's float64 sums are exact below 2**53 samples)."""
+    return np.rint(np.bincount(owner, weights=values, minlength=n)).astype(np.int64)
+
+
+def _ffill_nonzero(seq: np.ndarray) -> np.ndarray:
+    """Each row's latest non-zero value per column (rows of zeros keep the one before)."""
+    out = np.empty_like(seq)
+    rows = np.arange(len(seq), dtype=np.int32)
+    for c in range(seq.shape[1]):
+        col = seq[:, c]
+        idx = np.where(col != 0, rows, 0)
+        np.maximum.accumulate(idx, out=idx)
+        out[:, c] = col[idx]
     return out

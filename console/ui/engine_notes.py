@@ -74,4 +74,7 @@ OVERRUN_HELP = (
     "how late 99 of 100 samples started; 'ovr' counts samples that missed their deadline (the PC was busy). "
     "During a missed sample the DAC holds its last output. Following error is still checked every sample and "
     "the profile's max_overruns in a row stop the machine, so a run that goes on stayed within the FERROR "
-    "limit; many overruns mean a rougher surface: close other programs.")
+    "limit; many overruns mean a rougher surface: close other programs. 'gap' is the longest time between two "
+    "frames the engine sent its card since it started (one period when all is well); a serial card's "
+    "watchdog stops the machine after 5 periods (at least 20 ms) without a frame, and the engine warns "
+    "at half of that.")

@@ -42,6 +42,7 @@ class FakeEngineClient:
         self._trace: list[tuple] = []
         self.commands: list[tuple[str, dict]] = []
         self.seq = 0
+        self.frame_gap_ms = 0.0         # the engine's largest gap between two card frames
 
     # --- protocol ---
     def start(self) -> None: ...
@@ -73,7 +74,7 @@ class FakeEngineClient:
                       homing_axis=self.homing[0] if self.homing else "",
                       homing_phase="search" if self.homing else "",
                       loop=LoopStats(rate_hz=150.0, policy="virtual"), card="fake",
-                      program_name=self.program_name)
+                      program_name=self.program_name, max_frame_gap_ms=self.frame_gap_ms)
 
     def events(self) -> list[Event]:
         out, self._events = self._events, []
@@ -311,6 +312,7 @@ def frozen_client(profile) -> FakeEngineClient:
     client._trace = [(i * DT_S, (0, 0, 0), (0, 0, 0), (0.008 * math.sin(i / 40), 0.006 * math.cos(i / 30),
                       0.001 * math.sin(i / 10)), (0, 0, 0), 0) for i in range(500)]
     client.t = 5.0
+    client.frame_gap_ms = 7.1
     return client
 
 

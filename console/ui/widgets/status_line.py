@@ -1,4 +1,4 @@
-"""The status line: machine state, mode, homed flags, fault, program line, overrides, loop, card."""
+"""The status line: machine state, mode, homed flags, fault, program line, overrides, loop, frame gap, card."""
 
 from __future__ import annotations
 
@@ -7,6 +7,7 @@ from textual.widget import Widget
 
 from console.engine.api import AutoState, Status, TaskState
 
+GAP_WARN_PERIODS = 2.0     # a gap this many sample periods long means at least one period went without a frame
 _MODE = {TaskState.AUTO: "AUTO", TaskState.MDI: "MDI", TaskState.HOMING: "MANUAL:HOMING",
          TaskState.JOG: "MANUAL:JOG"}
 
@@ -79,10 +80,13 @@ class StatusLine(Widget):
             where = f"line {s.line}" if s.line else "line -"
             if s.blocks_total and self._counted:   # another program's counts (a wizard's) are not shown
                 where += f" blk {s.block_index}/{s.blocks_total}"
-            line.append(f" {where} {self._program}"[:40], "cyan")
+            line.append(f" {where} {self._program}"[:34], "cyan")
             lp = s.loop
             late = "yellow" if lp.overruns else ""
             line.append(f"  {lp.rate_hz:.0f} Hz")
             line.append(f" late p99 {lp.lateness_p99_us / 1000:.1f}ms ovr {lp.overruns}", late)
+            # the longest the card went without a frame since the engine started (its watchdog's concern)
+            missed = lp.rate_hz and s.max_frame_gap_ms * lp.rate_hz / 1000.0 >= GAP_WARN_PERIODS
+            line.append(f" gap {s.max_frame_gap_ms:.1f}ms", "yellow" if missed else "")
             line.append(f"  card {s.card or '?'}")
         return line

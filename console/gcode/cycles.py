@@ -33,6 +33,9 @@ def run_cycle(interp, st, block, motion: int, sc: float, line: int, out: list, f
     if repeats > MAX_REPEATS:
         raise BlockError("E026", w["L"].col, f"L{repeats} repeats is more than {MAX_REPEATS}")
     interp.need_feed(st, block, motion)
+    if st.rotation_deg():
+        raise BlockError("E067", col, f"canned cycle in a coordinate system turned {st.rotation_deg():g} degrees "
+                                      "(G10 L2 R) is not supported here")
     off = st.offset()
     x, y, current = st.pos
     if st.cycle_il is None:              # LinuxCNC's initial level: where this run of cycle blocks began

@@ -13,7 +13,7 @@ from console.gcode.params import Params
 from console.gcode.records import Sink
 from console.gcode.records import rec as _rec
 from console.gcode.machine_data import MachineData
-from console.gcode.state import ModalState, initial_state
+from console.gcode.state import ModalState, initial_state, rotate_xy
 from console.gcode.varfile import apply_params, params_of
 
 MM_PER_INCH = 25.4
@@ -254,6 +254,8 @@ class Interp:
             st.motion = g[1][0]
 
     def target(self, st: ModalState, block: Block, sc: float, machine: bool = False) -> tuple:
+        if st.rotation_deg() and not machine:
+            return self.rotated_target(st, block, sc)
         w, pos, off = block.w, cutter_comp.base(st), st.offset()
         end = list(pos)
         for i, letter in enumerate("XYZ"):
@@ -262,6 +264,15 @@ class Interp:
                 v = word.value * sc
                 end[i] = v if machine else (v + off[i] if st.absolute else pos[i] + v)
         return tuple(end)
+
+    def rotated_target(self, st: ModalState, block: Block, sc: float) -> tuple:
+        """The end point in a system turned by G10 L2 R: the axis words are read in the turned frame."""
+        prog = list(st.to_program(cutter_comp.base(st)))
+        for i, letter in enumerate("XYZ"):
+            word = block.w.get(letter)
+            if word is not None:
+                prog[i] = word.value * sc if st.absolute else prog[i] + word.value * sc
+        return st.to_machine(prog)
 
     def need_feed(self, st: ModalState, block: Block, motion: int) -> None:
         if st.feed_per_min <= 0.0:
@@ -308,6 +319,13 @@ class Interp:
         def show(v: float) -> str:
             return f"{v / sc:.4f} {unit}"
 
+        rotation = st.rotation_deg()
+        if rotation and st.plane != 170:
+            raise BlockError("E067", col, f"a G{st.plane // 10} arc in a coordinate system turned {rotation:g} "
+                                          "degrees about Z (G10 L2 R) lies in a tilted plane; this controller's "
+                                          "arcs lie in XY, XZ or YZ")
+        if rotation and self.dialect == "rs274d":
+            raise BlockError("E067", col, "an rs274d arc (unsigned I, J) in a turned coordinate system (G10 L2 R)")
         if has_r:
             c1, c2 = centre_r(s1, s2, e1, e2, w["R"].value * sc, cw, self.r_tolerance, w["R"].col, show)
         else:
@@ -318,9 +336,10 @@ class Interp:
                 c1, c2 = centre_unsigned(s1, s2, e1, e2, o1, o2, cw, tol, col, show)
             else:
                 if st.ijk_absolute:
-                    off = st.offset()
-                    c1, c2 = o1 + off[i1], o2 + off[i2]
+                    c1, c2 = st.to_machine((o1, o2, 0.0))[:2] if rotation else \
+                        (o1 + st.offset()[i1], o2 + st.offset()[i2])
                 else:
+                    o1, o2 = rotate_xy(o1, o2, rotation)      # rotation is 0 unless in G17
                     c1, c2 = s1 + o1, s2 + o2
                 check_ijk(s1, s2, e1, e2, c1, c2, tol, col, show)
         turns = 1

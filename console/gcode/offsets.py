@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from console.gcode.canon import Kind
 from console.gcode.errors import BlockError
 from console.gcode.records import rec as _rec
-from console.gcode.state import COORD_SYSTEMS
+from console.gcode.state import COORD_SYSTEMS, rotate_xy
 
 COORD_CODES = (540, 550, 560, 570, 580, 590, 591, 592, 593)     # index 0..8
 AXIS_NONMODAL = (100, 280, 300, 920)                             # non-modal codes that use the axis words
@@ -33,35 +35,54 @@ def select_system(st, code: int, col: int, line: int, out: list) -> None:
 
 
 def g10_coord(st, block, level: int, sc: float, line: int, out: list) -> None:
-    """G10 L2 P.. (offset as given) / L20 P.. (offset that makes the current position read as given)."""
+    """G10 L2 P.. (offset as given) / L20 P.. (offset that makes the current position read as given); R turns
+    the system about its origin (degrees, counter-clockwise about Z, as LinuxCNC)."""
     w = block.w
     p = w["P"].value
     if p != int(p) or not 0 <= p <= COORD_SYSTEMS:
         raise BlockError("E062", w["P"].col, f"G10 L{level} P chooses the coordinate system: 0 (the current "
                                              f"one), 1 (G54) .. 9 (G59.3), not P{p:g}")
-    if "R" in w and w["R"].value != 0:
-        raise BlockError("E062", w["R"].col, "G10 R (rotating a coordinate system) is not supported")
     index = st.coord_index if p == 0 else int(p) - 1
+    rotations = list(st.coord_rotations)
+    if "R" in w and level == 20:
+        raise BlockError("E062", w["R"].col, "R is not allowed in G10 L20 (as LinuxCNC): turn a system with G10 L2 R")
+    if "R" in w:
+        rotations[index] = float(w["R"].value)
     offset = list(st.coord_offsets[index])
-    for i, a in enumerate("XYZ"):
-        if a in w:
-            v = w[a].value * sc
-            offset[i] = v if level == 2 else st.pos[i] - st.g92[i] - st.tlo[i] - v
+    if level == 2:
+        for i, a in enumerate("XYZ"):
+            if a in w:
+                offset[i] = w[a].value * sc
+    else:
+        offset = _l20_origin(st, block, index, rotations[index], sc)
     systems = list(st.coord_offsets)
     systems[index] = tuple(offset)
     st.coord_offsets = tuple(systems)
+    st.coord_rotations = tuple(rotations)
     if index == st.coord_index:
         out.append(_rec(Kind.OFFSETS, st, line, center=st.work_offset(), p=offsets_p(index)))
+
+
+def _l20_origin(st, block, index: int, rotation: float, sc: float) -> list:
+    """G10 L20: the origin that makes the current position read as the axis words (in the system's rotation)."""
+    w = block.w
+    trial = replace(st, coord_index=index, coord_rotations=(rotation,) * COORD_SYSTEMS)
+    prog = list(trial.to_program(st.pos))
+    for i, a in enumerate("XYZ"):
+        if a in w:
+            prog[i] = w[a].value * sc
+    x, y = rotate_xy(prog[0] + st.g92[0], prog[1] + st.g92[1], rotation)
+    return [st.pos[0] - st.tlo[0] - x, st.pos[1] - st.tlo[1] - y, st.pos[2] - st.tlo[2] - st.g92[2] - prog[2]]
 
 
 def g92_family(st, block, code: int, sc: float, line: int, out: list) -> None:
     _no_comp(st, block.g[0][1], f"G{code / 10:g}")
     if code == 920:
         g92 = list(st.g92)
-        coord = st.coord_offsets[st.coord_index]
+        here = replace(st, g92=(0.0, 0.0, 0.0)).to_program(st.pos)     # G92 is in the rotated frame (LinuxCNC)
         for i, a in enumerate("XYZ"):
             if a in block.w:
-                g92[i] = st.pos[i] - coord[i] - st.tlo[i] - block.w[a].value * sc
+                g92[i] = here[i] - block.w[a].value * sc
         st.g92 = st.g92_saved = tuple(g92)
     elif code == 921:
         st.g92 = st.g92_saved = (0.0, 0.0, 0.0)

@@ -118,7 +118,7 @@ def run_lines(interp: Interp, lines: list[str], max_errors: int, progress, data:
     closed = False                       # by the closing %: an end, as M2 (LinuxCNC)
     next_report = PROGRESS_EVERY_LINES
     while i < total:
-        if fastpath is not None:
+        if fastpath is not None and not interp.state.rotation_deg():    # the fast path knows no G10 L2 R
             i = fastpath.run_from(i)
             next_report = _report(progress, i, total, next_report)
             if i >= total:

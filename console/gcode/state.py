@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 
 Vec3 = tuple[float, float, float]
@@ -32,6 +33,7 @@ class ModalState:
     tlo: Vec3 = ZERO                 # tool length offset in effect (G43...), machine units
     pos: Vec3 = ZERO                 # machine coordinates, machine units
     coord_offsets: tuple[Vec3, ...] = field(default_factory=lambda: (ZERO,) * COORD_SYSTEMS)
+    coord_rotations: tuple[float, ...] = (0.0,) * COORD_SYSTEMS    # G10 L2 R: degrees about Z, per system
     g92: Vec3 = ZERO                 # G92 offset in effect
     g92_saved: Vec3 = ZERO           # #5211-#5213: what G92.3 restores (G92.2 zeroes g92 only)
     home28: Vec3 = ZERO              # #5161-#5163, machine coordinates (G28 / G28.1)
@@ -55,11 +57,36 @@ class ModalState:
         t = self.tlo
         return (c[0] + g[0] + t[0], c[1] + g[1] + t[1], c[2] + g[2] + t[2])
 
+    def rotation_deg(self) -> float:
+        """The active system's XY rotation (G10 L2 R), degrees counter-clockwise about its origin."""
+        return self.coord_rotations[self.coord_index]
+
+    def to_machine(self, prog) -> Vec3:
+        """Program -> machine, LinuxCNC's order: G5x origin + rotation(program + G92) + tool length offset."""
+        c, g, t = self.coord_offsets[self.coord_index], self.g92, self.tlo
+        x, y = rotate_xy(prog[0] + g[0], prog[1] + g[1], self.rotation_deg())
+        return (c[0] + x + t[0], c[1] + y + t[1], c[2] + prog[2] + g[2] + t[2])
+
+    def to_program(self, machine) -> Vec3:
+        """Machine -> program coordinates of the active system (the inverse of to_machine)."""
+        c, g, t = self.coord_offsets[self.coord_index], self.g92, self.tlo
+        x, y = rotate_xy(machine[0] - c[0] - t[0], machine[1] - c[1] - t[1], -self.rotation_deg())
+        return (x - g[0], y - g[1], machine[2] - c[2] - t[2] - g[2])
+
     def work_offset(self) -> Vec3:
         """G5x plus G92, without the tool length offset (what the OFFSETS block reports)."""
         c = self.coord_offsets[self.coord_index]
         g = self.g92
         return (c[0] + g[0], c[1] + g[1], c[2] + g[2])
+
+
+def rotate_xy(x: float, y: float, degrees: float) -> tuple[float, float]:
+    """(x, y) turned counter-clockwise by `degrees` (a coordinate system's G10 L2 R)."""
+    if not degrees:
+        return x, y
+    a = math.radians(degrees)
+    c, s = math.cos(a), math.sin(a)
+    return c * x - s * y, s * x + c * y
 
 
 def initial_state(profile, start=ZERO, work_offsets=None) -> ModalState:

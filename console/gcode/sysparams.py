@@ -34,13 +34,15 @@ def _to_program(interp, v: float) -> float:
 
 
 def _program_position(interp, axis: int) -> float:
-    st = interp.state                    # offset(): G5x + G92 + tool length offset
-    return _to_program(interp, st.pos[axis] - st.offset()[axis])
+    st = interp.state                    # G5x, G92, tool length offset and the G10 L2 R rotation removed
+    return _to_program(interp, st.to_program(st.pos)[axis])
 
 
 def _coord_offset(interp, n: int) -> float | None:
     system, axis = divmod(n - COORD_BASE, COORD_STEP)
     offsets = interp.state.coord_offsets
+    if axis == len(AXES9) and system < len(offsets):
+        return interp.state.coord_rotations[system]       # #5230, #5250, ...: the system's R (degrees)
     if axis >= len(AXES9) or system >= len(offsets):
         return None
     return offsets[system][axis] if axis < 3 else 0.0

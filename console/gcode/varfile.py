@@ -16,6 +16,7 @@ G92_ENABLED = 5210
 G92_OFFSET = 5211           # #5211-#5213
 COORD_BASE = 5221           # G54 X = #5221; each system has 20 parameters (G55 X = #5241 ... G59.3 X = #5381)
 COORD_STRIDE = 20
+ROTATION = 9               # #5230 = G54 R (G10 L2 R, degrees), #5250 G55 R ...
 LAST_PERSISTENT = COORD_BASE + COORD_STRIDE * COORD_SYSTEMS - 1     # #5400
 
 
@@ -64,6 +65,7 @@ def apply_params(st: ModalState, params: dict[int, float] | None) -> None:
     st.g92_saved = _xyz(params, G92_OFFSET)
     st.g92 = st.g92_saved if params.get(G92_ENABLED, 0.0) else (0.0, 0.0, 0.0)
     st.coord_offsets = tuple(_xyz(params, COORD_BASE + COORD_STRIDE * k) for k in range(COORD_SYSTEMS))
+    st.coord_rotations = tuple(params.get(COORD_BASE + COORD_STRIDE * k + ROTATION, 0.0) for k in range(COORD_SYSTEMS))
 
 
 def params_of(st: ModalState, previous: dict[int, float] | None = None) -> dict[int, float]:
@@ -80,4 +82,6 @@ def params_of(st: ModalState, previous: dict[int, float] | None = None) -> dict[
     out[G92_ENABLED] = 1.0 if any(st.g92) else 0.0
     for k, xyz in enumerate(st.coord_offsets):
         put(COORD_BASE + COORD_STRIDE * k, xyz)
+        if st.coord_rotations[k] or COORD_BASE + COORD_STRIDE * k + ROTATION in out:
+            out[COORD_BASE + COORD_STRIDE * k + ROTATION] = float(st.coord_rotations[k])
     return out

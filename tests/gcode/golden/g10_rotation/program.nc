@@ -1,0 +1,26 @@
+(G10 L2 R: a coordinate system turned about its origin; G92 and G91 move with the turned frame)
+G21 G17 F100
+G10 L2 P1 X10 Y0 R90
+G54
+G0 X0 Y0
+G1 X5
+G91 G1 Y3
+G90 G2 X0 Y0 I-2.5 J-1.5
+G92 X-1 Y-2
+G1 X1 Y1
+G10 L20 P1 X0
+G1 X2 Y2
+G92.1
+G90.1 G3 X0 Y4 I1.5 J4
+G91.1
+G10 L2 P2 X-5 Y5 R-30
+G55
+G0 X3 Y1
+G3 X3 Y1 I-1 J0
+G2 X0 Y0 R5
+G10 L2 P0 R0
+G1 X1 Y1
+G54
+G0 X0 Y0 Z1
+G53 G0 X0 Y0
+M2

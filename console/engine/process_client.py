@@ -77,9 +77,20 @@ class ProcessClient(ClientBase):
         self._conn, child = ctx.Pipe(duplex=True)
         self.proc = ctx.Process(target=engine_main, name="mill-engine", daemon=True,
                                 args=(self.profile, self.card_spec, self.shm.name, child, self.options))
-        with _main_module_hidden():
-            self.proc.start()
-        child.close()
+        try:
+            with _main_module_hidden():
+                self.proc.start()
+            child.close()
+            self._wait_ready()
+        except BaseException:              # Ctrl-C or SIGTERM mid-start: nobody will call close()
+            child.close()
+            if self.proc is not None:
+                self._abandon()
+            raise
+        self._watch_thread = threading.Thread(target=self._watch, name="engine-watch", daemon=True)
+        self._watch_thread.start()
+
+    def _wait_ready(self) -> None:
         deadline = time.monotonic() + START_TIMEOUT_S
         while not self.shm.ctrl[READY]:
             if self._conn.poll(0):
@@ -93,8 +104,6 @@ class ProcessClient(ClientBase):
                 self._abandon()
                 raise EngineStartError("engine process did not start in time")
             time.sleep(0.01)
-        self._watch_thread = threading.Thread(target=self._watch, name="engine-watch", daemon=True)
-        self._watch_thread.start()
 
     def close(self) -> None:
         if self.proc is None:
@@ -127,9 +136,10 @@ class ProcessClient(ClientBase):
 
     def _abandon(self) -> None:
         """A failed start: nothing left behind (process, pipe, shared memory)."""
-        self.proc.join(1.0)
-        if self.proc.is_alive():
-            self._kill()
+        if self.proc.pid is not None:          # started (an interrupted start() may not have got that far)
+            self.proc.join(1.0)
+            if self.proc.is_alive():
+                self._kill()
         self._conn.close()
         self.shm.close()
         self.proc = None

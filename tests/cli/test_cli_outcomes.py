@@ -115,9 +115,7 @@ def _segments(owner: int):
 
 
 @pytest.mark.parametrize("sig, words", [
-    pytest.param(signal.SIGINT, "interrupted", marks=pytest.mark.xfail(
-        reason="known: in the full suite a SIGINT 1 s after start sometimes leaves run waiting (timed out twice "
-               "in 60 s; passes alone); see the closing note", strict=False)),
+    (signal.SIGINT, "interrupted"),
     (signal.SIGTERM, "terminated")])
 def test_a_signal_ends_run_cleanly_with_one_object_and_no_segment_left(tmp_path, sig, words):
     proc = subprocess.Popen([sys.executable, "-m", "console", "run", _long_program(tmp_path), "--json"],

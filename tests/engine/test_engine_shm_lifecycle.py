@@ -92,3 +92,25 @@ def test_the_engine_removes_the_segment_when_its_client_was_killed():
     proc.wait()
     _wait_gone(int(engine_pid), 15.0)      # it stops the motion, lingers 1 s, exits
     assert name not in _segments()
+
+
+def test_ctrl_c_while_the_engine_starts_leaves_no_process_and_no_segment(monkeypatch):
+    """Ctrl-C during start-up (the engine not ready yet): start() must clean up, as nobody calls close()."""
+    from console.engine import process_client
+    from console.profile import load_profile
+
+    client = process_client.ProcessClient(load_profile("lc30a"), realtime=False)
+    real_sleep = time.sleep
+
+    def interrupted(seconds):          # the first wait for READY is where the user's Ctrl-C lands
+        real_sleep(seconds)
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(process_client.time, "sleep", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        client.start()
+    monkeypatch.undo()
+    import multiprocessing
+    assert client.proc is None, "start() kept a half-started engine"
+    assert not [p for p in multiprocessing.active_children() if p.name == "mill-engine"], "engine left running"
+    assert not [n for n in _segments() if owner_of(n) == os.getpid()], "shared memory left behind"

@@ -5,8 +5,6 @@ from __future__ import annotations
 import dataclasses
 import math
 
-import numpy as np
-
 from console.engine.api import AutoState, TaskState
 from console.engine.faults import axis_max_feed
 from console.engine.homing import HomingSource
@@ -84,8 +82,9 @@ def machine_on(eng):
     if eng.state in AMPS_ON:
         raise Refused("machine is already on")
     need(eng, S.OFF)
-    eng.ref[:] = eng.actual - np.array(eng.pitch.trim)   # the servo reference starts where the axis is
-    eng.path_ref[:] = eng.actual - eng.comp
+    act, trim, comp = eng.actual, eng.pitch.trim, eng.comp
+    eng.ref[:] = [act[i] - trim[i] for i in range(3)]     # the servo reference starts where the axis is
+    eng.path_ref[:] = [act[i] - comp[i] for i in range(3)]
     eng.clu.reset(eng.raw)
     eng.enabled = True
     eng.client_lost = False

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import time
 from collections import deque
 
 import numpy as np
@@ -10,11 +11,15 @@ import numpy as np
 from console.engine.api import AutoState, TaskState
 from console.engine.faults import FaultMonitor
 from console.engine.frame_gap import FrameGaps
+from console.engine.phases import CLU, FAULTS, PHASES, PLANNER, PUBLISH, READ, UNWRAP, WRITE
 from console.engine.pitch import PitchComp
 from console.profile import AXES
 from console.servo.counter import CounterUnwrapper
 
 EVENT_BACKLOG = 4096     # events kept for a slow client before the oldest are dropped
+NO_PHASES = (0,) * (PUBLISH - UNWRAP)
+ZERO3 = (0.0, 0.0, 0.0)
+ZERO_DAC = (0, 0, 0)
 
 
 def _default_clu(profile):
@@ -31,7 +36,7 @@ class Engine:
     command handling are the clock's job (virtual_client.py, process_main.py).
     """
 
-    def __init__(self, profile, card, clu=None):
+    def __init__(self, profile, card, clu=None, clock_ns=time.perf_counter_ns):
         self.profile = profile
         self.card = card
         self.clu = clu if clu is not None else _default_clu(profile)
@@ -60,18 +65,25 @@ class Engine:
         self.spindle_dir = 0
         self.program = None                  # ProgramBuffer once loaded
         self.client_lost = False
-        # per-sample numbers (units, units/s, units/s^2)
-        self.ref = np.zeros(3)               # commanded motor position (backlash included, pitch trim not)
-        self.servo_ref = np.zeros(3)         # what the CLU follows: ref + pitch trim (traced as "ref")
-        self.path_ref = np.zeros(3)
-        self.comp = np.zeros(3)              # backlash offset (motor - path) the last program left in place
+        # per-sample numbers (units, units/s, units/s^2): plain-float lists, written in place
+        self.ref = [0.0, 0.0, 0.0]           # commanded motor position (backlash included, pitch trim not)
+        self.servo_ref = [0.0, 0.0, 0.0]     # what the CLU follows: ref + pitch trim (traced as "ref")
+        self.path_ref = [0.0, 0.0, 0.0]
+        self.comp = [0.0, 0.0, 0.0]          # backlash offset (motor - path) the last program left in place
         self.mech_dir = [1, 1, 1]            # direction of each axis's last move: which side the nut bears on
-        self.vel = np.zeros(3)
-        self.acc = np.zeros(3)
-        self.actual = np.zeros(3)
-        self.actual_prev = np.zeros(3)
-        self.ferr = np.zeros(3)
-        self.dac = [0, 0, 0]
+        self.vel = [0.0, 0.0, 0.0]
+        self.acc = [0.0, 0.0, 0.0]
+        self.actual = [0.0, 0.0, 0.0]
+        self.actual_prev = [0.0, 0.0, 0.0]
+        self.ferr = [0.0, 0.0, 0.0]
+        self.counts = [0, 0, 0]              # unwrapped encoder counts
+        self.dac = [0, 0, 0]                 # the DAC counts written this sample (the same list every sample)
+        self._scratch = [0.0, 0.0, 0.0]
+        self._ref_counts = [0.0, 0.0, 0.0]
+        self._vel_counts = [0.0, 0.0, 0.0]
+        self._acc_counts = [0.0, 0.0, 0.0]
+        self.clock_ns = clock_ns
+        self.phase_ns = [0] * len(PHASES)    # the last sample's phases (ns)
         self.raw = [0, 0, 0]
         self.reading = None
         self.table_pos = [None, None, None]
@@ -146,6 +158,14 @@ class Engine:
 
     # ------------------------------------------------------------------ cycle
     def cycle(self, now_s: float, overrun: bool = False, late_s: float = 0.0) -> None:
+        """One sample, each phase timed into phase_ns (the clock's own publish phase is the caller's).
+
+        Plain floats in preallocated lists all the way: no numpy scalar, and no
+        object that outlives the sample (docs/decisions.md "a cycle of
+        predictable cost").
+        """
+        clock, ph = self.clock_ns, self.phase_ns
+        t0 = clock()
         self.sample += 1
         self.time_s = now_s
         # 1. read the card
@@ -154,49 +174,47 @@ class Engine:
             rd = self.card.read()
         except Exception as exc:  # a broken card must fault, never kill the loop
             rd, error = None, f"{type(exc).__name__}: {exc}"
+        t1 = clock()
+        ph[READ] = t1 - t0
         if rd is None:
             self._lost_card(error or "no reading")
+            ph[UNWRAP:PUBLISH] = NO_PHASES
             return
         self.reading = rd
         raw = self.raw = rd.counters
         # 2. unwrap the counters (seed §3.4.1)
         if not self.seated:
             self._seat(raw)
-        self.actual_prev[:] = self.actual
-        upc, unwrap = self._upc, self.unwrap
-        self.actual[:] = (unwrap[0].update(raw[0]) * upc[0], unwrap[1].update(raw[1]) * upc[1],
-                          unwrap[2].update(raw[2]) * upc[2])
+        act, counts, upc, unwrap = self.actual, self.counts, self._upc, self.unwrap
+        self.actual_prev[:] = act
+        counts[0] = unwrap[0].update(raw[0])
+        counts[1] = unwrap[1].update(raw[1])
+        counts[2] = unwrap[2].update(raw[2])
+        act[0], act[1], act[2] = counts[0] * upc[0], counts[1] * upc[1], counts[2] * upc[2]
         self.table_pos = rd.table_pos
+        t2 = clock()
+        ph[UNWRAP] = t2 - t1
         # 3. faults: each zeroes the DAC and drops enable in this same sample
         self._check_faults(rd, error, overrun, late_s)
+        t3 = clock()
+        ph[FAULTS] = t3 - t2
         # 4. advance the motion source
+        ref, trim = self.ref, self.pitch.trim
         if self.enabled:
             self._advance()
             self.pitch.follow(self.path_ref, self.homed)     # step 4 includes the pitch correction
         else:
-            self.pitch.seat(self.actual - self.comp, self.homed)
-            trim = self.pitch.trim
-            self.ref[:] = (self.actual[0] - trim[0], self.actual[1] - trim[1], self.actual[2] - trim[2])
-            self.path_ref[:] = self.ref - self.comp          # amps off: the reference follows the axis
-            self.vel[:] = 0.0
-            self.acc[:] = 0.0
-        trim = self.pitch.trim
-        r = self.ref.tolist()
-        r = [r[0] + trim[0], r[1] + trim[1], r[2] + trim[2]]
-        self.servo_ref[:] = r
+            self._follow_axis(act, ref)
+        sref = self.servo_ref
+        sref[0], sref[1], sref[2] = ref[0] + trim[0], ref[1] + trim[1], ref[2] + trim[2]
+        t4 = clock()
+        ph[PLANNER] = t4 - t3
         # 5. CLU: PID per axis -> DAC counts
-        c0, c1, c2 = self._cpu
-        v, a = self.vel.tolist(), self.acc.tolist()
-        dac = self.clu.update_list(raw, (r[0] * c0, r[1] * c1, r[2] * c2), (v[0] * c0, v[1] * c1, v[2] * c2),
-                                   (a[0] * c0, a[1] * c1, a[2] * c2))
-        if self.enabled:
-            self.dac = [int(dac[0]), int(dac[1]), int(dac[2])]
-            src = self.source
-            if src is not None and src.name == "open_loop":
-                self.dac[src.axis] = src.dac_counts
-        else:
-            self.dac = [0, 0, 0]
-        self.ferr[:] = self.servo_ref - self.actual
+        self._servo(counts, sref)
+        ferr = self.ferr
+        ferr[0], ferr[1], ferr[2] = sref[0] - act[0], sref[1] - act[1], sref[2] - act[2]
+        t5 = clock()
+        ph[CLU] = t5 - t4
         # 6. write the card
         try:
             self.card.write(self.dac, self.enabled)
@@ -204,6 +222,35 @@ class Engine:
             self._lost_card(f"{type(exc).__name__}: {exc}")
         self._note_frame_gap()
         self._measure_feed()
+        ph[WRITE] = clock() - t5
+
+    def _follow_axis(self, act, ref) -> None:
+        """Amps off: the reference follows the axis (less the pitch trim the axis would get)."""
+        comp, scratch = self.comp, self._scratch
+        scratch[0], scratch[1], scratch[2] = act[0] - comp[0], act[1] - comp[1], act[2] - comp[2]
+        self.pitch.seat(scratch, self.homed)
+        trim, path = self.pitch.trim, self.path_ref
+        ref[0], ref[1], ref[2] = act[0] - trim[0], act[1] - trim[1], act[2] - trim[2]
+        path[0], path[1], path[2] = ref[0] - comp[0], ref[1] - comp[1], ref[2] - comp[2]
+        self.vel[:] = ZERO3
+        self.acc[:] = ZERO3
+
+    def _servo(self, counts, sref) -> None:
+        """The CLU on this sample's counts; the DAC counts into self.dac (zero with the amps off)."""
+        c0, c1, c2 = self._cpu
+        v, a, rc, vc, ac = self.vel, self.acc, self._ref_counts, self._vel_counts, self._acc_counts
+        rc[0], rc[1], rc[2] = sref[0] * c0, sref[1] * c1, sref[2] * c2
+        vc[0], vc[1], vc[2] = v[0] * c0, v[1] * c1, v[2] * c2
+        ac[0], ac[1], ac[2] = a[0] * c0, a[1] * c1, a[2] * c2
+        out = self.clu.update_counts(counts, rc, vc, ac)
+        dac = self.dac
+        if self.enabled:
+            dac[:] = out
+            src = self.source
+            if src is not None and src.name == "open_loop":
+                dac[src.axis] = src.dac_counts
+        else:
+            dac[:] = ZERO_DAC
 
     def _note_frame_gap(self) -> None:
         """The card's watchdog counts real time between frames: a gap near it is warned about (issue 20)."""
@@ -216,8 +263,8 @@ class Engine:
         """First sample: the power-up position reads zero on every axis (nothing homed yet)."""
         for i in range(3):
             self.unwrap[i].reset(raw[i], 0)
-        self.clu.reset(raw, np.zeros(3))
-        self.actual[:] = 0.0
+        self.clu.reset(raw, (0, 0, 0))
+        self.actual[:] = ZERO3
         self.seated = True
 
     def _check_faults(self, rd, error: str, overrun: bool, late_s: float = 0.0) -> None:
@@ -233,14 +280,17 @@ class Engine:
             self.enter_estop("E-stop input opened")
         self._note_limits(rd)
         if self.enabled and not reason:
-            reason = monitor.check_limits(rd, self.vel.tolist())
+            vel = self.vel
+            reason = monitor.check_limits(rd, vel)
             if not reason:
-                skip = self.source.axis if self.source is not None and self.source.name == "open_loop" else -1
+                src = self.source
+                skip = src.axis if src is not None and src.name == "open_loop" else -1
                 # LinuxCNC: the previous sample's command against this sample's feedback
-                r, act, vel = self.servo_ref.tolist(), self.actual.tolist(), self.vel.tolist()
-                reason = monitor.check_ferror((r[0] - act[0], r[1] - act[1], r[2] - act[2]), vel, skip)
+                r, act, e = self.servo_ref, self.actual, self._scratch
+                e[0], e[1], e[2] = r[0] - act[0], r[1] - act[1], r[2] - act[2]
+                reason = monitor.check_ferror(e, vel, skip)
         else:
-            monitor.check_limits(rd, (0.0, 0.0, 0.0))   # keep the edge memory current
+            monitor.check_limits(rd, ZERO3)   # keep the edge memory current
         reason = monitor.check_overrun(overrun, late_s) or reason
         if reason:
             self.enter_fault(reason)
@@ -258,8 +308,8 @@ class Engine:
     def _advance(self) -> None:
         src = self.source
         if src is None:
-            self.vel[:] = 0.0
-            self.acc[:] = 0.0
+            self.vel[:] = ZERO3
+            self.acc[:] = ZERO3
             if self.client_lost:
                 self.drop_amps()
                 self.set_state(TaskState.OFF)
@@ -279,19 +329,23 @@ class Engine:
                     mech[i] = 1 if vel[i] > 0.0 else -1
         if not still:
             self.source = None
-            self.vel[:] = 0.0
-            self.acc[:] = 0.0
+            self.vel[:] = ZERO3
+            self.acc[:] = ZERO3
             src.finished(self)
             if self.state in (TaskState.JOG, TaskState.HOMING, TaskState.AUTO, TaskState.MDI):
                 self.set_state(TaskState.IDLE)
         if self.source is None or self.source.name not in ("program", "mdi"):
-            self.path_ref[:] = self.ref - self.comp
+            self._path_from_ref()
         if self.client_lost and self.source is None and self.enabled:
             self.drop_amps()
             self.set_state(TaskState.OFF)
 
+    def _path_from_ref(self) -> None:
+        ref, comp, path = self.ref, self.comp, self.path_ref
+        path[0], path[1], path[2] = ref[0] - comp[0], ref[1] - comp[1], ref[2] - comp[2]
+
     def _measure_feed(self) -> None:
-        (x, y, z), (px, py, pz) = self.actual.tolist(), self.actual_prev.tolist()
+        (x, y, z), (px, py, pz) = self.actual, self.actual_prev
         speed_per_min = math.sqrt((x - px) ** 2 + (y - py) ** 2 + (z - pz) ** 2) / self.period_s * 60.0
         self.feed_actual += 0.2 * (speed_per_min - self.feed_actual)   # ~5-sample smoothing
 
@@ -304,7 +358,8 @@ class Engine:
 
     def keep_takeup(self) -> None:
         """A program or MDI left the motor ahead of the path by its backlash takeup: it stays there."""
-        self.comp[:] = self.ref - self.path_ref
+        ref, path = self.ref, self.path_ref
+        self.comp[:] = (ref[0] - path[0], ref[1] - path[1], ref[2] - path[2])
         for i in range(3):
             self.mech_dir[i] = -1 if self.comp[i] < -0.5 * self.profile.axes[AXES[i]].backlash else 1
 
@@ -313,9 +368,9 @@ class Engine:
             self.keep_takeup()               # else the DRO jumps by the takeup when amps go off mid-run
         self.enabled = False
         self.source = None
-        self.vel[:] = 0.0
-        self.acc[:] = 0.0
-        self.dac = [0, 0, 0]
+        self.vel[:] = ZERO3
+        self.acc[:] = ZERO3
+        self.dac[:] = ZERO_DAC
 
     def enter_fault(self, reason: str) -> None:
         if self.state in (TaskState.FAULT, TaskState.ESTOP):
@@ -345,9 +400,10 @@ class Engine:
         raw = self.raw
         old = self.unwrap[axis].counts
         self.unwrap[axis].reset(raw[axis], counts)
+        self.counts[axis] = int(counts)      # this sample's CLU already sees the new count
         all_counts = np.array([u.counts for u in self.unwrap], dtype=float)
         self.clu.reset(raw, all_counts)
-        delta = (counts - old) * self.upc[axis]
+        delta = (counts - old) * self._upc[axis]
         self.actual[axis] += delta
         self.actual_prev[axis] += delta
         self.ref[axis] += delta              # no jump in following error

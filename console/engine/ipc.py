@@ -5,22 +5,29 @@ from __future__ import annotations
 import json
 import os
 import secrets
+import struct
 from multiprocessing import shared_memory
 
 import numpy as np
 
-from console.engine.status_layout import VECTOR_LEN
+from console.engine.phases import PHASES
+from console.engine.status_layout import VECTOR_LEN, StatusPacker
 from console.pids import pid_alive
 from console.engine.trace import TraceRing, trace_nbytes, trace_rows
 
 # control words (int64)
 (HEAD, TAIL, CLIENT_BEAT, ENGINE_PID, READY, EVENTS_WRITTEN, TIMING_WRITTEN, TEXT_LEN, STOP, OVERRUNS,
  CMDS_SENT, OWNER_PID) = range(12)   # CMDS_SENT: the client counts commands it sent, so the engine polls no pipe
+GC_COLLECTIONS = 12     # the engine's idle-point garbage collections so far (rt.IdleCollector)
 CTRL_WORDS = 16
 TEXT_BYTES = 4096
 EVENT_SLOTS = 1024
 EVENT_SLOT_BYTES = 1024
-TIMING_DTYPE = np.dtype([("lateness_us", np.float32), ("cpu_us", np.float32)])
+# per sample: lateness, CPU, and the time of each phase (cycle.py) in ns
+TIMING_DTYPE = np.dtype([("lateness_us", np.float32), ("cpu_us", np.float32)]
+                        + [(f"{p}_ns", np.int32) for p in PHASES])
+TIMING_ROW = struct.Struct(f"=ff{len(PHASES)}i")
+assert TIMING_ROW.size == TIMING_DTYPE.itemsize
 
 
 class EngineShm:
@@ -33,7 +40,9 @@ class EngineShm:
         self.rows = trace_rows(sample_hz)
         off = 0
         self.ctrl = np.ndarray((CTRL_WORDS,), np.int64, buf, off)
+        self._words = buf[off:off + CTRL_WORDS * 8].cast("q")    # the engine's per-sample path (no numpy)
         off += CTRL_WORDS * 8
+        self._vec_offset = off
         self.vec = np.ndarray((VECTOR_LEN,), np.float64, buf, off)
         off += VECTOR_LEN * 8
         self.text = np.ndarray((TEXT_BYTES,), np.uint8, buf, off)
@@ -42,9 +51,12 @@ class EngineShm:
         self.event_len = np.ndarray((EVENT_SLOTS,), np.int32, buf, off + EVENT_SLOTS * EVENT_SLOT_BYTES)
         off += EVENT_SLOTS * (EVENT_SLOT_BYTES + 4)
         self.timing = np.ndarray((self.rows,), TIMING_DTYPE, buf, off)
-        self._lat_us, self._cpu_us = self.timing["lateness_us"], self.timing["cpu_us"]
+        self._timing_offset = off
         off += self.rows * TIMING_DTYPE.itemsize
         self.trace = TraceRing(self.rows, buf[off:off + trace_nbytes(self.rows)])
+        self._buf = buf
+        self._status = StatusPacker()
+        self._timing_into = TIMING_ROW.pack_into
 
     @staticmethod
     def size(sample_hz: float) -> int:
@@ -72,9 +84,12 @@ class EngineShm:
 
     def close(self) -> None:
         """Unmap; the owner (and anyone outliving a dead owner) also removes the segment."""
-        # numpy views hold the buffer: drop them before closing the mapping
+        # numpy views and memoryviews hold the buffer: drop them before closing the mapping
+        if self.trace is not None:
+            self.trace.release()
+            self._words.release()
         self.ctrl = self.vec = self.text = self.events = self.event_len = self.timing = self.trace = None
-        self._lat_us = self._cpu_us = None
+        self._buf = self._words = None
         try:
             self.shm.close()
         except BufferError:
@@ -96,6 +111,27 @@ class EngineShm:
             self.text[:k] = np.frombuffer(text[:k], np.uint8)
             ctrl[TEXT_LEN] = k
         ctrl[TAIL] = n
+
+    def publish_engine(self, eng, text: bytes | None) -> None:
+        """publish() straight from the engine's numbers: one struct.pack_into under the seqlock."""
+        words = self._words
+        n = words[HEAD] + 1
+        words[HEAD] = n
+        self._status.pack_into(eng, self._buf, self._vec_offset)
+        if text is not None:
+            k = min(len(text), TEXT_BYTES)
+            self.text[:k] = np.frombuffer(text[:k], np.uint8)
+            words[TEXT_LEN] = k
+        words[TAIL] = n
+
+    def stop_requested(self) -> bool:
+        return self._words[STOP] != 0
+
+    def commands_sent(self) -> int:
+        return self._words[CMDS_SENT]
+
+    def client_beat(self) -> int:
+        return self._words[CLIENT_BEAT]
 
     def snapshot(self, tries: int = 1000) -> tuple[int, np.ndarray, bytes] | None:
         """A consistent copy (seq, vector, text bytes), or None if the writer kept it busy."""
@@ -135,12 +171,12 @@ class EngineShm:
         return written, out, lost
 
     # --- loop timing ring: one row per sample ---
-    def put_timing(self, lateness_us: float, cpu_us: float) -> None:
-        n = int(self.ctrl[TIMING_WRITTEN])
-        k = n % self.rows
-        self._lat_us[k] = lateness_us
-        self._cpu_us[k] = cpu_us
-        self.ctrl[TIMING_WRITTEN] = n + 1
+    def put_timing(self, lateness_us: float, cpu_us: float, phases_ns=(0,) * len(PHASES)) -> None:
+        words = self._words
+        n = words[TIMING_WRITTEN]
+        self._timing_into(self._buf, self._timing_offset + (n % self.rows) * TIMING_ROW.size, lateness_us,
+                          cpu_us, *phases_ns)
+        words[TIMING_WRITTEN] = n + 1
 
     def recent_timing(self) -> np.ndarray:
         n = int(self.ctrl[TIMING_WRITTEN])

@@ -34,8 +34,8 @@ class OpenLoopSource:
     def _hold_at_actual(self, eng) -> None:
         i = self.axis
         eng.ref[i] = eng.actual[i] - eng.pitch.trim[i]   # the servo reference (ref + trim) is the axis itself
-        eng.vel[:] = 0.0
-        eng.acc[:] = 0.0
+        eng.vel[:] = (0.0, 0.0, 0.0)
+        eng.acc[:] = (0.0, 0.0, 0.0)
 
     def tick(self, eng) -> bool:
         self._hold_at_actual(eng)

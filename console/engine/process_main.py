@@ -6,15 +6,15 @@ import json
 import os
 import time
 
-import numpy as np
-
 from console.cards.factory import open_card
 from console.engine.client_base import CLIENT_TIMEOUT_S, HeartbeatWatch
 from console.engine.cycle import Engine
 from console.engine.dispatch import handle
-from console.engine.ipc import CLIENT_BEAT, CMDS_SENT, ENGINE_PID, OVERRUNS, READY, STOP, EngineShm
-from console.engine.rt import freeze_collector, leave_realtime, setup_realtime, wait_until
-from console.engine.status_layout import VECTOR_LEN, pack, texts
+from console.engine.ipc import ENGINE_PID, GC_COLLECTIONS, OVERRUNS, READY, EngineShm
+from console.engine.phases import PUBLISH
+from console.engine.rt import IdleCollector, freeze_collector, leave_realtime, lock_memory, setup_realtime, \
+    wait_until
+from console.engine.status_layout import texts
 
 COMMANDS_PER_SAMPLE = 4      # at most this many queued commands are handled in one sample
 COMMAND_SHARE = 0.5          # and none is started later than this fraction of the period after its start
@@ -43,6 +43,10 @@ def engine_main(profile, card_spec: str, shm_name: str, conn, options: dict) -> 
         # CPU, would hold off every other engine there for as long (issue 20).
         policy, warning = ("normal (real time not requested)", "") if not options.get("realtime", True) \
             else setup_realtime(options.get("cpu"), options.get("priority", 50))
+        if options.get("realtime", True):
+            locked = lock_memory()
+            policy += ", memory locked" if not locked else f" ({locked})"
+            warning = "; ".join(w for w in (warning, locked) if w)
         eng.policy = policy
         if warning:
             eng.emit("warning", f"engine: {warning}")
@@ -92,12 +96,11 @@ def _send_acks(eng, conn, acks: list) -> None:
     acks.clear()
 
 
-def _publish(eng, shm, vec, text_gen) -> int:
-    pack(eng, vec)
+def _publish(eng, shm, text_gen) -> int:
     text = None
     if eng.text_gen != text_gen:
         text = json.dumps(texts(eng)).encode()
-    shm.publish(vec, text)
+    shm.publish_engine(eng, text)
     shm.trace.append(eng.time_s, eng.servo_ref, eng.actual, eng.ferr, eng.dac, eng.program_numbers()[0])
     events = eng.events
     while events:
@@ -109,10 +112,11 @@ def _publish(eng, shm, vec, text_gen) -> int:
 def _loop(eng, shm, conn) -> None:
     period_s = eng.period_s
     command_s = COMMAND_SHARE * period_s
-    vec = np.zeros(VECTOR_LEN)
     ctrl = shm.ctrl
-    clock = time.perf_counter
+    clock, clock_ns = time.perf_counter, time.perf_counter_ns
     cpu_clock = time.thread_time
+    phases = eng.phase_ns
+    collector = IdleCollector(period_s)
     client = HeartbeatWatch(CLIENT_TIMEOUT_S)
     parent = os.getppid()
     text_gen = -1
@@ -120,35 +124,40 @@ def _loop(eng, shm, conn) -> None:
     lost_since_s = None
     acks: list = []
     received = 0
-    text_gen = _publish(eng, shm, vec, text_gen)
+    text_gen = _publish(eng, shm, text_gen)
     freeze_collector()
     ctrl[READY] = 1
     t0 = clock()
     deadline = t0 + period_s
-    while not ctrl[STOP]:
+    while not shm.stop_requested():
         start = wait_until(deadline, clock)
         cpu0 = cpu_clock()
         eng.cycle(start - t0, overrun, start - deadline)  # steps 1-6
-        pending = int(ctrl[CMDS_SENT]) - received
+        pending = shm.commands_sent() - received
         running = True
         if pending:                                      # step 7: a few commands, then publish
             running = _handle_commands(eng, conn, acks, pending, deadline + command_s, clock)
             received += len(acks)
-        text_gen = _publish(eng, shm, vec, text_gen)
+        p0 = clock_ns()
+        text_gen = _publish(eng, shm, text_gen)
+        phases[PUBLISH] = clock_ns() - p0
         if acks:
             _send_acks(eng, conn, acks)
         if not running:
             break
         now_s = start - t0
-        if client.see(int(ctrl[CLIENT_BEAT]), now_s) or (eng.sample % 64 == 0 and os.getppid() != parent):
+        if client.see(shm.client_beat(), now_s) or (eng.sample % 64 == 0 and os.getppid() != parent):
             eng.lose_client()
         if eng.client_lost and not eng.enabled:
             lost_since_s = now_s if lost_since_s is None else lost_since_s
             if now_s - lost_since_s > LINGER_AFTER_CLIENT_S:
                 break
         end = clock()
-        shm.put_timing((start - deadline) * 1e6, (cpu_clock() - cpu0) * 1e6)
+        shm.put_timing((start - deadline) * 1e6, (cpu_clock() - cpu0) * 1e6, phases)
         deadline += period_s
+        if collector.maybe_collect(end, deadline, clock):  # garbage, if any, where the sample has slack
+            ctrl[GC_COLLECTIONS] = collector.collections
+            end = clock()
         overrun = end > deadline                         # this sample ran into the next one's slot
         if overrun:
             ctrl[OVERRUNS] += 1

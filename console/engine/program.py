@@ -81,20 +81,20 @@ class ProgramSource:
         """The motor crosses the backlash gap; the table (and the DRO's path) stands still."""
         if not tick_into(self.release, eng):
             self.release = None
-            eng.comp[:] = 0.0
+            eng.comp[:] = (0.0, 0.0, 0.0)
             eng.mech_dir[:] = [1, 1, 1]
 
     def tick(self, eng) -> bool:
         if self.release is not None:
             self._release_tick(eng)
             return True
-        eng.comp[:] = 0.0
+        eng.comp[:] = (0.0, 0.0, 0.0)
         p = self.planner
         more = p.tick()
-        eng.ref[:] = p.ref
-        eng.path_ref[:] = p.path_ref
-        eng.vel[:] = p.vel
-        eng.acc[:] = p.acc
+        eng.ref[:] = p.ref_tuple             # plain floats: the engine's vectors hold no numpy scalars
+        eng.path_ref[:] = p.path_ref_tuple
+        eng.vel[:] = p.vel.tolist()
+        eng.acc[:] = p.acc.tolist()
         for kind, line, value in p.pop_events():
             self._event(eng, kind, line, value)
         if p.block_index != self.last_block:

@@ -84,11 +84,66 @@ def _set_timer_slack_ns(ns: int) -> None:
         pass
 
 
+MCL_CURRENT, MCL_FUTURE = 1, 2
+
+
+def lock_memory() -> str:
+    """mlockall: no page of the engine is paged out or faulted in during the loop. "" when locked, else why not.
+
+    MCL_FUTURE too only when nothing caps the locked memory (root, or RLIMIT_MEMLOCK unlimited): under
+    a cap, a later allocation past it would fail, which is worse than a page fault.
+    """
+    try:
+        import resource
+        soft, _hard = resource.getrlimit(resource.RLIMIT_MEMLOCK)
+        uncapped = os.geteuid() == 0 or soft == resource.RLIM_INFINITY
+        libc = ctypes.CDLL(None, use_errno=True)
+        if libc.mlockall(MCL_CURRENT | MCL_FUTURE if uncapped else MCL_CURRENT) != 0:
+            err = ctypes.get_errno()
+            limit = "unlimited" if soft == resource.RLIM_INFINITY else f"{soft // 1024} KiB"
+            return f"mlockall not permitted ({os.strerror(err)}; RLIMIT_MEMLOCK {limit})"
+        return "" if uncapped else "memory locked as it is now (RLIMIT_MEMLOCK caps it: not future pages)"
+    except (OSError, AttributeError, ImportError, ValueError) as exc:
+        return f"mlockall not available ({exc})"
+
+
 def freeze_collector() -> None:
     """Collect once, move survivors out of the collector's sight, and switch it off for the loop."""
     gc.collect()
     gc.freeze()
     gc.disable()
+
+
+class IdleCollector:
+    """The garbage collector, run by the loop only where a sample has slack (never inside the cycle).
+
+    The default collector runs whenever enough containers were allocated, in
+    whatever sample that happens. Here the loop asks after its work: a
+    generation is collected once its count passes the interpreter's own
+    threshold, and only with more than `slack_fraction` of the period left.
+    A steady-state cycle allocates nothing that survives, so the counts stay
+    put and nothing runs; commands and events may leave garbage, collected here.
+    """
+
+    def __init__(self, period_s: float, slack_fraction: float = 0.5):
+        self.slack_s = slack_fraction * period_s
+        self.thresholds = gc.get_threshold()
+        self.collections = 0
+        self.longest_s = 0.0
+
+    def maybe_collect(self, now_s: float, deadline_s: float, clock=time.perf_counter) -> bool:
+        if deadline_s - now_s < self.slack_s:
+            return False
+        count0, count1, count2 = gc.get_count()
+        t0, t1, t2 = self.thresholds
+        if count0 < t0:
+            return False
+        generation = 2 if count2 >= t2 else (1 if count1 >= t1 else 0)
+        start = clock()
+        gc.collect(generation)
+        self.longest_s = max(self.longest_s, clock() - start)
+        self.collections += 1
+        return True
 
 
 def wait_until(deadline_s: float, clock=time.perf_counter) -> float:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import struct
 
 import numpy as np
 
@@ -31,20 +32,41 @@ VECTOR_LEN = _n
 IDX = {k: v[0] for k, v in FIELDS.items()}
 
 
-def pack(eng, vec: np.ndarray) -> None:
-    """Write the engine's numbers into vec (preallocated, VECTOR_LEN float64), in FIELDS order."""
+NAN = math.nan
+
+
+def values(eng) -> tuple:
+    """The engine's numbers in FIELDS order (VECTOR_LEN of them), from plain floats."""
     line, block, total, feed_cmd, to_go = eng.program_numbers()
     # DRO: actual motor position less the pitch trim and the backlash correction the planner is adding
-    trim = eng.pitch.trim
-    machine = (eng.actual - (eng.ref - eng.path_ref)).tolist()
-    machine = [machine[0] - trim[0], machine[1] - trim[1], machine[2] - trim[2]]
-    table = [math.nan if t is None else t for t in eng.table_pos]
+    trim, act, ref, path, ferr, dac, homed, wo = (eng.pitch.trim, eng.actual, eng.ref, eng.path_ref, eng.ferr,
+                                                  eng.dac, eng.homed, eng.work_offset)
+    t0, t1, t2 = eng.table_pos
     gaps = eng.frame_gaps
-    vec[:] = [eng.sample, eng.time_s, STATE_INDEX[eng.state], AUTO_INDEX[eng.auto_state], eng.enabled,
-              *eng.homed, *machine, *eng.path_ref.tolist(), *eng.work_offset, *eng.ferr.tolist(), *eng.dac,
-              *table, eng.feed_override, eng.rapid_override, eng.single_block, line, block, total, feed_cmd,
-              eng.feed_actual, to_go, eng.spindle_rpm, eng.spindle_dir, eng.text_gen, eng.estop_input,
-              1.0 / eng.period_s, gaps.max_s * 1e3, gaps.run_max_s * 1e3, *gaps.by_state_ms()]
+    return (eng.sample, eng.time_s, STATE_INDEX[eng.state], AUTO_INDEX[eng.auto_state], eng.enabled,
+            homed[0], homed[1], homed[2],
+            act[0] - (ref[0] - path[0]) - trim[0], act[1] - (ref[1] - path[1]) - trim[1],
+            act[2] - (ref[2] - path[2]) - trim[2],
+            path[0], path[1], path[2], wo[0], wo[1], wo[2], ferr[0], ferr[1], ferr[2], dac[0], dac[1], dac[2],
+            NAN if t0 is None else t0, NAN if t1 is None else t1, NAN if t2 is None else t2,
+            eng.feed_override, eng.rapid_override, eng.single_block, line, block, total, feed_cmd,
+            eng.feed_actual, to_go, eng.spindle_rpm, eng.spindle_dir, eng.text_gen, eng.estop_input,
+            1.0 / eng.period_s, gaps.max_s * 1e3, gaps.run_max_s * 1e3, *gaps.by_state_ms())
+
+
+def pack(eng, vec: np.ndarray) -> None:
+    """Write the engine's numbers into vec (preallocated, VECTOR_LEN float64), in FIELDS order."""
+    vec[:] = values(eng)
+
+
+class StatusPacker:
+    """values() straight into a float64 buffer (shared memory): one struct.pack_into, a memcpy's cost."""
+
+    def __init__(self):
+        self._pack_into = struct.Struct(f"={VECTOR_LEN}d").pack_into
+
+    def pack_into(self, eng, buf, offset: int) -> None:
+        self._pack_into(buf, offset, *values(eng))
 
 
 def texts(eng) -> dict:

@@ -57,12 +57,11 @@ class VirtualClient(ClientBase):
 
     def _publish_export(self, eng) -> None:
         import json
-        pack(eng, self._vec)
         text = None
         if eng.text_gen != self._export_text_gen:
             text = json.dumps(texts(eng)).encode()
             self._export_text_gen = eng.text_gen
-        self._export.publish(self._vec, text)
+        self._export.publish_engine(eng, text)
 
     def close(self) -> None:
         if self._export is not None:

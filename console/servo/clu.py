@@ -50,30 +50,40 @@ class Clu:
                         dtype=np.int64)
 
     def update_list(self, raw_counters, ref_counts, vel_counts_per_s=None, acc_counts_per_s2=None) -> list[int]:
-        """update() returning a plain list (the cheaper form for the 1 kHz loop)."""
-        dac = self._dac
-        dmax = self.dac_max_counts
-        lead = self._lead_s
+        """update() returning a plain list: raw counters unwrapped here, then update_counts."""
+        unwrap = self._unwrap
+        counts = [unwrap[0].update(int(raw_counters[0])), unwrap[1].update(int(raw_counters[1])),
+                  unwrap[2].update(int(raw_counters[2]))]
+        zero = (0.0, 0.0, 0.0)
+        vel = zero if vel_counts_per_s is None else [float(v) for v in vel_counts_per_s]
+        acc = zero if acc_counts_per_s2 is None else [float(a) for a in acc_counts_per_s2]
+        return list(self.update_counts(counts, [float(r) for r in ref_counts], vel, acc))
+
+    def update_counts(self, actual_counts, ref_counts, vel_counts_per_s, acc_counts_per_s2) -> list[int]:
+        """One sample from counts already unwrapped (the engine's); the DAC list, reused every sample.
+
+        Plain floats and ints in, nothing allocated that outlives the call (the 1 kHz loop's form).
+        """
+        dac, dmax, lead, residual, pids = self._dac, self.dac_max_counts, self._lead_s, self._residual, self._pids
         carry = self.dac_error_feedback
-        residual = self._residual
+        floor = math.floor
         for i in range(3):
-            actual = self._unwrap[i].update(int(raw_counters[i]))
-            err = float(ref_counts[i]) - actual
+            actual = actual_counts[i]
+            err = ref_counts[i] - actual
             self._actual[i] = actual
             self._ferror[i] = err
-            vel = float(vel_counts_per_s[i]) if vel_counts_per_s is not None else 0.0
-            acc = float(acc_counts_per_s2[i]) if acc_counts_per_s2 is not None else 0.0
-            q = self._pids[i].update(err, vel + acc * lead, acc)
+            acc = acc_counts_per_s2[i]
+            q = pids[i].update(err, vel_counts_per_s[i] + acc * lead, acc)
             if carry:
                 q += residual[i]
             # quantise: nearest count, halves away from zero, clipped (servo.dac.quantise_dac inlined)
-            n = math.floor(q + 0.5) if q >= 0.0 else -math.floor(0.5 - q)
-            n = dmax if n > dmax else (-dmax if n < -dmax else int(n))
+            n = floor(q + 0.5) if q >= 0.0 else -floor(0.5 - q)
+            n = dmax if n > dmax else (-dmax if n < -dmax else n)
             dac[i] = n
             if carry:
                 r = q - n                          # at the clip the carry is held to one count
                 residual[i] = 1.0 if r > 1.0 else (-1.0 if r < -1.0 else r)
-        return list(dac)
+        return dac
 
     # --- status ---
     @property

@@ -14,7 +14,7 @@ def _stopped_at(client, tol_s):
     for _ in range(int(tol_s / period) + 2):
         client.cycles(1)
         ref = client.engine.ref.copy()
-        if last is not None and np.array_equal(ref, last) and not client.engine.vel.any():
+        if last is not None and np.array_equal(ref, last) and not any(client.engine.vel):
             return client.engine.time_s
         last = ref
     return None

@@ -20,12 +20,12 @@ G_GROUPS: dict[int, int] = {
     40: 0, 530: 0, 920: 0, 921: 0, 922: 0, 923: 0,                # non-modal: dwell, machine coords, G92 family
     100: 0, 280: 0, 281: 0, 300: 0, 301: 0,                       # G10, G28/G28.1, G30/G30.1
     970: 14,                                                      # spindle RPM mode (the only one: a no-op)
+    70: 15, 80: 15,                                               # lathe diameter (G7) / radius (G8) mode
 }
 
 # Known to RS274NGC / LinuxCNC but refused here: code -> what it is (named in the error message)
 G_REFUSED: dict[int, str] = {
-    50: "cubic spline", 51: "quadratic spline", 52: "NURBS", 70: "lathe diameter mode",
-    80: "lathe radius mode", 330: "spindle-synchronised motion", 331: "rigid tapping", 382: "probing", 383: "probing",
+    50: "cubic spline", 51: "quadratic spline", 52: "NURBS", 330: "spindle-synchronised motion", 331: "rigid tapping", 382: "probing", 383: "probing",
     384: "probing", 385: "probing", 521: "local coordinates",
     700: "lathe finishing cycle", 710: "lathe roughing cycle",
     711: "lathe roughing cycle", 712: "lathe roughing cycle", 720: "lathe roughing cycle",

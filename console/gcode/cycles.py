@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from console.gcode.canon import Kind
 from console.gcode.errors import BlockError
+from console.gcode.state import axis_scale
 from console.gcode.records import rec as _rec
 
 PECK_CLEARANCE_INCH = 0.010     # LinuxCNC G83_RAPID_DELTA: rapid back down to this far above the last peck
@@ -106,11 +107,12 @@ def _sticky(st, block, motion: int, sc: float, col: int) -> None:
 
 def _hole_xy(st, block, sc: float, off, x: float, y: float) -> tuple[float, float]:
     w = block.w
+    sx = axis_scale(st, "X", sc)                 # G7: X is a diameter
     if st.absolute:
-        hx = w["X"].value * sc + off[0] if "X" in w else x
+        hx = w["X"].value * sx + off[0] if "X" in w else x
         hy = w["Y"].value * sc + off[1] if "Y" in w else y
         return hx, hy
-    return (x + w["X"].value * sc if "X" in w else x), (y + w["Y"].value * sc if "Y" in w else y)
+    return (x + w["X"].value * sx if "X" in w else x), (y + w["Y"].value * sc if "Y" in w else y)
 
 
 def _pecks(interp, st, motion, x, y, r, bottom, move, col) -> None:

@@ -13,7 +13,7 @@ from console.gcode.params import Params
 from console.gcode.records import Sink
 from console.gcode.records import rec as _rec
 from console.gcode.machine_data import MachineData
-from console.gcode.state import ModalState, initial_state, rotate_xy
+from console.gcode.state import ModalState, axis_scale, initial_state, rotate_xy
 from console.gcode.varfile import apply_params, params_of
 
 MM_PER_INCH = 25.4
@@ -250,6 +250,8 @@ class Interp:
             st.ijk_absolute = g[4][0] == 901
         if 10 in g:
             st.retract_r = g[10][0] == 990
+        if 15 in g:
+            st.diameter_mode = g[15][0] == 70
         if 1 in g:
             st.motion = g[1][0]
 
@@ -261,7 +263,7 @@ class Interp:
         for i, letter in enumerate("XYZ"):
             word = w.get(letter)
             if word is not None:
-                v = word.value * sc
+                v = word.value * axis_scale(st, letter, sc)
                 end[i] = v if machine else (v + off[i] if st.absolute else pos[i] + v)
         return tuple(end)
 
@@ -271,7 +273,8 @@ class Interp:
         for i, letter in enumerate("XYZ"):
             word = block.w.get(letter)
             if word is not None:
-                prog[i] = word.value * sc if st.absolute else prog[i] + word.value * sc
+                v = word.value * axis_scale(st, letter, sc)
+                prog[i] = v if st.absolute else prog[i] + v
         return st.to_machine(prog)
 
     def need_feed(self, st: ModalState, block: Block, motion: int) -> None:

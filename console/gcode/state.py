@@ -21,6 +21,7 @@ class ModalState:
     metric: bool = False             # program units: G21 (True) / G20
     coord_index: int = 0             # 0..8 for G54..G59, G59.1, G59.2, G59.3
     retract_r: bool = False          # G99 (True: back to R) / G98 (back to the start height)
+    diameter_mode: bool = False      # G7 (True: X words are diameters, halved) / G8 (radius, the default)
     exact_stop: bool = False         # G61 or G61.1 (True) / G64
     feed_per_min: float = 0.0        # machine units per minute
     speed_rpm: float = 0.0
@@ -78,6 +79,11 @@ class ModalState:
         c = self.coord_offsets[self.coord_index]
         g = self.g92
         return (c[0] + g[0], c[1] + g[1], c[2] + g[2])
+
+
+def axis_scale(st: ModalState, letter: str, sc: float) -> float:
+    """Program units -> machine units for an axis word: in G7 an X word is a diameter (I stays a radius)."""
+    return sc * 0.5 if letter == "X" and st.diameter_mode else sc
 
 
 def rotate_xy(x: float, y: float, degrees: float) -> tuple[float, float]:

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from console.engine.ipc import OVERRUNS, TIMING_WRITTEN
+from console.engine.ipc import GC_COLLECTIONS, OVERRUNS, TIMING_DTYPE, TIMING_WRITTEN
 from console.engine.rt import freeze_collector, setup_realtime, wait_until
 
 HISTOGRAM_EDGES_US = (0, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000, float("inf"))
@@ -72,10 +72,13 @@ def jog_back_and_forth(client, seconds: float, each=None) -> None:
 
 
 def run_cycle(profile, seconds: float, progress=None) -> dict:
-    """The engine process on the simulated card, x jogging back and forth; every sample's timing row."""
+    """The engine process on the simulated card, x jogging back and forth; every sample's timing row.
+
+    "lateness" and "cpu" (us) as arrays; "rows": the whole timing rows (ipc.TIMING_DTYPE, with the phases).
+    """
     from console.engine import connect
     client = connect(profile, "sim", virtual=False)
-    rows, lat, cpu = client.shm.rows, [], []
+    rows, got = client.shm.rows, []
     try:
         client.estop_reset()
         client.machine_on()
@@ -84,28 +87,29 @@ def run_cycle(profile, seconds: float, progress=None) -> dict:
         state = {"read": read}
 
         def each(elapsed_s):
-            state["read"] = _collect(client.shm, state["read"], rows, lat, cpu)
+            state["read"] = _collect(client.shm, state["read"], rows, got)
             if progress is not None:
                 progress(elapsed_s)
 
         jog_back_and_forth(client, seconds, each)
-        _collect(client.shm, state["read"], rows, lat, cpu)
+        _collect(client.shm, state["read"], rows, got)
         overruns = int(client.shm.ctrl[OVERRUNS]) - start_overruns
-        policy = client.status().loop.policy
+        collections = int(client.shm.ctrl[GC_COLLECTIONS])
+        status = client.status()
     finally:
         client.close()
-    return {"lateness": np.concatenate(lat) if lat else np.zeros(1), "cpu": np.concatenate(cpu) if cpu else
-            np.zeros(1), "overruns": overruns, "policy": policy}
+    timing = np.concatenate(got) if got else np.zeros(1, TIMING_DTYPE)
+    return {"lateness": timing["lateness_us"].astype(np.float64), "cpu": timing["cpu_us"].astype(np.float64),
+            "rows": timing, "overruns": overruns, "policy": status.loop.policy, "fault": status.fault,
+            "gc_collections": collections}
 
 
-def _collect(shm, read: int, rows: int, lat: list, cpu: list) -> int:
+def _collect(shm, read: int, rows: int, got: list) -> int:
     """Rows written since `read` (the ring keeps `rows`; we poll often enough never to lose any)."""
     written = int(shm.ctrl[TIMING_WRITTEN])
     first = max(read, written - rows)
     if written > first:
-        idx = np.arange(first, written) % rows
-        lat.append(shm.timing["lateness_us"][idx].astype(np.float64))
-        cpu.append(shm.timing["cpu_us"][idx].astype(np.float64))
+        got.append(shm.timing[np.arange(first, written) % rows].copy())
     return written
 
 

@@ -162,3 +162,19 @@ def test_engine_stops_and_exits_when_its_client_is_killed(tmp_path):
         assert any(kind == "warning" and "client lost" in text for kind, _, text, _ in events)
     finally:
         shm.close()
+
+
+def test_real_process_times_every_phase_and_says_whether_its_memory_is_locked(profile):
+    from console.engine.phases import PHASES
+    client = connect(profile, "sim", virtual=False)
+    try:
+        assert client.estop_reset().ok and client.machine_on().ok and client.jog("x", 1).ok
+        client.sleep(0.3)
+        policy = client.status().loop.policy
+        rows = client.shm.recent_timing()[-20:]
+    finally:
+        client.close()
+    assert "memory locked" in policy or "mlockall" in policy, policy
+    assert len(rows) == 20
+    for name in PHASES:
+        assert (rows[f"{name}_ns"] > 0).all(), name

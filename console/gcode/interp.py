@@ -5,7 +5,7 @@ from __future__ import annotations
 from console.gcode.arcs import PLANE_AXES, PLANE_OFFSETS, centre_r, centre_unsigned, check_ijk
 from console.gcode.block import CYCLES, Block, collect, uses
 from console.gcode.canon import Kind
-from console.gcode import cutter_comp, offsets, tool_words
+from console.gcode import cutter_comp, offsets, polar, tool_words
 from console.gcode.cycles import run_cycle
 from console.gcode.errors import BlockError, GcodeError
 from console.gcode.lexer import lex_line
@@ -112,6 +112,8 @@ class Interp:
         if 6 in g:                       # the block's own G20/G21 applies to all of its numbers (as grbl)
             st.metric = g[6][0] == 210
         sc = self.scale(st.metric)
+        block = polar.resolve(self, st, block, sc)
+        w = block.w
         motion = g[1][0] if 1 in g else st.motion
         self.prev_motion = st.motion
         nonmodal = block.gcode(0)

@@ -12,9 +12,9 @@ from console.gcode.expr import read_parameter_ref, read_real_value
 
 # ngc: explicit decimals; rs274d: optional sign, digits with the decimal point implied (or explicit)
 _NUMBER = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)")
-LETTERS = frozenset("GMFSTNPQRLXYZIJKHD")
+LETTERS = frozenset("GMFSTNPQRLXYZIJKHD@^")         # @ ^: polar distance and angle
 OTHER_AXES = frozenset("ABCUVW")
-LENGTH_LETTERS = frozenset("XYZIJKRQ")
+LENGTH_LETTERS = frozenset("XYZIJKRQ@")
 
 
 @dataclass(frozen=True)
@@ -101,8 +101,6 @@ def _check_letter(letter: str, col: int, pos: int, words: list[Word]) -> None:
                                       "with its expressions")
     if letter == "#":
         raise BlockError("E014", col, "# parameters are not supported")
-    if letter in "@^":
-        raise BlockError("E012", col, f"polar coordinates ({letter}) are not supported")
     if letter in OTHER_AXES:
         raise BlockError("E012", col, f"{letter} axis words are not supported: this machine has X, Y and Z only")
     if letter.isalpha() and letter.isascii():

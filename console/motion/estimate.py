@@ -1,4 +1,4 @@
-"""Run-time estimate: counts exactly the samples the planner will produce (moves, takeups, dwells)."""
+"""Run-time estimate: the planner's samples, counted exactly (exact stop) or from junction speeds (blended)."""
 
 from __future__ import annotations
 
@@ -7,14 +7,30 @@ import numpy as np
 from console.gcode.canon import Kind
 from console.motion import ops as O
 from console.motion.backlash import offset_for
+from console.motion.estimate_blend import blended_samples
 from console.motion.estimate_fast import dwell_samples, fast_count
 from console.motion.path import end_dirs_of
 from console.motion.stream import MotionParams, OpStream, as_block_array
 
 
 def estimate_time_s(profile, blocks, start=(0, 0, 0), dialect=None) -> float:
-    """Seconds an uninterrupted run takes: samples the planner produces times the period."""
+    """Seconds an uninterrupted run takes: samples the planner produces times the period.
+
+    Exact for a program in G61.1 only; with any blended move (G61/G64) the look-ahead's
+    time from its junction speeds (estimate_blend.py: within a stated tolerance of the
+    planner's samples, without running it). `count_samples` is always exact.
+    """
+    p = MotionParams(profile, dialect)
+    blocks = as_block_array(blocks)
+    if len(blocks) and blends(p, blocks) and not _takeups(p):
+        start = tuple(float(v) for v in start)
+        return round(blended_samples(p, blocks, start)) * profile.period_s
     return count_samples(profile, blocks, start, dialect) * profile.period_s
+
+
+def _takeups(params) -> bool:
+    """Backlash takeup moves (stops inside a blended run): the estimate runs the planner for them."""
+    return params.mode == "takeup" and any(b > 0 for b in params.backlash)
 
 
 def count_samples(profile, blocks, start=(0.0, 0.0, 0.0), dialect=None, *, fast: bool = True) -> int:

@@ -21,6 +21,9 @@ from console.motion.speed import stop_speed_blu
 
 PLAN_SHARE = 0.9            # the plan decelerates at 90% of the limit: the sample steps round up to it
 MAX_AHEAD = 4000            # pieces queued ahead at most (memory; a horizon this fine is never reached)
+MIN_AHEAD = 3               # pieces queued from the current one at least: a corner is known before its blend
+                            # starts, however long the line before it (else a line longer than the horizon
+                            # learnt of its corner too late to cut it, and crawled through it)
 G61, G64 = 1, 2             # op.mode of blended moves (0 = G61.1 exact stop, the seed's trapezoids)
 
 
@@ -57,7 +60,8 @@ class Run:
     def _fill(self) -> None:
         n0 = len(self.pieces)
         added = False
-        while self.more and self.queued - self.s < self.horizon and len(self.pieces) - self.i < MAX_AHEAD:
+        while self.more and (self.queued - self.s < self.horizon or len(self.pieces) - self.i < MIN_AHEAD) \
+                and len(self.pieces) - self.i < MAX_AHEAD:
             op = self.src(self._last_op)
             if op is None:
                 self.more = False
@@ -240,7 +244,7 @@ class Run:
             if self.i > 512:
                 del pieces[:self.i]
                 self.i = 0
-        if self.more and self.queued - self.s < self.horizon:
+        if self.more and (self.queued - self.s < self.horizon or len(pieces) - self.i < MIN_AHEAD):
             self._fill()
         return False
 

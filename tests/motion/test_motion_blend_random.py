@@ -11,7 +11,8 @@ from hypothesis import strategies as st
 from blend_helpers import (axis_acceleration, axis_velocity, limited_profile, limits_of, mode_block,
                            path_deviation, record)
 from console.gcode.canon import Block, Kind, Plane, blocks_to_array
-from console.motion import Planner, estimate_time_s
+from console.motion import Planner
+from console.motion.estimate import count_samples
 
 START = (100.0, 80.0, -20.0)
 coord = st.floats(-2.0, 2.0, allow_nan=False)
@@ -55,4 +56,4 @@ def test_random_g64_program_stays_within_p_and_every_axis_limit(moves, tol):
     assert path_deviation(blocks, START, idx, path) <= tol * (1 + 1e-9) + 1e-9
     assert np.all(axis_velocity(path, prof.sample_hz) <= feed * (1 + 1e-9))
     assert np.all(axis_acceleration(path, prof.sample_hz, START) <= acc * (1 + 1e-6))
-    assert planner.samples == round(estimate_time_s(prof, blocks, START) * prof.sample_hz)
+    assert planner.samples == count_samples(prof, blocks, START)

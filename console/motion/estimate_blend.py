@@ -1,0 +1,295 @@
+"""Run time of a blended program (G61 / G64) from junction speeds and per-piece trapezoids, as arrays.
+
+The planner's look-ahead (lookahead.Run) plans each piece's end speed backward
+from the next stop and follows it sample by sample. Here the same pieces (lines
+shortened by corner arcs, the arcs, programmed arcs) and the same limits
+(blend.Limits) are built for the whole program at once, and the two passes are
+closed forms in v^2 (each a running minimum, one numpy call): backward
+`w_j = min(c_j, w_(j+1) + 2 a L)`, forward `x_j = min(w_j, x_(j-1) + 2 a L)`.
+Each piece then takes the continuous time of its trapezoid between its entry
+and exit speeds. G61.1 moves, takeups and dwells are counted exactly as in the
+exact-stop estimate. The result agrees with the planner's samples within the
+tolerance tests/motion/test_motion_estimate_blend.py states, not exactly (the
+planner's steps are whole samples).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from console.gcode.canon import Kind
+from console.motion.blend import CURVE_SHARE, JUMP_SHARE, REVERSAL_RAD, TANGENT_RAD, Limits, is_arc
+from console.motion.blend import end_tangent, start_tangent
+from console.motion.estimate_fast import dwell_samples, plan_counts
+from console.motion.lookahead import G64, PLAN_SHARE
+from console.motion.path import path_of
+from console.motion.trapezoid import MIN_DELTA_BLU
+
+_BREAKS = (Kind.DWELL, Kind.SPINDLE, Kind.COOLANT, Kind.TOOL_CHANGE, Kind.STOP, Kind.OPTIONAL_STOP, Kind.END)
+
+
+def blended_samples(params, blocks, start, takeup_rows=None) -> float:
+    """Samples an uninterrupted run of `blocks` takes (float: a sum of continuous piece times)."""
+    mv = _moves(params, blocks, start)
+    total = float(mv["dwell"])
+    if mv["n"] == 0:
+        return total
+    if takeup_rows is not None:                   # samples of takeup moves per motion block: stops
+        total += float(takeup_rows.sum())
+        mv["brk"] |= takeup_rows[mv["rows"]] > 0
+    exact = mv["mode"] == 0
+    if exact.any():
+        total += float(plan_counts(np.where(exact, mv["lblu"], 0.0), mv["rate"], params.acl_blu,
+                                   params.dcl_blu).sum())
+    blended = ~exact
+    if blended.any():
+        total += _blended_time(params, mv, blended)
+    return total
+
+
+# ---- the moves ----
+def _moves(params, blocks, start) -> dict:
+    """Arrays of the program's moves (length >= MIN_DELTA_BLU) with mode, tolerance and run breaks."""
+    kind = np.asarray(blocks["kind"]).astype(np.int64)
+    ends = np.nonzero(kind == int(Kind.END))[0]
+    n = int(ends[0]) + 1 if len(ends) else len(kind)
+    kind = kind[:n]
+    end = np.asarray(blocks["end"][:n], dtype=np.float64)
+    motion = kind <= int(Kind.ARC)
+    midx = np.nonzero(motion)[0]
+    starts = np.empty((len(midx), 3))
+    if len(midx):
+        starts[0] = start
+        starts[1:] = end[midx[:-1]]
+    mend = end[midx]
+    d = mend - starts
+    length = np.sqrt((d * d).sum(axis=1))
+    mkind = kind[midx]
+    arcs = {}
+    for k in np.nonzero(mkind == int(Kind.ARC))[0]:
+        b = blocks[int(midx[k])]
+        arcs[int(k)] = path_of(int(Kind.ARC), tuple(starts[k]), tuple(mend[k]), b["center"], int(b["plane"]),
+                               int(b["direction"]), int(b["turns"]))
+        length[k] = arcs[int(k)].length
+    mode, tol = _path_modes(params, blocks, kind)
+    # a stop-like block between two moves (or before the first) ends the run
+    breaks = np.cumsum(np.isin(kind, [int(k) for k in _BREAKS]))
+    before = np.concatenate(([0], breaks[midx[:-1]])) if len(midx) else np.zeros(0, dtype=np.int64)
+    brk = breaks[midx] - before > 0
+    dwell = sum(dwell_samples(float(blocks["p"][i]), params.sample_hz)
+                for i in np.nonzero(kind == int(Kind.DWELL))[0])
+    keep = length / params.blu >= MIN_DELTA_BLU
+    # a skipped move (too short) carries its break to the next kept move
+    if not keep.all():
+        carried = np.cumsum(brk)
+        kept_at = np.nonzero(keep)[0]
+        prev = np.concatenate(([0], carried[kept_at[:-1]]))
+        brk_k = carried[kept_at] - prev > 0
+    else:
+        kept_at = np.arange(len(midx))
+        brk_k = brk
+    mode_k, tol_k = mode[midx][kept_at], tol[midx][kept_at]
+    chg = np.ones(len(kept_at), dtype=bool)
+    chg[1:] = (mode_k[1:] != mode_k[:-1]) | (tol_k[1:] != tol_k[:-1])
+    rate = _rates_of(params, mkind, blocks, midx, d, length, arcs, kept_at)
+    return {"n": len(kept_at), "rows": kept_at, "starts": starts[kept_at], "ends": mend[kept_at], "d": d[kept_at],
+            "length": length[kept_at], "lblu": length[kept_at] / params.blu, "rate": rate,
+            "rapid": mkind[kept_at] == int(Kind.RAPID), "mode": mode_k, "tol": tol_k,
+            "brk": brk_k | chg, "arcs": {i: arcs[int(k)] for i, k in enumerate(kept_at) if int(k) in arcs},
+            "dwell": dwell}
+
+
+def _rates_of(params, mkind, blocks, midx, d, length, arcs, kept_at) -> np.ndarray:
+    """MotionParams.feed_for and rate_blu: lines and rapids as arrays, arcs through feed_for itself."""
+    prof = params.profile
+    k = kept_at
+    kinds = mkind[k]
+    feed = np.asarray(blocks["feed"][midx[k]], dtype=np.float64)
+    rapid = kinds == int(Kind.RAPID)
+    quick = np.where(feed > 0, feed, prof.rapid_feed) if params.dialect != "ngc" else float(prof.rapid_feed)
+    rate = np.where(rapid, quick, np.minimum(feed, prof.max_feed))
+    c = np.abs(d[k] / np.where(length[k] > 0, length[k], 1.0)[:, None])
+    for i, lim in enumerate(params.axis_max_feed):
+        if lim > 0:
+            rate = np.where(c[:, i] > 1e-12, np.minimum(rate, lim / np.maximum(c[:, i], 1e-300)), rate)
+    rate = rate / 60.0 * params.period_s / params.blu
+    for i in np.flatnonzero(kinds == int(Kind.ARC)):
+        rate[i] = params.rate_blu(params.feed_for(int(Kind.ARC), float(feed[i]), arcs[int(k[i])]))
+    return rate
+
+
+def _path_modes(params, blocks, kind):
+    """op.mode and op.tol of every block (OpStream._set_path_mode, forward filled)."""
+    n = len(kind)
+    mode = np.full(n, params.path_mode, dtype=np.int64)
+    tol = np.full(n, params.path_tolerance, dtype=np.float64)
+    at = np.nonzero(kind == int(Kind.PATH_MODE))[0]
+    if len(at) == 0:
+        return mode, tol
+    code = np.round(np.asarray(blocks["p"][at], dtype=np.float64) * 10).astype(np.int64)
+    m = np.where(code == 611, 0, np.where(code == 610, 1, 2))
+    p = np.asarray(blocks["center"][at, 0], dtype=np.float64)
+    t = np.where((code == 640) & (p >= 0.0), p, params.path_tolerance)
+    idx = np.searchsorted(at, np.arange(n), side="right") - 1       # last PATH_MODE at or before
+    has = idx >= 0
+    mode[has] = m[idx[has]]
+    tol[has] = t[idx[has]]
+    return mode, tol
+
+
+# ---- the pieces and the two passes ----
+def _blended_time(params, mv, sel) -> float:
+    lim = Limits(params)
+    idx = np.nonzero(sel)[0]
+    n = len(idx)
+    L = mv["lblu"][idx]
+    rate = mv["rate"][idx]
+    rapid = mv["rapid"][idx]
+    first = mv["brk"][idx].copy()
+    first[0] = True
+    first[1:] |= idx[1:] != idx[:-1] + 1                      # a G61.1 move between: separate runs
+    tgt_op = np.where(rapid, rate, np.minimum(rate, lim.max_rate))
+    arcs = {j: mv["arcs"][int(i)] for j, i in enumerate(idx) if int(i) in mv["arcs"]}
+    # per move: limits of its line (or arc) piece, tangents at both ends
+    dcos = mv["d"][idx] / np.where(mv["length"][idx] > 0, mv["length"][idx], 1.0)[:, None]
+    acl, dcl, vgeo = _line_limits(lim, dcos)
+    t0, t1 = dcos.copy(), dcos.copy()
+    for j, path in arcs.items():
+        pc = lim.arc(path, None)
+        acl[j], dcl[j], vgeo[j] = pc.acl, pc.dcl, pc.vgeo
+        t0[j], t1[j] = start_tangent(path), end_tangent(path)
+    line = np.ones(n, dtype=bool)
+    line[list(arcs)] = False
+    # junction j between move j-1 and j (j >= 1, same run)
+    u1, u2 = t1[:-1], t0[1:]
+    theta = _turn(u1, u2)
+    inner = ~first[1:]
+    corner = inner & (theta > TANGENT_RAD)
+    tol = mv["tol"][idx][1:]
+    blend = (corner & (mv["mode"][idx][1:] == G64) & (tol > 0.0) & (theta < REVERSAL_RAD)
+             & line[:-1] & line[1:])
+    d_mu = _blend_distance(theta, tol, mv["length"][idx][:-1], mv["length"][idx][1:])
+    d_mu = np.where(blend, d_mu, 0.0)
+    d_in = np.concatenate(([0.0], d_mu))                      # cut from the start of each move
+    # never more than what the blend before left of the line (Run._corner)
+    d_mu = np.minimum(d_mu, np.maximum(mv["length"][idx][:-1] - d_in[:-1], 0.0))
+    blend &= d_mu > 0.0
+    d_in = np.concatenate(([0.0], d_mu))
+    d_out = np.concatenate((d_mu, [0.0]))                     # cut from its end
+    jump = np.where(corner & ~blend, _jump(lim, u1, u2), np.inf)
+    bl = _blend_limits(lim, u1, u2, theta, np.where(blend, d_mu, 0.0), blend)
+    # interleave: move piece j at 2j, junction piece after it at 2j+1 (zero length when no blend)
+    m = 2 * n
+    PL = np.zeros(m)
+    PL[0::2] = np.maximum(L - (d_in + d_out) / lim.blu, 0.0)
+    PL[1:-1:2] = np.where(blend, bl["L"], 0.0)
+    PA, PD, PT = np.ones(m), np.ones(m), np.full(m, np.inf)
+    PA[0::2], PD[0::2] = acl, dcl
+    PT[0::2] = np.minimum(vgeo, tgt_op)
+    PA[1:-1:2] = np.where(blend, bl["at"], 1.0)
+    PD[1:-1:2] = PA[1:-1:2]
+    pair = np.minimum(tgt_op[:-1], tgt_op[1:])
+    PT[1:-1:2] = np.where(blend, np.minimum(bl["v"], pair), jump)
+    # zero-length move pieces are not queued: they set no limit
+    PT[0::2] = np.where(PL[0::2] > 0.0, PT[0::2], np.inf)
+    run_end = np.zeros(m, dtype=bool)                         # the junction after a run's last move
+    starts = np.nonzero(first)[0]
+    run_end[2 * starts[1:] - 1] = True
+    run_end[-1] = True
+    last = np.roll(run_end, -1)                               # a run's last move: it stops at full decel
+    return _passes(PL, PA, PD, PT, run_end, last)    # a run's first sample stands
+
+
+def _passes(L, acl, dcl, target, run_end, last) -> float:
+    """Backward and forward pass in v^2 (running minima), then the trapezoid time of every piece."""
+    ad = np.where(last, dcl, PLAN_SHARE * dcl)
+    # end-of-piece cap: the lower target of the piece and the next (0 at a stop)
+    c = np.minimum(target, np.concatenate((target[1:], [0.0])))
+    c = np.where(run_end, 0.0, c)
+    c2 = np.where(np.isfinite(c), c * c, 1e300)
+    # backward: w_j = min over k >= j of c_k + D_k - D_j, D = cumsum of 2 a L of the piece after
+    step = 2.0 * np.concatenate((PLAN_SHARE * dcl[1:] * L[1:], [0.0]))
+    D = np.cumsum(step) - step
+    w = np.minimum.accumulate((c2 + D)[::-1])[::-1] - D
+    # forward: x_j = min(w_j, x_(j-1) + 2 acl_j L_j), x_(-1) = 0; a stop resets through w = 0
+    E = np.cumsum(2.0 * acl * L)
+    x = E + np.minimum(np.minimum.accumulate(w - E), 0.0)
+    x = np.maximum(np.minimum(x, w), 0.0)
+    v1 = np.sqrt(x)
+    v0 = np.concatenate(([0.0], v1[:-1]))
+    t = np.where(np.isfinite(target), target, 1e150)
+    peak2 = (2.0 * acl * ad * L + ad * v0 * v0 + acl * v1 * v1) / (acl + ad)
+    vp = np.sqrt(np.maximum(np.minimum(peak2, t * t), np.maximum(v0, v1) ** 2))
+    ramp = (vp * vp - v0 * v0) / (2.0 * acl) + (vp * vp - v1 * v1) / (2.0 * ad)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cruise = np.where(vp > 0.0, np.maximum(L - ramp, 0.0) / vp, 0.0)
+    # The planner brakes under v = sqrt(a^2 + vend^2 + 2 a r) - a, not the continuous curve: its
+    # integral of dr / v from vp down to vend is (vp - vend) / a + ln(vp / vend). A run's last piece
+    # stops on the exact staircase (no log term).
+    slow = np.where(last | (v1 <= 0.0), 0.0, np.log(np.maximum(vp, ad) / np.maximum(v1, ad)))
+    time = (vp - v0) / acl + (vp - v1) / ad + cruise + slow
+    return float(np.where(L > 0.0, time, 0.0).sum())
+
+
+def _line_limits(lim, dcos):
+    """Limits.line for every move as arrays: tangential accel, decel and speed limit."""
+    c = np.abs(dcos)
+    acc = np.asarray(lim.axis_acc)
+    vel = np.asarray(lim.axis_vel)
+    with np.errstate(divide="ignore"):
+        per_a = np.where(c > 1e-12, acc / np.where(c > 1e-12, c, 1.0), np.inf)
+        per_v = np.where(c > 1e-12, vel / np.where(c > 1e-12, c, 1.0), np.inf)
+    return (np.minimum(lim.acl, per_a.min(axis=1)), np.minimum(lim.dcl, per_a.min(axis=1)),
+            per_v.min(axis=1))
+
+
+def _turn(u1, u2):
+    """blend.turn_angle for arrays of unit vectors."""
+    c = np.clip((u1 * u2).sum(axis=1), -1.0, 1.0)
+    chord = np.sqrt(((u2 - u1) ** 2).sum(axis=1))
+    return np.where(c > 0, 2.0 * np.arcsin(np.minimum(1.0, 0.5 * chord)), np.arccos(c))
+
+
+def _blend_distance(theta, tol, len1, len2):
+    """blend.blend_distance for arrays."""
+    half = 0.5 * theta
+    with np.errstate(divide="ignore", invalid="ignore"):
+        d_tol = tol * np.tan(half) / (2.0 * np.sin(0.5 * half) ** 2)
+    return np.minimum(np.where(np.isfinite(d_tol), d_tol, 0.0), np.minimum(0.5 * len1, 0.5 * len2))
+
+
+def _jump(lim, u1, u2):
+    """Limits.jump_limit for arrays."""
+    du = np.abs(u2 - u1)
+    acc = np.asarray(lim.axis_acc)
+    with np.errstate(divide="ignore"):
+        v = np.where(du > 1e-12, JUMP_SHARE * acc / np.where(du > 1e-12, du, 1.0), np.inf)
+    return v.min(axis=1)
+
+
+def _blend_limits(lim, u1, u2, theta, d, ok):
+    """Limits.blend of the corner arcs (BlendArc's radius, normal and per-axis tangent peaks) as arrays."""
+    safe = np.where(ok, theta, 1.0)
+    r = np.where(ok, d / np.tan(0.5 * safe), 0.0)
+    cos_t = (u1 * u2).sum(axis=1)
+    w = u2 - cos_t[:, None] * u1
+    nw = np.sqrt((w * w).sum(axis=1))
+    nrm = w / np.where(nw > 0, nw, 1.0)[:, None]
+    inplane = (np.abs(u1) > 1e-12) | (np.abs(nrm) > 1e-12)
+    acc = np.asarray(lim.axis_acc)
+    a = np.minimum(min(lim.acl, lim.dcl), np.where(inplane, acc, np.inf).min(axis=1))
+    v = np.sqrt(CURVE_SHARE * a * r / lim.blu)
+    # largest |tangent| of each axis over the arc: t(phi) = u1 cos(phi) + n sin(phi)
+    ends = np.maximum(np.abs(u1), np.abs(u1 * np.cos(safe)[:, None] + nrm * np.sin(safe)[:, None]))
+    phi = np.mod(np.arctan2(nrm, u1), math.pi)
+    peak = np.where(phi <= safe[:, None], np.hypot(u1, nrm), ends)
+    vel = np.asarray(lim.axis_vel)
+    with np.errstate(divide="ignore"):
+        per_v = np.where(inplane & (peak > 1e-12), vel / np.where(peak > 1e-12, peak, 1.0), np.inf)
+    v = np.minimum(v, per_v.min(axis=1))
+    return {"L": r * safe / lim.blu, "v": v, "at": (1.0 - CURVE_SHARE) * a}
+
+
+__all__ = ["blended_samples", "is_arc"]

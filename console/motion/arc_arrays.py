@@ -20,6 +20,11 @@ HALF_PI = math.pi / 2
 MAX_CUTS = 4_000_000        # more quadrant crossings than this (arcs of huge turn counts): the scalar path
 
 
+def signs(x: np.ndarray) -> np.ndarray:
+    """path._sign elementwise, as int8: +1 / -1 beyond 1e-12, else 0."""
+    return (x > 1e-12).view(np.int8) - (x < -1e-12).view(np.int8)
+
+
 def _exact(fn, x: np.ndarray, y: np.ndarray) -> np.ndarray:
     return np.fromiter(map(fn, x.tolist(), y.tolist()), dtype=np.float64, count=len(x))
 
@@ -52,7 +57,7 @@ class ArcArrays:
         return len(self.r0)
 
     def dirs_at(self, arc: np.ndarray, u: np.ndarray) -> np.ndarray:
-        """(len(u), 3) signs of ArcPath.tangent(u) of the arcs `arc` (indices)."""
+        """(len(u), 3) int8 signs of ArcPath.tangent(u) of the arcs `arc` (indices)."""
         th = self.theta0[arc] + self.sweep[arc] * u
         r0, dr, sw = self.r0[arc], self.r1[arc] - self.r0[arc], self.sweep[arc]
         r = r0 + dr * u
@@ -61,18 +66,19 @@ class ArcArrays:
         tb = c * r * sw + s * dr
         dn = self.dn[arc]
         norm = np.sqrt(ta * ta + tb * tb + dn * dn)
-        norm = np.where(norm == 0.0, 1.0, norm)
-        t = np.zeros((len(arc), 3))
+        norm[norm == 0.0] = 1.0
+        out = np.zeros((len(arc), 3), dtype=np.int8)
         rows = np.arange(len(arc))
-        t[rows, self.a[arc]] = ta / norm
-        t[rows, self.b[arc]] = tb / norm
-        t[rows, self.n[arc]] = dn / norm
-        return np.where(t > 1e-12, 1, np.where(t < -1e-12, -1, 0)).astype(np.int64)
+        out[rows, self.a[arc]] = signs(ta / norm)
+        out[rows, self.b[arc]] = signs(tb / norm)
+        out[rows, self.n[arc]] = signs(dn / norm)
+        return out
 
     def axis_dirs(self, arc, u0, u1) -> tuple[np.ndarray, np.ndarray]:
         """ArcPath.axis_dirs(u0, u1) for each arc index: the signs just after u0 and just before u1."""
         eps = np.minimum(1e-6, (u1 - u0) * 1e-3)
-        return self.dirs_at(arc, u0 + eps), self.dirs_at(arc, u1 - eps)
+        both = self.dirs_at(np.concatenate((arc, arc)), np.concatenate((u0 + eps, u1 - eps)))
+        return both[:len(arc)], both[len(arc):]
 
     def quadrant_cuts(self) -> tuple[np.ndarray, np.ndarray] | None:
         """(arc index, u) of every ArcPath.quadrant_splits() value, sorted by arc then u; None if too many."""

@@ -17,12 +17,13 @@ scalar walk on larger programs); change the planner first, then both counters.""
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from console.gcode.canon import Kind
 from console.motion import trapezoid as T
-from console.motion.arc_arrays import ArcArrays
+from console.motion.arc_arrays import ArcArrays, signs
 from console.motion.path import LinePath
 from console.motion.stream import LOOKAHEAD_BLOCKS
 
@@ -70,15 +71,46 @@ def _phases(delta, rate, acl: float, dcl: float):
     return n1, s1, delta - s1 - area3 - 0.5 * rate
 
 
+@dataclass(frozen=True)
+class TakeupState:
+    """TakeupTracker's state between windows of one program: last direction and last takeup's, per axis."""
+
+    last: tuple = (1, 1, 1)
+    took: tuple = (1, 1, 1)         # the offset is backlash.offset_for(took)
+
+
+@dataclass(frozen=True)
+class Window:
+    samples: int                    # of the committed blocks (dwells included)
+    info: tuple                     # motion_info of the committed blocks, indices into the window
+    takeup: TakeupState             # after the committed blocks
+    pos: tuple                      # where the next block starts
+    ended: bool                     # an M2/M30 among the committed blocks
+
+
 def fast_count(params, blocks, start):
     """(samples, motion_info) for an uninterrupted run, or None to use the scalar path.
 
     motion_info = (motion block indices, their start points, samples after each block,
     end directions per axis) for the offset-mode tail.
     """
+    got = count_window(params, blocks, start)
+    return None if got is None else (got.samples, got.info)
+
+
+def count_window(params, blocks, start, takeup_state: TakeupState = TakeupState(), commit: int | None = None):
+    """Window of the first `commit` blocks (all by default), or None to use the scalar path.
+
+    The blocks after `commit` are read only as the takeup look-ahead of the committed ones, so a
+    program fed window by window, each from the state and position the last one ended with and
+    holding back LOOKAHEAD_BLOCKS blocks for the next, counts exactly as the whole program does.
+    """
     kind = np.asarray(blocks["kind"]).astype(np.int64)
     ends_at = np.nonzero(kind == int(Kind.END))[0]
     n = int(ends_at[0]) if len(ends_at) else len(kind)
+    commit = len(kind) if commit is None else commit
+    ended = bool(len(ends_at)) and n < commit
+    commit = min(commit, n)
     kind = kind[:n]
     end = np.asarray(blocks["end"][:n], dtype=np.float64)
     feed = np.asarray(blocks["feed"][:n], dtype=np.float64)
@@ -107,7 +139,7 @@ def fast_count(params, blocks, start):
     rate = _rates(params, mkind, feed[midx], d, length, is_arc, arcs, arc_rows)
     with np.errstate(divide="ignore", invalid="ignore"):
         dcos = np.where(length[:, None] > 0, d / np.where(length > 0, length, 1.0)[:, None], 0.0)
-    sdir = np.where(dcos > 1e-12, 1, np.where(dcos < -1e-12, -1, 0))
+    sdir = signs(dcos)
     end_dirs = sdir.copy()
     takeup = params.mode == "takeup" and any(b > 0 for b in params.backlash)
     pieces = _pieces(params, arcs, arc_rows, real, sdir, length, takeup)
@@ -120,22 +152,25 @@ def fast_count(params, blocks, start):
         if cuts is None:
             return None
         end_dirs[arc_rows] = arcs.end_dirs(cuts)
+    rows_c = int(np.searchsorted(midx, commit))     # committed motion rows
     if takeup:
-        if arcs is not None:                               # only the look-ahead needs where arcs start
-            sdir[arc_rows] = arcs.dirs_at(np.arange(len(arcs)), np.full(len(arcs), 1e-6))
-        per += _takeup_samples(params, kind, midx, real, sdir, owner, d0, d1)
-    per = np.where(real, per, 0)
-    dwell = kind == int(Kind.DWELL)
-    dw = np.zeros(n, dtype=np.int64)
+        more, takeup_state = _takeup_samples(params, kind, midx, real, sdir, owner, d0, d1, takeup_state,
+                                             int(np.searchsorted(owner, rows_c)))
+        per += more
+    per = np.where(real, per, 0)[:rows_c]
+    dwell = kind[:commit] == int(Kind.DWELL)
+    dw = np.zeros(commit, dtype=np.int64)
     if dwell.any():
-        p = np.asarray(blocks["p"][:n], dtype=np.float64)
+        p = np.asarray(blocks["p"][:commit], dtype=np.float64)
         dw[dwell] = [dwell_samples(float(v), params.sample_hz) for v in p[dwell]]
     # samples done when each motion block ends, dwells before it included (offset-mode tail)
-    after = np.cumsum(per) + np.cumsum(dw)[midx]
+    midx_c = midx[:rows_c]
+    after = np.cumsum(per) + np.cumsum(dw)[midx_c]
     total = int(per.sum()) + int(dw.sum())
-    keep = real
-    info = (midx[keep], starts[keep], after[keep], np.where(real[:, None], end_dirs, 0)[keep])
-    return total, info
+    keep = real[:rows_c]
+    info = (midx_c[keep], starts[:rows_c][keep], after[keep], np.where(keep[:, None], end_dirs[:rows_c], 0)[keep])
+    pos = tuple(float(v) for v in mend[rows_c - 1]) if rows_c else tuple(start)
+    return Window(total, info, takeup_state, pos, ended)
 
 
 def _pieces(params, arcs, arc_rows, real, sdir, length, takeup):
@@ -182,6 +217,8 @@ def _pieces(params, arcs, arc_rows, real, sdir, length, takeup):
     piece_len[ap] = np.where(cut, arcs.length[arc_i] * du, arcs.length[arc_i])
     lo, hi = np.where(cut, u0[ap] + du * 0.0, 0.0), np.where(cut, u0[ap] + du * 1.0, 1.0)
     d0[ap], d1[ap] = arcs.axis_dirs(arc_i, lo, hi)
+    if takeup:          # the look-ahead reads an arc's start as path.axis_dirs()[0]: the tangent at u = 1e-6
+        sdir[arc_rows] = arcs.dirs_at(np.arange(len(arcs)), np.full(len(arcs), 1e-6))
     return owner, piece_len, d0, d1
 
 
@@ -223,7 +260,7 @@ def _plan_samples(params, delta_blu: float, rate_blu: float) -> int:
     return 0 if trap is None else trap.samples
 
 
-def _takeup_samples(params, kinds, midx, real, sdir, owner, d0, d1) -> np.ndarray:
+def _takeup_samples(params, kinds, midx, real, sdir, owner, d0, d1, state: TakeupState, n_committed: int):
     """Samples of the takeup moves before each motion block: TakeupTracker's rules as arrays.
 
     Per axis the tracker's last direction is the latest non-zero value of the
@@ -233,6 +270,7 @@ def _takeup_samples(params, kinds, midx, real, sdir, owner, d0, d1) -> np.ndarra
     an axis idle in a block's first piece, the look-ahead block's (Fig. 3.8).
     The offset itself moves only on the axes whose previous takeup went the
     other way (an arc piece can reverse an axis without one).
+    Returns (samples per motion row, the state after the first n_committed pieces).
     """
     n = len(kinds)
     rows = np.nonzero(real)[0]                    # real motion blocks (rows of midx)
@@ -246,22 +284,23 @@ def _takeup_samples(params, kinds, midx, real, sdir, owner, d0, d1) -> np.ndarra
     blocked = stops[np.maximum(mm, 0)] - stops[raw] > 0
     ok = has & (m <= raw + LOOKAHEAD_BLOCKS) & ~blocked
     after = np.where(ok[:, None], sdir[rows[np.minimum(nxt, len(raw) - 1)]], 0)
-    after_of_row = np.zeros((len(sdir), 3), dtype=np.int64)
+    after_of_row = np.zeros((len(sdir), 3), dtype=np.int8)
     after_of_row[rows] = after
     first = np.r_[True, owner[1:] != owner[:-1]] if len(owner) else np.zeros(0, dtype=bool)
     eff = np.where((d0 == 0) & first[:, None], after_of_row[owner], d0)
     # interleave (eff, d1) per piece, forward-fill the non-zero values from the initial +1
-    seq = np.empty((2 * len(owner) + 1, 3), dtype=np.int64)
-    seq[0] = 1
+    seq = np.empty((2 * len(owner) + 1, 3), dtype=np.int8)
+    seq[0] = state.last
     seq[1::2] = eff
     seq[2::2] = d1
     last = _ffill_nonzero(seq)
     has_bl = np.asarray([b > 0 for b in params.backlash])
     take = (eff != 0) & (eff != last[0:-1:2]) & has_bl
-    took = np.empty((len(owner) + 1, 3), dtype=np.int64)
-    took[0] = 1                                   # the offset starts taken up in + (backlash.offset_for)
+    took = np.empty((len(owner) + 1, 3), dtype=np.int8)
+    took[0] = state.took                          # at the start: taken up in + (backlash.offset_for)
     took[1:] = np.where(take, eff, 0)
-    moved = take & (eff != _ffill_nonzero(took)[:-1])
+    took = _ffill_nonzero(took)
+    moved = take & (eff != took[:-1])
     subset = moved[:, 0] * 1 + moved[:, 1] * 2 + moved[:, 2] * 4
     takeup_rate = params.rate_blu(params.profile.backlash_takeup_feed)
     cost = np.zeros(8, dtype=np.int64)
@@ -269,7 +308,8 @@ def _takeup_samples(params, kinds, midx, real, sdir, owner, d0, d1) -> np.ndarra
         d = [params.backlash[i] if sub >> i & 1 else 0.0 for i in range(3)]
         length = LinePath((0.0, 0.0, 0.0), d).length / params.blu
         cost[sub] = _plan_samples(params, length, takeup_rate)
-    return _sum_by(owner, cost[subset], len(midx))
+    after_state = TakeupState(tuple(int(v) for v in last[2 * n_committed]), tuple(int(v) for v in took[n_committed]))
+    return _sum_by(owner, cost[subset], len(midx)), after_state
 
 
 def _sum_by(owner: np.ndarray, values: np.ndarray, n: int) -> np.ndarray:

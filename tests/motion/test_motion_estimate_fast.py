@@ -100,3 +100,31 @@ def test_fast_count_equals_the_scalar_walk(name, mode, lc30a, mm):
             assert np.array_equal(mine, ref), f"{label}: {what}"
         assert count_samples(prof, blocks, (0, 0, 0), dialect) == count_samples(prof, blocks, (0, 0, 0), dialect,
                                                                                fast=False)
+
+
+@pytest.mark.parametrize("mode", MODES)
+@pytest.mark.parametrize("chunk", [1, 7, 50, 1000])
+def test_a_program_fed_in_chunks_counts_as_the_whole(mode, chunk, lc30a, monkeypatch):
+    """StreamEstimate (verify's streaming path) over chunks of blocks equals count_samples on the whole."""
+    from console.motion import estimate_stream
+    from console.motion.estimate_stream import StreamEstimate
+    monkeypatch.setattr(estimate_stream, "TAIL_BLOCKS", 40)       # the offset tail from a window, not the whole
+    prof = replace(lc30a, backlash_mode=mode)
+    for label, blocks, dialect in _programs(prof):
+        est = StreamEstimate(prof, (0.0, 0.0, 0.0), dialect)
+        for k in range(0, len(blocks), chunk):
+            est.add(blocks[k:k + chunk])
+        assert est.samples() == count_samples(prof, blocks, (0, 0, 0), dialect), label
+
+
+def test_chunks_with_a_move_too_short_for_the_fast_count_use_the_op_stream(lc30a):
+    from console.motion.estimate_stream import StreamEstimate
+    blocks = mixed_program(11, 0.4, lc30a.max_feed, n=120)
+    motion = blocks["kind"] <= int(Kind.ARC)
+    k = int(np.flatnonzero(motion[1:] & motion[:-1] & (blocks["kind"][1:] == int(Kind.LINE)))[20]) + 1
+    blocks["end"][k] = blocks["end"][k - 1] + np.array([1e-14, 0.0, 0.0])    # 1e-10 BLU: not a move, not zero
+    assert fast_count(MotionParams(lc30a), blocks, (0.0, 0.0, 0.0)) is None
+    est = StreamEstimate(lc30a)
+    for i in range(0, len(blocks), 30):
+        est.add(blocks[i:i + 30])
+    assert est.samples() == count_samples(lc30a, blocks, fast=False)

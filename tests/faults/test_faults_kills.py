@@ -11,7 +11,6 @@ from __future__ import annotations
 import json
 import os
 import random
-import re
 import signal
 import subprocess
 import sys
@@ -20,16 +19,15 @@ import time
 import pytest
 
 from faults_tally import FULL
+from near_home import write_near_home_profile
 
 from console.engine import TaskState as S
 from console.engine.ipc import SEGMENT_PREFIX, SHM_DIR, EngineShm, owner_of, remove_stale_segments
 from console.engine.status_layout import IDX, STATES
 from console.pids import pid_alive
-from console.profile import resolve_profile_path
 
 pytestmark = pytest.mark.realtime
 
-NEAR_HOME = {"x": -0.15, "y": -0.15, "z": 0.15}
 # the short share kills everything at once (the hardest case: nobody is left to zero the card but its watchdog)
 VICTIMS = ("client", "engine", "tracker", "all") if FULL else ("all",)
 # the card's watchdog is 5 periods (33 ms at 150 Hz); the emulator is asked for its summary well after that,
@@ -40,15 +38,9 @@ PROGRAM = "G90 G0 X0.5 Y0.5\nG1 X2 F30\nG1 Y2\nG1 X0.5\nG1 Y0.5\nG4 P2\nM2\n"
 
 @pytest.fixture
 def near_home(tmp_path):
-    text = resolve_profile_path("lc30a").read_text()
-    for axis, start in NEAR_HOME.items():
-        text = re.sub(rf"(\[sim\.axes\.{axis}\][^\[]*?)^start = [^\n]*", rf"\g<1>start = {start}", text,
-                      flags=re.S | re.M)
-    path = tmp_path / "near-home.toml"
-    path.write_text(text)
     prog = tmp_path / "square.nc"
     prog.write_text(PROGRAM)
-    return str(path), str(prog)
+    return write_near_home_profile(tmp_path), str(prog)
 
 
 def _children(pid: int) -> dict[str, int]:

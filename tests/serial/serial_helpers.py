@@ -34,23 +34,6 @@ def closed_loop_move(card, profile, *, ramp_periods: int = 300, settle_periods: 
     return [float(v) for v in clu.actual_counts]
 
 
-NEAR_HOME = {"x": -0.15, "y": -0.15, "z": 0.15}      # just off each home switch: homing is short
-
-
-def write_near_home_profile(tmp_path) -> str:
-    """lc30a whose simulated mill starts just off its home switches (the emulator's --profile)."""
-    import re
-
-    from console.profile import resolve_profile_path
-    text = resolve_profile_path("lc30a").read_text()
-    for axis, start in NEAR_HOME.items():
-        text = re.sub(rf"(\[sim\.axes\.{axis}\][^\[]*?)^start = [^\n]*", rf"\g<1>start = {start}", text,
-                      flags=re.S | re.M)
-    path = tmp_path / "lc30a-near-home.toml"
-    path.write_text(text)
-    return str(path)
-
-
 def fast_homing(profile):
     """Homing that latches quickly (host side only: the card does not know homing speeds)."""
     import dataclasses

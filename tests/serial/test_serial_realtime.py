@@ -7,7 +7,8 @@ import sys
 
 import pytest
 
-from serial_helpers import NEAR_HOME, fast_homing, stop_process, write_near_home_profile
+from near_home import NEAR_HOME, write_near_home_profile
+from serial_helpers import fast_homing, stop_process
 
 from console.engine import TaskState as S
 from console.engine import connect

@@ -18,7 +18,8 @@ import subprocess
 import sys
 
 import pytest
-from serial_helpers import fast_homing, stop_process, write_near_home_profile
+from near_home import write_near_home_profile
+from serial_helpers import fast_homing, stop_process
 from soak_runner import Soak, run_sequence
 
 from console.cards.serial import SerialCard

@@ -46,6 +46,8 @@ class FrameGaps:
         self._last_s: float | None = None
         self._slot = 0
         self._warned_at_s: float | None = None
+        self._key = (None, None, 0)           # (state, auto_state, slot) of the last sent(): no hashing per frame
+        self._status_ms: tuple | None = None  # status_ms(), until a figure changes
 
     def pause(self) -> None:
         """The clock stops on purpose (the virtual client between two sleep() calls): no gap across it."""
@@ -53,21 +55,30 @@ class FrameGaps:
 
     def new_run(self) -> None:
         self.run_max_s = 0.0
+        self._status_ms = None
 
     def sent(self, state, auto_state) -> float:
         """A frame went out now. Returns the gap (s) when it is to be warned about, else 0.0."""
         now = self.clock()
         last, began = self._last_s, self._slot
-        slot = _SLOT.get((state, auto_state))
-        self._last_s, self._slot = now, slot if slot is not None else _SLOT[(state, AutoState.NONE)]
+        key = self._key
+        if state is key[0] and auto_state is key[1]:
+            slot = key[2]
+        else:
+            slot = _SLOT.get((state, auto_state))
+            slot = slot if slot is not None else _SLOT[(state, AutoState.NONE)]
+            self._key = (state, auto_state, slot)
+        self._last_s, self._slot = now, slot
         if last is None:
             return 0.0
         gap = now - last
         if gap > self.run_max_s:
             self.run_max_s = gap
             self.max_s = max(self.max_s, gap)
+            self._status_ms = None
         if gap > self.by_state_s[began]:
             self.by_state_s[began] = gap
+            self._status_ms = None
         if self.warn_above_s is None or gap <= self.warn_above_s:
             return 0.0
         self.warnings += 1
@@ -84,6 +95,13 @@ class FrameGaps:
         self.held_back = 0
         return (f"frame gap {gap_s * 1e3:.1f} ms in {self.began_in}: above half the card's watchdog "
                 f"({self.warn_above_s * 2e3:.0f} ms){more}")
+
+    def status_ms(self) -> tuple:
+        """(longest ms, longest this run ms, *by_state_ms()): the status vector's part, rebuilt on a change."""
+        out = self._status_ms
+        if out is None:
+            out = self._status_ms = (self.max_s * 1e3, self.run_max_s * 1e3, *self.by_state_ms())
+        return out
 
     def by_state_ms(self) -> list[float]:
         """Longest gap begun in each state, ms, in GAP_LABELS order (0: no gap measured there)."""

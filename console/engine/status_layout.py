@@ -42,7 +42,6 @@ def values(eng) -> tuple:
     trim, act, ref, path, ferr, dac, homed, wo = (eng.pitch.trim, eng.actual, eng.ref, eng.path_ref, eng.ferr,
                                                   eng.dac, eng.homed, eng.work_offset)
     t0, t1, t2 = eng.table_pos
-    gaps = eng.frame_gaps
     return (eng.sample, eng.time_s, STATE_INDEX[eng.state], AUTO_INDEX[eng.auto_state], eng.enabled,
             homed[0], homed[1], homed[2],
             act[0] - (ref[0] - path[0]) - trim[0], act[1] - (ref[1] - path[1]) - trim[1],
@@ -51,7 +50,7 @@ def values(eng) -> tuple:
             NAN if t0 is None else t0, NAN if t1 is None else t1, NAN if t2 is None else t2,
             eng.feed_override, eng.rapid_override, eng.single_block, line, block, total, feed_cmd,
             eng.feed_actual, to_go, eng.spindle_rpm, eng.spindle_dir, eng.text_gen, eng.estop_input,
-            1.0 / eng.period_s, gaps.max_s * 1e3, gaps.run_max_s * 1e3, *gaps.by_state_ms())
+            1.0 / eng.period_s, *eng.frame_gaps.status_ms())
 
 
 def pack(eng, vec: np.ndarray) -> None:

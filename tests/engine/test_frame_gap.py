@@ -110,3 +110,22 @@ def test_a_slow_command_between_two_samples_is_warned_naming_the_task_state():
         assert client.status().max_frame_gap_ms == pytest.approx(30.0)
     finally:
         client.close()
+
+
+def test_the_status_figures_follow_every_new_longest_gap():
+    """status_ms() is cached between changes: a longer gap, in the run or in one state, shows at once."""
+    clock = FakeClock()
+    gaps = FrameGaps(None, clock)
+    _sent(gaps, clock, 0.0, S.IDLE)
+    _sent(gaps, clock, 0.004, S.IDLE)
+    first = gaps.status_ms()
+    assert first[:2] == (pytest.approx(4.0), pytest.approx(4.0)) and gaps.status_ms() is first
+    _sent(gaps, clock, 0.003, S.JOG)                  # shorter: nothing changes
+    assert gaps.status_ms() is first
+    _sent(gaps, clock, 0.002, S.JOG)                  # the first gap begun in JOG: that state's figure
+    assert gaps_by_label(gaps.status_ms()[2:]) == {"IDLE": pytest.approx(4.0), "JOG": pytest.approx(2.0)}
+    gaps.new_run()
+    assert gaps.status_ms()[1] == 0.0
+    _sent(gaps, clock, 0.009, S.JOG)
+    assert gaps.status_ms()[:2] == (pytest.approx(9.0), pytest.approx(9.0))
+    assert len(gaps.status_ms()) == 2 + len(GAP_LABELS)

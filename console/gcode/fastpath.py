@@ -41,7 +41,9 @@ class FastPath:
         plain = columns.plain & (np.isnan(g) | (g == 0) | (g == 1) | (g == 2) | (g == 3))
         self.n_lines = n_lines
         self.breaks = np.flatnonzero(~plain)     # indices of lines the interpreter must read
-        self.slow_until = n_lines if uses_language(data) else 0   # parameters, O-words: all interpreter
+        # parameters, O-words: all interpreter. Only lines the lexer did not read can hold them ('#', 'O', 'M')
+        odd = columns.lines_text(data, np.flatnonzero(~columns.plain))
+        self.slow_until = n_lines if uses_language(odd) else 0
 
     def run_from(self, i: int) -> int:
         """Decode plain lines from i on while they last; return the index of the next line to interpret."""

@@ -36,6 +36,13 @@ _ONLY_NUMBERS = bytes(b if _IS_NUMBER[b] else 32 for b in range(256))    # trans
 class Columns:
     plain: np.ndarray               # (lines,) bool
     values: dict[str, np.ndarray]   # letter -> (lines,) float64, NaN where the word is absent
+    newlines: np.ndarray            # byte offset of each \n (line k ends at newlines[k])
+
+    def lines_text(self, data: bytes, which: np.ndarray) -> bytes:
+        """The lines `which` (indices) of data, each ending in \n."""
+        ends = np.r_[self.newlines, len(data)]
+        starts = np.r_[0, self.newlines + 1]
+        return b"\n".join(data[starts[k]:ends[k]] for k in which.tolist()) + b"\n"
 
 
 def lex_columns(data: bytes, n_lines: int) -> Columns:
@@ -43,19 +50,18 @@ def lex_columns(data: bytes, n_lines: int) -> Columns:
     raw = np.frombuffer(data, dtype=np.uint8)
     n = len(raw)
     cls = _CLASS[raw]
-    newlines = np.flatnonzero(cls == 6)
+    is_newline = cls == 6
+    newlines = np.flatnonzero(is_newline)
+    line_of = np.cumsum(is_newline, dtype=np.int32 if n < 2**31 else np.int64)   # the line of each byte but \n
     plain = np.ones(n_lines + 1, dtype=bool)
-    bad = np.flatnonzero(cls == 0)
-    if len(bad):
-        plain[np.searchsorted(newlines, bad)] = False
+    plain[line_of[cls == 0]] = False
     starts = np.flatnonzero(cls == 5)
-    tok_line = np.searchsorted(newlines, starts)
+    tok_line = line_of[starts]
     is_num = _IS_NUMBER[raw]
     run_starts = np.flatnonzero(is_num & ~np.concatenate(([False], is_num[:-1])))
     # a run of number characters that does not follow a letter ("X 1", "1 G1") is for the interpreter
     stray = run_starts[(run_starts == 0) | (cls[np.maximum(run_starts - 1, 0)] != 5)]
-    if len(stray):
-        plain[np.searchsorted(newlines, stray)] = False
+    plain[line_of[stray]] = False
     a = starts + 1
     has_run = is_num[np.minimum(a, n - 1)] & (a < n) if n else np.zeros(0, dtype=bool)
     plain[tok_line[~has_run]] = False                # a letter with no number right after it
@@ -67,7 +73,7 @@ def lex_columns(data: bytes, n_lines: int) -> Columns:
     values, parsed = _parse_all(numbers, len(run_starts), run_of)
     plain[tok_line[good[~parsed]]] = False
     keep = good[parsed]
-    return Columns(plain[:n_lines], _scatter(values[parsed], tok_line[keep], tok_col[keep], n_lines))
+    return Columns(plain[:n_lines], _scatter(values[parsed], tok_line[keep], tok_col[keep], n_lines), newlines)
 
 
 def _check_words(plain, tok_line, tok_col, n_lines) -> None:

@@ -1,16 +1,23 @@
-"""Engine events and status changes as messages for the operator: severity, summaries, explanations.
+"""Engine events, replies and status changes as messages for the operator: severity, summaries, explanations.
 
-No Textual here. Homing reports are gathered into one line when homing ends
+No Textual here. A refused command says why; a state change (run, hold, single
+block wait) gets a line, so the newest line never describes a state that passed. Homing reports are gathered into one line when homing ends
 (at 80x24 the log shows the newest lines only); a jog that a soft limit stops
 says so; loop overruns are explained once and again only when they climb.
 """
 
 from __future__ import annotations
 
-from console.engine.api import Status, TaskState
+import os
+
+from console.engine.api import AutoState, Status, TaskState
 from console.profile import AXES
 
 OVERRUN_NOTE_STEP = 10      # explain again after this many more overruns
+REPLY_NOTES = {"machine_on": "machine on: amps enabled; H homes all axes",
+               "machine_off": "machine off: amps disabled",
+               "estop_reset": "E-stop reset: F2 turns the machine on",
+               "reset": "fault reset: F2 turns the machine on"}
 
 
 class EngineNotes:
@@ -26,6 +33,29 @@ class EngineNotes:
         if event.kind == "homed":
             self.homed_reports.append(event.text)
         return [(f"{event.kind}: {event.text}", severity)]
+
+    def on_reply(self, reply) -> list[tuple[str, str]]:
+        """A refused command says why; the machine commands that succeeded say what they did."""
+        if not reply.ack.ok:
+            return [(f"{reply.name} refused: {reply.ack.reason}", "error")]
+        text = REPLY_NOTES.get(reply.name)
+        return [(text, "information")] if text else []
+
+    def on_transition(self, old, new, status: Status, program_path: str) -> list[tuple[str, str]]:
+        """(state, auto_state, ...) changed: a message, so the newest line never describes a state that passed."""
+        if old is None:
+            return []
+        was_state, was_auto = old[0], old[1]
+        state, auto = new[0], new[1]
+        if state == TaskState.AUTO and auto == AutoState.RUNNING and (
+                was_state != TaskState.AUTO or was_auto != AutoState.RUNNING):
+            return [(f"running {os.path.basename(program_path)} from line {status.line or 1}"
+                     + (" (single block: T steps, R runs on)" if status.single_block else ""), "information")]
+        if state == TaskState.AUTO and auto == AutoState.HELD and was_auto != AutoState.HELD:
+            return [(f"feed hold at line {status.line}: S or R resumes, Esc stops", "warning")]
+        if state == TaskState.AUTO and auto == AutoState.STEP_WAIT and was_auto != AutoState.STEP_WAIT:
+            return [(f"single block: waiting (line {status.line}); T steps one more, R runs on", "information")]
+        return []
 
     def on_status(self, status: Status) -> list[tuple[str, str]]:
         out = []

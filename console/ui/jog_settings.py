@@ -64,3 +64,10 @@ def override_up(current: float) -> float:
 
 def override_down(current: float) -> float:
     return max(0.0, round(current - OVERRIDE_STEP, 2))
+
+
+def jog_line(jog: JogSettings, profile, homed) -> str:
+    """The DRO's jog line: selected axis, increment, speed with its unit, the unhomed limit when it applies."""
+    unit = profile.unit_name
+    unhomed = f" (unhomed \u2264{profile.jog_unhomed_feed:g})" if not all(homed) else ""
+    return f"[{jog.axis.upper()}] jog {jog.increment_label(unit)} @{jog.speed_per_min:g} {unit}/min{unhomed}"

@@ -56,10 +56,10 @@ def main_bindings() -> list[Binding]:
     return keys
 
 
-# action name -> rules.py rule name, for check_action and the refusal shown on a forbidden key
-ACTION_RULES = {
-    "open_program": "open_program", "reload_program": "reload_program", "run": "run", "step": "step",
-    "pause": "pause", "resume": "resume", "home_all": "home_all", "home_selected": "home_selected",
-    "reset_fault": "reset_fault", "mdi": "mdi", "touch_off": "touch_off", "jog": "jog",
-    "jog_rapid": "jog_rapid", "predict": "predict", "calibrate": "calibrate",
-}
+def by_key(bindings) -> dict[str, list[Binding]]:
+    """Each key (a binding's comma list split) -> the bindings on it: what a refused key says."""
+    out: dict[str, list[Binding]] = {}
+    for binding in bindings:
+        for key in binding.key.split(","):
+            out.setdefault(key.strip(), []).append(binding)
+    return out

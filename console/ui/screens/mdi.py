@@ -81,7 +81,7 @@ class MdiScreen(ModalScreen[None]):
         self._problem("")
         self.main.link.send("mdi", blocks=program.blocks)
         self.main.say(f"MDI: {text}")
-        self.main._update_jog_text()  # the modal codes shown under the DRO
+        self.main.update_jog_text()  # the modal codes shown under the DRO
 
     def on_option_list_option_selected(self, event: OptionList.OptionSelected) -> None:
         self.query_one(Input).value = str(event.option.prompt)

@@ -104,15 +104,16 @@ def decode_file(path, profile, dialect: str | None = None, *, start=(0.0, 0.0, 0
 
 
 def run_lines(interp: Interp, lines: list[str], max_errors: int, progress, data: bytes | None,
-              marks: TapeMarks = TapeMarks(None, None), program_dir=None) -> list[str]:
+              marks: TapeMarks = TapeMarks(None, None), program_dir=None, control: bool = True) -> list[str]:
     """Feed the lines to the interpreter (through the fast path where it applies), then end-of-program checks.
 
     A program with O-words or M98/M99 runs through console.gcode.flow, which says which line comes next.
+    control=False: the caller has checked there are none (the streaming decoder, chunk by chunk).
     Returns the lines the no-motion check reads: all of them, or with O-words only those that ran.
     """
     from console.gcode.fastpath import FastPath
     total = len(lines)
-    flow = Flow.of(interp, lines, program_dir)
+    flow = Flow.of(interp, lines, program_dir) if control else None
     fastpath = FastPath(interp, data, total) if data is not None and flow is None else None
     i = 0
     closed = False                       # by the closing %: an end, as M2 (LinuxCNC)

@@ -63,6 +63,7 @@ class ProgramSource:
         self.last_block = -1
         self.carries_spindle = "spindle_dir" in (blocks.dtype.names or ())
         self.auto_state = AutoState.RUNNING
+        self._planner_state, self._mapped = None, AutoState.RUNNING
         eng.apply_overrides(self)
 
     def numbers(self) -> tuple:
@@ -102,7 +103,11 @@ class ProgramSource:
             self.last_block = p.block_index
             eng.emit("block", f"block {p.block_index + self.first_block} line {p.line}",
                      block=int(p.block_index + self.first_block), line=int(p.line))
-        state = PLANNER_TO_AUTO.get(getattr(p.state, "name", str(p.state)), AutoState.RUNNING)
+        planner_state = p.state
+        if planner_state is not self._planner_state:  # mapped once per change, not per sample
+            self._planner_state = planner_state
+            self._mapped = PLANNER_TO_AUTO.get(getattr(planner_state, "name", str(planner_state)), AutoState.RUNNING)
+        state = self._mapped
         if more and state != self.auto_state:
             self.auto_state = state
             eng.set_state(TaskState.MDI if self.mdi else TaskState.AUTO, state)

@@ -22,15 +22,10 @@ def estimate_time_s(profile, blocks, start=(0, 0, 0), dialect=None) -> float:
     """
     p = MotionParams(profile, dialect)
     blocks = as_block_array(blocks)
-    if len(blocks) and blends(p, blocks) and not _takeups(p):
+    if len(blocks) and blends(p, blocks):
         start = tuple(float(v) for v in start)
         return round(blended_samples(p, blocks, start)) * profile.period_s
     return count_samples(profile, blocks, start, dialect) * profile.period_s
-
-
-def _takeups(params) -> bool:
-    """Backlash takeup moves (stops inside a blended run): the estimate runs the planner for them."""
-    return params.mode == "takeup" and any(b > 0 for b in params.backlash)
 
 
 def count_samples(profile, blocks, start=(0.0, 0.0, 0.0), dialect=None, *, fast: bool = True) -> int:

@@ -25,20 +25,21 @@ from console.motion.blend import end_tangent, start_tangent
 from console.motion.estimate_fast import dwell_samples, plan_counts
 from console.motion.lookahead import G64, PLAN_SHARE
 from console.motion.path import path_of
+from console.motion.stream import LOOKAHEAD_BLOCKS, arc_pieces, takeup_op
 from console.motion.trapezoid import MIN_DELTA_BLU
 
 _BREAKS = (Kind.DWELL, Kind.SPINDLE, Kind.COOLANT, Kind.TOOL_CHANGE, Kind.STOP, Kind.OPTIONAL_STOP, Kind.END)
 
 
-def blended_samples(params, blocks, start, takeup_rows=None) -> float:
+def blended_samples(params, blocks, start) -> float:
     """Samples an uninterrupted run of `blocks` takes (float: a sum of continuous piece times)."""
     mv = _moves(params, blocks, start)
     total = float(mv["dwell"])
     if mv["n"] == 0:
         return total
-    if takeup_rows is not None:                   # samples of takeup moves per motion block: stops
-        total += float(takeup_rows.sum())
-        mv["brk"] |= takeup_rows[mv["rows"]] > 0
+    if params.mode == "takeup" and any(b > 0 for b in params.backlash):
+        mv, takeup = _with_takeups(params, blocks, mv)
+        total += takeup
     exact = mv["mode"] == 0
     if exact.any():
         total += float(plan_counts(np.where(exact, mv["lblu"], 0.0), mv["rate"], params.acl_blu,
@@ -94,7 +95,7 @@ def _moves(params, blocks, start) -> dict:
     chg = np.ones(len(kept_at), dtype=bool)
     chg[1:] = (mode_k[1:] != mode_k[:-1]) | (tol_k[1:] != tol_k[:-1])
     rate = _rates_of(params, mkind, blocks, midx, d, length, arcs, kept_at)
-    return {"n": len(kept_at), "rows": kept_at, "starts": starts[kept_at], "ends": mend[kept_at], "d": d[kept_at],
+    return {"n": len(kept_at), "raw": midx[kept_at], "starts": starts[kept_at], "ends": mend[kept_at], "d": d[kept_at],
             "length": length[kept_at], "lblu": length[kept_at] / params.blu, "rate": rate,
             "rapid": mkind[kept_at] == int(Kind.RAPID), "mode": mode_k, "tol": tol_k,
             "brk": brk_k | chg, "arcs": {i: arcs[int(k)] for i, k in enumerate(kept_at) if int(k) in arcs},
@@ -118,6 +119,84 @@ def _rates_of(params, mkind, blocks, midx, d, length, arcs, kept_at) -> np.ndarr
     for i in np.flatnonzero(kinds == int(Kind.ARC)):
         rate[i] = params.rate_blu(params.feed_for(int(Kind.ARC), float(feed[i]), arcs[int(k[i])]))
     return rate
+
+
+def _with_takeups(params, blocks, mv):
+    """(moves cut where takeup moves stop the run, their samples): the op stream's takeups, as arrays.
+
+    As OpStream: an arc is cut where an axis with backlash reverses (stream.arc_pieces); before
+    each piece TakeupTracker's rule decides on a takeup: an axis whose first direction (an idle
+    axis: the next move's, Fig. 3.8, on a block's first piece) differs from its last one. A
+    takeup ends the run; its own samples are its trapezoid's, from the axes whose offset moves.
+    """
+    n = mv["n"]
+    dcos = mv["d"] / np.where(mv["length"] > 0, mv["length"], 1.0)[:, None]
+    sdir = np.where(dcos > 1e-12, 1, np.where(dcos < -1e-12, -1, 0))
+    arcs = mv["arcs"]
+    count = np.ones(n, dtype=np.int64)
+    cut = {k: arc_pieces(path, params.backlash) for k, path in arcs.items()}
+    for k, pieces in cut.items():
+        count[k] = len(pieces)
+        sdir[k] = arcs[k].axis_dirs()[0]
+    rows = np.repeat(np.arange(n), count)
+    at = np.cumsum(count) - count                   # each move's first piece
+    first = np.zeros(len(rows), dtype=bool)
+    first[at] = True
+    d0, d1 = sdir[rows].copy(), sdir[rows].copy()
+    paths = {}
+    for k, pieces in cut.items():
+        for i, pc in enumerate(pieces):
+            paths[int(at[k]) + i] = pc
+            d0[at[k] + i], d1[at[k] + i] = pc.axis_dirs()
+    after = _lookahead(blocks, mv["raw"], sdir)
+    eff = np.where((d0 == 0) & first[:, None], after[rows], d0)
+    # the tracker's last direction per axis: the latest non-zero of (start, end) of every piece before
+    seq = np.empty((2 * len(rows) + 1, 3), dtype=np.int64)
+    seq[0], seq[1::2], seq[2::2] = 1, eff, d1
+    last = _ffill(seq)[0:-1:2]
+    has_bl = np.asarray(params.backlash) > 0
+    take = (eff != 0) & (eff != last) & has_bl
+    any_take = take.any(axis=1)
+    # the offset moves on an axis only where its previous takeup went the other way
+    tk = np.empty((len(rows) + 1, 3), dtype=np.int64)
+    tk[0], tk[1:] = 1, np.where(take, eff, 0)
+    moved = take & (eff != _ffill(tk)[:-1])
+    subset = moved[:, 0] * 1 + moved[:, 1] * 2 + moved[:, 2] * 4
+    samples = int(_takeup_costs(params)[subset[any_take]].sum())
+    out = {key: (val[rows] if isinstance(val, np.ndarray) else val) for key, val in mv.items()}
+    out.update(n=len(rows), brk=any_take | (first & mv["brk"][rows]), arcs=paths)
+    out["length"] = out["length"].copy()
+    for j, pc in paths.items():
+        out["length"][j] = pc.length
+    out["lblu"] = out["length"] / params.blu
+    return out, samples
+
+
+def _ffill(seq):
+    """Each row's latest non-zero value per column (rows before the first non-zero keep theirs)."""
+    idx = np.where(seq != 0, np.arange(len(seq))[:, None], 0)
+    return np.take_along_axis(seq, np.maximum.accumulate(idx, axis=0), axis=0)
+
+
+def _takeup_costs(params):
+    """Samples of a takeup move by the axes whose offset moves (bit 0 x, 1 y, 2 z)."""
+    cost = np.zeros(8, dtype=np.int64)
+    for sub in range(1, 8):
+        to = tuple(-params.backlash[i] if sub >> i & 1 else 0.0 for i in range(3))
+        trap = takeup_op(params, 0, 0, ((0.0, 0.0, 0.0), to), 0.0).trap(params.acl_blu, params.dcl_blu)
+        cost[sub] = trap.samples if trap is not None else 0
+    return cost
+
+
+def _lookahead(blocks, raw, sdir):
+    """OpStream._lookahead_dirs per move: the next move's first directions within LOOKAHEAD_BLOCKS, no M0/M2 between."""
+    kind = np.asarray(blocks["kind"]).astype(np.int64)
+    stops = np.cumsum((kind == int(Kind.END)) | (kind == int(Kind.STOP)))
+    out = np.zeros_like(sdir)
+    if len(raw) > 1:
+        ok = (raw[1:] - raw[:-1] <= LOOKAHEAD_BLOCKS) & (stops[raw[1:] - 1] == stops[raw[:-1]])
+        out[:-1] = np.where(ok[:, None], sdir[1:], 0)
+    return out
 
 
 def _path_modes(params, blocks, kind):

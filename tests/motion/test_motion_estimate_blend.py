@@ -25,12 +25,13 @@ def _check(prof, blocks, start, n_moves):
     return est, exact
 
 
+@pytest.mark.parametrize("backlash", ["none", "takeup"])
 @pytest.mark.parametrize("name", ["bench-mill-mm", "lc30a"])
 @pytest.mark.parametrize("mode", ["G64", "G61"])
-@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 @given(moves=moves, tol=st.floats(0.002, 0.1))
-def test_random_blended_programs_estimate_within_tolerance(name, mode, moves, tol):
-    prof = limited_profile(name=name, mode=mode, tol=0.05)
+def test_random_blended_programs_estimate_within_tolerance(name, mode, backlash, moves, tol):
+    prof = limited_profile(name=name, mode=mode, tol=0.05, backlash=backlash)
     blocks, _ = build(moves, tol)
     if mode == "G61":
         blocks = blocks[1:]                                  # the profile's G61, not the program's G64
@@ -48,10 +49,10 @@ def _zigzag(n, step_mm, z_mm, feed, seed=3):
     return out
 
 
-@pytest.mark.parametrize("offset", [False, True])
-def test_long_zigzag_with_stops_is_within_the_relative_tolerance(offset):
-    """Many runs (a dwell and a spindle event cut the program) of short segments turning tens of degrees."""
-    prof = limited_profile(tol=0.02, backlash="offset" if offset else "none")
+@pytest.mark.parametrize("backlash", ["none", "offset", "takeup"])
+def test_long_zigzag_with_stops_is_within_the_relative_tolerance(backlash):
+    """Many runs (a dwell, a spindle event, takeups cut the program) of short segments turning tens of degrees."""
+    prof = limited_profile(tol=0.02, backlash=backlash)
     segs = _zigzag(600, 0.15, 0.08, 3000.0)
     blocks = [mode_block(1, 64.0, p=0.02)] + segs[:200] + [Block(Kind.DWELL, 900, p=0.05)] + segs[200:400] \
         + [Block(Kind.SPINDLE, 901, p=1000.0, direction=1)] + segs[400:]

@@ -5,7 +5,7 @@ from __future__ import annotations
 from console.gcode.arcs import PLANE_AXES, PLANE_OFFSETS, centre_r, centre_unsigned, check_ijk
 from console.gcode.block import CYCLES, Block, collect, uses
 from console.gcode.canon import Kind
-from console.gcode import cutter_comp, offsets, polar, tool_words
+from console.gcode import cutter_comp, offsets, polar, rotary, tool_words
 from console.gcode.cycles import run_cycle
 from console.gcode.errors import BlockError, GcodeError
 from console.gcode.lexer import lex_line
@@ -118,6 +118,7 @@ class Interp:
         self.prev_motion = st.motion
         nonmodal = block.gcode(0)
         self.check(st, block, motion, nonmodal)
+        rotary.track(self, st, block, motion, line, warns)
         if st.comp is not None or 7 in g:  # records wait behind the move cutter compensation holds back
             out = cutter_comp.QueueSink(st, out)
         if "F" in w:
@@ -221,8 +222,8 @@ class Interp:
                                             "G80 or no motion mode is active")
         if nonmodal == 40 and "P" not in w:
             raise BlockError("E028", block.g[0][1], "G4 dwell needs a P word: the time in seconds")
-        if nonmodal == 920 and not block.has_axes():
-            raise BlockError("E029", block.g[0][1], "G92 needs at least one of X, Y, Z")
+        if nonmodal == 920 and not block.has_axes() and not any(k in w for k in "ABC"):
+            raise BlockError("E029", block.g[0][1], "G92 needs at least one of X, Y, Z (or A, B, C)")
         if nonmodal == 530 and st.comp is not None:
             raise BlockError("E066", block.g[0][1], "G53 with cutter radius compensation on: G40 first")
         if nonmodal == 530:

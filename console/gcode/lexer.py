@@ -12,8 +12,8 @@ from console.gcode.expr import read_parameter_ref, read_real_value
 
 # ngc: explicit decimals; rs274d: optional sign, digits with the decimal point implied (or explicit)
 _NUMBER = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)")
-LETTERS = frozenset("GMFSTNPQRLXYZIJKHD@^")         # @ ^: polar distance and angle
-OTHER_AXES = frozenset("ABCUVW")
+LETTERS = frozenset("GMFSTNPQRLXYZIJKHD@^ABC")      # @ ^: polar distance and angle; A B C: rotary.py
+OTHER_AXES = frozenset("UVW")
 LENGTH_LETTERS = frozenset("XYZIJKRQ@")
 
 

@@ -33,6 +33,10 @@ class ModalState:
     sample_used: tuple = ()          # (tool, col, letter) of rs274 sample tools used so far (W012 once each)
     tlo: Vec3 = ZERO                 # tool length offset in effect (G43...), machine units
     pos: Vec3 = ZERO                 # machine coordinates, machine units
+    rotary_deg: Vec3 = ZERO          # A, B, C (degrees, G92 included): tracked, never moved (console/gcode/rotary.py)
+    rotary_g92: Vec3 = ZERO          # G92 A B C offsets in effect, and what G92.3 restores
+    rotary_g92_saved: Vec3 = ZERO
+    rotary_warned: tuple = ()        # the rotary letters that got their W005
     coord_offsets: tuple[Vec3, ...] = field(default_factory=lambda: (ZERO,) * COORD_SYSTEMS)
     coord_rotations: tuple[float, ...] = (0.0,) * COORD_SYSTEMS    # G10 L2 R: degrees about Z, per system
     g92: Vec3 = ZERO                 # G92 offset in effect

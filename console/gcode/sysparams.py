@@ -9,6 +9,7 @@ when read, never a made-up 0. Later features add a reader here (one line each).
 from __future__ import annotations
 
 from console.gcode.errors import BlockError
+from console.gcode.rotary import program_deg
 
 AXES9 = "XYZABCUVW"
 COORD_BASE = 5221               # G54 X; each coordinate system takes 20 numbers (G59.3 ends at 5389)
@@ -54,7 +55,7 @@ def numbered_system(n: int, interp, col: int) -> float | None:
         return None
     st = interp.state
     if 5420 <= n <= 5428:
-        return _program_position(interp, n - 5420) if n < 5423 else 0.0
+        return _program_position(interp, n - 5420) if n < 5423 else (program_deg(st, n - 5423) if n < 5426 else 0.0)
     if n == 5220:
         return float(st.coord_index + 1)
     if 5210 <= n <= 5219:

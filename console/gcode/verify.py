@@ -4,15 +4,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-import numpy as np
-
-from console.gcode.canon import Kind
 from console.gcode.errors import GcodeError
-from console.gcode.extents import geometry
+from console.gcode.measure import Measure
 from console.gcode.program import Program, decode_file
-
-AXIS_NAMES = ("X", "Y", "Z")
-LIMIT_EPS = 1e-9
 
 
 @dataclass
@@ -26,6 +20,7 @@ class VerifyReport:
     rapid_length: float
     estimated_time_s: float | None
     limit_warnings: list[GcodeError] = field(default_factory=list)
+    block_count: int | None = None          # streamed (stream_verify): the blocks were counted, not kept
 
     @property
     def ok(self) -> bool:
@@ -38,7 +33,7 @@ class VerifyReport:
     def to_json(self) -> dict:
         p = self.program
         return {"ok": self.ok, "file": self.file, "dialect": p.dialect, "units": p.units, "lines": p.lines,
-                "blocks": int(len(p.blocks)), "errors": [e.to_json() for e in p.errors],
+                "blocks": int(len(p.blocks) if self.block_count is None else self.block_count), "errors": [e.to_json() for e in p.errors],
                 "warnings": [w.to_json() for w in self.warnings],
                 "extents": {"min": self.extents_min, "max": self.extents_max},
                 "within_soft_limits": self.within_soft_limits, "feed_length": self.feed_length,
@@ -59,41 +54,20 @@ def verify_program(path, profile, dialect: str | None = None, *, progress=None, 
 
 def report_for(file: str, program: Program, profile, start=(0.0, 0.0, 0.0), *,
                estimate: bool = True) -> VerifyReport:
-    geo = geometry(program.blocks, start)
-    if len(geo.kind):
-        lo = np.minimum(geo.lo.min(axis=0), start)
-        hi = np.maximum(geo.hi.max(axis=0), start)
-    else:
-        lo = hi = np.asarray(start, dtype=np.float64)
-    limit_warnings = _soft_limits(geo, profile, program.units)
-    feed = float(geo.length[geo.kind != Kind.RAPID].sum())
-    rapid = float(geo.length[geo.kind == Kind.RAPID].sum())
+    m = Measure(profile, program.units, start)
+    m.add(program.blocks)
+    limit_warnings = m.limit_warnings()
     estimate, note = _estimate(profile, program, start) if estimate else (None, None)
     if note is not None:
         limit_warnings.append(note)
-    return VerifyReport(file, program, [float(v) for v in lo], [float(v) for v in hi], not _limit_hits(limit_warnings),
-                        feed, rapid, estimate, limit_warnings)
+    within = not limit_hits(limit_warnings) and not limit_hits(program.warnings)   # the decoder's: A/B/C moves
+    return VerifyReport(file, program, [float(v) for v in m.lo], [float(v) for v in m.hi], within,
+                        m.feed_length, m.rapid_length, estimate, limit_warnings)
 
 
-def _limit_hits(warnings: list[GcodeError]) -> bool:
+def limit_hits(warnings: list[GcodeError]) -> bool:
+    """Does any warning say a move leaves the soft limits (W005)?"""
     return any(w.code == "W005" for w in warnings)
-
-
-def _soft_limits(geo, profile, units: str) -> list[GcodeError]:
-    """One warning per axis side: the first move that leaves the soft limits."""
-    unit = "mm" if units == "mm" else "in"
-    out = []
-    for a, name in enumerate(AXIS_NAMES):
-        axis = profile.axes[name.lower()]
-        for values, limit, beyond, word in ((geo.hi[:, a], axis.soft_max, np.greater, "above"),
-                                            (geo.lo[:, a], axis.soft_min, np.less, "below")):
-            bad = np.nonzero(beyond(values, limit + (LIMIT_EPS if word == "above" else -LIMIT_EPS)))[0]
-            if len(bad):
-                i = int(bad[0])
-                out.append(GcodeError(int(geo.line[i]), 1, "W005",
-                                      f"{name} goes to {values[i]:.4f} {unit}, {word} the soft limit "
-                                      f"{limit:.4f} {unit} (machine coordinates, work offset applied)"))
-    return out
 
 
 def _estimate(profile, program: Program, start) -> tuple[float | None, GcodeError | None]:

@@ -85,7 +85,7 @@ def test_cli_json_object_and_exit_codes(capsys, tmp_path):
     assert data["dialect"] == "rs274d" and data["units"] == "inch" and data["blocks"] == 59
     assert data["extents"] == {"min": [0.0, 0.0, -0.02], "max": [1.317, 0.795, 0.5]}
     bad = tmp_path / "bad.ngc"
-    bad.write_text("G20\nG2 X1 F1\nG1 X1 Y2 A3\nM2\n")
+    bad.write_text("G20\nG2 X1 F1\nG1 X1 Y2 U3\nM2\n")
     assert main(["verify", str(bad), "--dialect", "ngc", "--json"]) == 1
     data = json.loads(capsys.readouterr().out)
     assert [(e["line"], e["col"], e["code"]) for e in data["errors"]] == [(2, 1, "E017"), (3, 10, "E012")]
@@ -135,3 +135,13 @@ def test_arc_boxes_match_dense_sampling_in_every_plane(lc30a, seed):
         p1, p2 = c[i1] + radius * np.cos(t), c[i2] + radius * np.sin(t)
         lo, hi = geo.lo[-1], geo.hi[-1]
         assert [lo[i1], hi[i1], lo[i2], hi[i2]] == pytest.approx([p1.min(), p1.max(), p2.min(), p2.max()], abs=1e-5)
+
+
+def test_rotary_moves_verify_but_leave_the_soft_limits_so_nothing_runs_them():
+    """A/B/C on an X-Y-Z machine: the path is checked and measured, and the report says it cannot run here."""
+    mm = load_profile("bench-mill-mm")
+    turning = report_for("a.ngc", decode_text("G21\nG1 F100 X5 A90\nM2\n", mm, "ngc"), mm, estimate=False)
+    assert turning.ok and not turning.within_soft_limits and turning.feed_length == pytest.approx(5.0)
+    assert [(w.line, w.code) for w in turning.warnings] == [(2, "W005")]
+    still = report_for("a.ngc", decode_text("G21\nG1 F100 X5 A0\nM2\n", mm, "ngc"), mm, estimate=False)
+    assert still.ok and still.within_soft_limits and still.warnings == []      # A0 where A stands turns nothing

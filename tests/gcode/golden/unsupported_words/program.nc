@@ -4,7 +4,7 @@ G1 O100
 G1 X#<undefined>
 G33 Z-1 K0.1
 G38.2 Z-1
-G1 A1
+G1 U1
 G1 X[1 + ]
 G5 X1 Y1 I0.5 J0 P0.5 Q0
 M62 P1

@@ -39,14 +39,7 @@ def engine_main(profile, card_spec: str, shm_name: str, conn, options: dict) -> 
         except Exception as exc:             # tell the client why, instead of a bare exit code
             conn.send((0, False, f"{type(exc).__name__}: {exc}"))
             return
-        # Real time only now: the start-up above is a CPU burst that, at SCHED_FIFO on the shared
-        # CPU, would hold off every other engine there for as long (issue 20).
-        policy, warning = ("normal (real time not requested)", "") if not options.get("realtime", True) \
-            else setup_realtime(options.get("cpu"), options.get("priority", 50))
-        if options.get("realtime", True):
-            locked = lock_memory()
-            policy += ", memory locked" if not locked else f" ({locked})"
-            warning = "; ".join(w for w in (warning, locked) if w)
+        policy, warning = _realtime(options)
         eng.policy = policy
         if warning:
             eng.emit("warning", f"engine: {warning}")
@@ -107,6 +100,20 @@ def _publish(eng, shm, text_gen) -> int:
         kind, t_s, msg, data = events.popleft()
         shm.put_event(kind, t_s, msg, data)
     return eng.text_gen
+
+
+def _realtime(options: dict) -> tuple[str, str]:
+    """(policy, warning): memory locked, then SCHED_FIFO and the CPU, as far as permitted.
+
+    Only now: the start-up is a CPU burst (locking the memory faults in every page) that, at
+    SCHED_FIFO on the shared CPU, would hold off every other engine there for as long (issue 20).
+    """
+    if not options.get("realtime", True):
+        return "normal (real time not requested)", ""
+    locked = lock_memory()
+    policy, warning = setup_realtime(options.get("cpu"), options.get("priority", 50))
+    policy += ", memory locked" if not locked else f" ({locked})"
+    return policy, "; ".join(w for w in (warning, locked) if w)
 
 
 def _loop(eng, shm, conn) -> None:

@@ -27,6 +27,7 @@ class EngineNotes:
         self.at_limit = [False, False, False]
         self.last_cmd = None
         self.overruns_noted = 0
+        self.worst_ferror = 0.0         # largest |following error| of any axis in the traces seen since start
 
     def on_event(self, event) -> list[tuple[str, str]]:
         severity = {"fault": "error", "warning": "warning"}.get(event.kind, "information")
@@ -56,6 +57,11 @@ class EngineNotes:
         if state == TaskState.AUTO and auto == AutoState.STEP_WAIT and was_auto != AutoState.STEP_WAIT:
             return [(f"single block: waiting (line {status.line}); T steps one more, R runs on", "information")]
         return []
+
+    def on_trace(self, trace) -> None:
+        """Every sample's following error passes through the trace windows (read several times a second)."""
+        if len(trace):
+            self.worst_ferror = max(self.worst_ferror, float(abs(trace["ferr"]).max()))
 
     def on_status(self, status: Status) -> list[tuple[str, str]]:
         out = []
@@ -91,12 +97,34 @@ class EngineNotes:
         if count < self.overruns_noted + (1 if not self.overruns_noted else OVERRUN_NOTE_STEP):
             return []
         self.overruns_noted = count
-        return [(overrun_note(count, self.profile), "warning")]
+        return [(overrun_note(count, self.profile) + "; " + self.within_limit(status), "warning")]
+
+    def within_limit(self, status: Status) -> str:
+        """Whether the run kept inside its following-error limit (the engine latches a fault when it does not)."""
+        p = self.profile
+        if status.fault.startswith("following error"):
+            return f"NOT within the following-error limit: {status.fault}"
+        # the limit grows with speed, min_ferror at rest to ferror at full speed (LinuxCNC's rule)
+        return (f"within the following-error limit: worst {self.worst_ferror:.4f} {p.unit_name} seen "
+                f"(limit {p.min_ferror:g} at rest .. {p.ferror:g} at full speed)")
+
+    def meaning(self, status: Status) -> str:
+        """What the overrun counter means now: how late, how often, and whether the run is within its limit."""
+        lp, period_ms = status.loop, 1000.0 / (status.loop.rate_hz or self.profile.sample_hz)
+        samples = max(status.heartbeat, 1)
+        often = (f"{lp.overruns} of {samples} samples late ({100.0 * lp.overruns / samples:.2g}%)"
+                 if lp.overruns else f"no late sample in {samples}")
+        late = (f"99 of 100 started within {lp.lateness_p99_us / 1000:.2f} ms of their time, the latest "
+                f"{lp.lateness_max_us / 1000:.2f} ms ({lp.lateness_max_us / 1000 / period_ms:.2f} periods of "
+                f"{period_ms:.2f} ms)")
+        stop = (f"{self.profile.max_overruns} late in a row, or one {self.profile.max_lateness_periods:g} periods "
+                "late, stop the machine")
+        return f"{often}; {late}; {self.within_limit(status)}; {stop}."
 
 
 def overrun_note(count: int, profile) -> str:
-    """One line for the log; the help screen (?) has the whole explanation (OVERRUN_HELP)."""
-    return f"engine: {count} late samples (ovr): each still checked; {profile.max_overruns} in a row stop; ? explains"
+    """One line for the log; the help screen (?) and the latency screen (L) explain it with the figures."""
+    return f"engine: {count} late samples (ovr): each still checked; {profile.max_overruns} in a row stop; L explains"
 
 
 OVERRUN_HELP = (

@@ -17,7 +17,7 @@ GROUPS = (
                         "continuous", "jog_slower", "jog_faster", "touch_off")),
     ("Program", ("open_program", "reload_program", "predict", "run", "step", "pause", "resume", "stop")),
     ("Feed override", ("override_up", "override_down", "feed_override")),
-    ("Dialogs", ("mdi", "calibrate", "help", "command_palette")),
+    ("Dialogs", ("mdi", "calibrate", "latency", "help", "command_palette")),
     ("View", ("cycle_view", "toggle_coords", "toggle_commanded")),
 )
 

@@ -40,6 +40,7 @@ def main_bindings() -> list[Binding]:
         Binding("equals_sign,plus", "override_up", "Feed +10%", show=False, id="override_up"),
         Binding("minus", "override_down", "Feed -10%", show=False, id="override_down"),
         Binding("f9", "calibrate", "Calibrate", show=False, id="calibrate"),
+        Binding("l", "latency", "Latency: loop figures, latency test", show=False, id="latency"),
     ]
     for axis in "xyz":
         keys.append(Binding(axis, f"select_axis('{axis}')", f"Select {axis.upper()}", show=False,

@@ -157,6 +157,13 @@ def _calibrate(status: Status, _p) -> str:
     return ""
 
 
+def _latency(status: Status, _p) -> str:
+    """The test runs a second engine beside the console's: only with the amps off, so no axis can move."""
+    if status.state not in (TaskState.ESTOP, TaskState.OFF, TaskState.FAULT) and status.engine_alive:
+        return "the machine is on: F2 turns it off first (the test shares the CPU with the engine)"
+    return ""
+
+
 def _always(_s, _p) -> str:
     return ""
 
@@ -166,6 +173,6 @@ _RULES = {
     "mdi": _manual, "touch_off": _manual,
     "run": _run, "step": _step, "pause": _pause, "resume": _resume,
     "open_program": _load, "reload_program": _reload, "reset_fault": _reset, "predict": _predict,
-    "calibrate": _calibrate,
+    "calibrate": _calibrate, "latency_test": _latency,
     "stop": _always,
 }

@@ -169,6 +169,7 @@ class MainScreen(Screen):
         if snap.trace_generation != self._trace_generation:
             self._trace_generation = snap.trace_generation
             self.query_one(FerrorPlot).show(snap.trace)
+            self.notes.on_trace(snap.trace)
 
     def _on_engine_event(self, event) -> None:
         if event.kind in ("block", "ack"):
@@ -357,6 +358,9 @@ class MainScreen(Screen):
     def action_calibrate(self) -> None:
         # on return: the jog speed and the part program go back to the engine
         self._from_calibrate = dialogs.calibrate(self)
+
+    def action_latency(self) -> None:
+        dialogs.latency_test(self)
 
     def action_help(self) -> None:
         dialogs.help_keys(self)

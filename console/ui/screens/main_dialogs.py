@@ -39,6 +39,11 @@ def calibrate(screen) -> bool:
     return True
 
 
+def latency_test(screen) -> None:
+    from console.ui.screens.latency import LatencyScreen
+    screen.app.push_screen(LatencyScreen(screen))
+
+
 def help_keys(screen) -> None:
     from console.ui.screens.help import HelpScreen
     screen.app.push_screen(HelpScreen(screen.app.all_bindings()))

@@ -130,6 +130,8 @@ async def test_help_lists_every_key_by_its_printed_name_grouped(setup):
             assert raw not in text
         for group in ("Machine", "Homing and jog", "Program", "Feed override", "Dialogs", "View"):
             assert group in text
+        now = str(app.screen.query_one("#help-loop-now").render())      # the overrun counter with its figures
+        assert "no late sample in" in now and "within the following-error limit" in now
         await pilot.press("escape")
         await pilot.pause()
         assert app.screen is app.main

@@ -20,9 +20,10 @@ INTRO = ("Keys as in LinuxCNC AXIS. A refused key says why in the message line. 
 class HelpScreen(ModalScreen[None]):
     BINDINGS = [Binding("escape,question_mark,q", "close", "Close")]
 
-    def __init__(self, bindings):
+    def __init__(self, bindings, loop_now: str = ""):
         super().__init__()
         self.bindings = list(bindings)
+        self.loop_now = loop_now          # the overrun counter's meaning with today's figures (L has it live)
 
     def compose(self) -> ComposeResult:
         with VerticalScroll(id="help"):
@@ -30,6 +31,8 @@ class HelpScreen(ModalScreen[None]):
             self.table = help_table(self.bindings)
             yield Static(self.table, id="help-keys")
             yield Static(Text(OVERRUN_HELP), id="help-overruns")
+            if self.loop_now:
+                yield Static(Text("Now: " + self.loop_now, "bold"), id="help-loop-now")
 
     def action_close(self) -> None:
         self.dismiss(None)

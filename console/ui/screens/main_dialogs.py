@@ -46,7 +46,7 @@ def latency_test(screen) -> None:
 
 def help_keys(screen) -> None:
     from console.ui.screens.help import HelpScreen
-    screen.app.push_screen(HelpScreen(screen.app.all_bindings()))
+    screen.app.push_screen(HelpScreen(screen.app.all_bindings(), screen.notes.meaning(screen.status)))
 
 
 def tool_change(screen, event) -> None:

@@ -112,17 +112,21 @@ class EngineShm:
             ctrl[TEXT_LEN] = k
         ctrl[TAIL] = n
 
-    def publish_engine(self, eng, text: bytes | None) -> None:
-        """publish() straight from the engine's numbers: one struct.pack_into under the seqlock."""
+    def publish_engine(self, eng, text: bytes | None) -> tuple:
+        """publish() straight from the engine's numbers: one struct.pack_into under the seqlock.
+
+        Returns the values published (status_layout.values).
+        """
         words = self._words
         n = words[HEAD] + 1
         words[HEAD] = n
-        self._status.pack_into(eng, self._buf, self._vec_offset)
+        published = self._status.pack_into(eng, self._buf, self._vec_offset)
         if text is not None:
             k = min(len(text), TEXT_BYTES)
             self.text[:k] = np.frombuffer(text[:k], np.uint8)
             words[TEXT_LEN] = k
         words[TAIL] = n
+        return published
 
     def stop_requested(self) -> bool:
         return self._words[STOP] != 0

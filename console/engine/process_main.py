@@ -14,7 +14,7 @@ from console.engine.ipc import ENGINE_PID, GC_COLLECTIONS, OVERRUNS, READY, Engi
 from console.engine.phases import PUBLISH
 from console.engine.rt import IdleCollector, freeze_collector, leave_realtime, lock_memory, setup_realtime, \
     wait_until
-from console.engine.status_layout import texts
+from console.engine.status_layout import LINE, texts
 
 COMMANDS_PER_SAMPLE = 4      # at most this many queued commands are handled in one sample
 COMMAND_SHARE = 0.5          # and none is started later than this fraction of the period after its start
@@ -93,8 +93,8 @@ def _publish(eng, shm, text_gen) -> int:
     text = None
     if eng.text_gen != text_gen:
         text = json.dumps(texts(eng)).encode()
-    shm.publish_engine(eng, text)
-    shm.trace.append(eng.time_s, eng.servo_ref, eng.actual, eng.ferr, eng.dac, eng.program_numbers()[0])
+    published = shm.publish_engine(eng, text)
+    shm.trace.append(eng.time_s, eng.servo_ref, eng.actual, eng.ferr, eng.dac, published[LINE])
     events = eng.events
     while events:
         kind, t_s, msg, data = events.popleft()

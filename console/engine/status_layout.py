@@ -30,6 +30,7 @@ for _name, _len in (("heartbeat", 1), ("time_s", 1), ("state", 1), ("auto_state"
     _n += _len
 VECTOR_LEN = _n
 IDX = {k: v[0] for k, v in FIELDS.items()}
+LINE = IDX["line"]
 
 
 NAN = math.nan
@@ -64,8 +65,11 @@ class StatusPacker:
     def __init__(self):
         self._pack_into = struct.Struct(f"={VECTOR_LEN}d").pack_into
 
-    def pack_into(self, eng, buf, offset: int) -> None:
-        self._pack_into(buf, offset, *values(eng))
+    def pack_into(self, eng, buf, offset: int) -> tuple:
+        """Returns the values it packed (the caller may want one: the trace's line)."""
+        v = values(eng)
+        self._pack_into(buf, offset, *v)
+        return v
 
 
 def texts(eng) -> dict:

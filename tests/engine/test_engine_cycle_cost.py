@@ -172,3 +172,26 @@ def test_under_a_memlock_cap_only_the_present_pages_are_locked(monkeypatch):
     monkeypatch.setattr(os, "geteuid", lambda: 1000)
     monkeypatch.setattr(resource, "getrlimit", lambda which: (8 << 20, 8 << 20))
     assert "not future pages" in rt.lock_memory() and libc.flags == rt.MCL_CURRENT
+
+
+def test_the_engine_process_publishes_status_trace_and_events_of_one_sample(homed):
+    """process_main._publish: the trace row carries the line the status shows; events drain into the ring."""
+    from console.engine.process_main import _publish
+    from console.gcode.canon import Block, Kind, blocks_to_array
+    program = blocks_to_array([Block(Kind.LINE, 7, end=(0.3, 0.2, -0.05), feed=18.0), Block(Kind.END, 8)])
+    assert homed.load_program(program, "p").ok and homed.run().ok
+    eng = homed.engine
+    assert homed.wait_until(lambda st: st.line == 7, 5.0)     # past any backlash takeup, on the move
+    shm = EngineShm.create(eng.profile.sample_hz)
+    try:
+        gen = _publish(eng, shm, -1)
+        assert gen == eng.text_gen and not eng.events
+        seq, vec, text = shm.snapshot()
+        status = unpack(vec, json.loads(text), seq=seq)
+        row = shm.trace.last(None, eng.profile.sample_hz)[-1]
+        assert status.line == 7 and int(row["line"]) == 7 and status.program_name == "p"
+        assert row["act"].tolist() == eng.actual and float(row["t"]) == eng.time_s
+        _, events, _ = shm.take_events(0)
+        assert any(e[0] == "block" for e in events)
+    finally:
+        shm.close()

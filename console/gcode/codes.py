@@ -40,14 +40,14 @@ MOTION = 1
 NON_MODAL = 0
 
 # M codes: number -> modal group (NIST: 4 stopping, 6 tool change, 7 spindle, 8 coolant)
-M_GROUPS: dict[int, int] = {0: 4, 1: 4, 2: 4, 30: 4, 6: 6, 61: 6, 3: 7, 4: 7, 5: 7, 7: 8, 8: 8, 9: 8}
+M_GROUPS: dict[int, int] = {0: 4, 1: 4, 2: 4, 30: 4, 6: 6, 61: 6, 3: 7, 4: 7, 5: 7, 7: 8, 8: 8, 9: 8,
+                             70: 10, 71: 10, 72: 10, 73: 10}     # 10: M70-M73 (console/gcode/modal_save.py)
 
 M_REFUSED: dict[int, str] = {
     19: "spindle orientation", 48: "override control", 49: "override control", 50: "override control",
     51: "override control", 52: "override control", 53: "override control", 60: "pallet change stop",
 62: "digital output", 63: "digital output", 64: "digital output",
     65: "digital output", 66: "wait on input", 67: "analog output", 68: "analog output",
-    70: "modal state save", 71: "modal state save", 72: "modal state restore", 73: "modal state autorestore",
     98: "subroutine call", 99: "subroutine return",
 }
 

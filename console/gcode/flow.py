@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from console.gcode import modal_save
 from console.gcode.canon import Kind
 from console.gcode.errors import BlockError, GcodeError
 from console.gcode.expr import parse_expression
@@ -242,7 +243,12 @@ class Flow:
         returned = bool(c.exprs)                       # no value: #<_value> is 0 again (as rs274)
         params.globals["_value"] = self.value(c, 0) if returned else 0.0
         params.globals["_value_returned"] = float(returned)
-        params.leave_call(frame.saved)
+        modes = params.leave_call(frame.saved)
+        if modes is not None and modes.auto:           # M73: the caller's modes come back on return / endsub
+            records: list[tuple] = []
+            modal_save.restore(self.interp.state, modes, i + 1 if src is self.main else frame.report_line,
+                               records, c.col)
+            self.interp.out.extend(records)
         self.stack.pop()
         return frame.return_to
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 from console.gcode.arcs import PLANE_AXES, PLANE_OFFSETS, centre_r, centre_unsigned, check_ijk
 from console.gcode.block import CYCLES, Block, collect, uses
 from console.gcode.canon import Kind
-from console.gcode import cutter_comp, offsets, polar, rotary, tool_words
+from console.gcode import cutter_comp, modal_save, offsets, polar, rotary, tool_words
 from console.gcode.cycles import run_cycle
 from console.gcode.errors import BlockError, GcodeError
 from console.gcode.lexer import lex_line
@@ -150,6 +150,7 @@ class Interp:
         moved = not block.axes_taken() and self.motion(st, block, motion, nonmodal, sc, line, out, warns)
         if moved:
             st.comp_exit = None
+        modal_save.run(self, st, block, line, out)
         self.stops(st, block, line, out)
 
     def comp_and_length(self, st: ModalState, block: Block, sc: float, line: int, out) -> None:

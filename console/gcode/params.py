@@ -22,6 +22,7 @@ class Params:
         self.numbered: dict[int, float] = {}         # unset numbered parameters read 0
         self.globals: dict[str, float] = {}          # #<_name>
         self.frames: list[dict[str, float]] = [{}]   # #<name>, one dict per call level
+        self.modal_saves: list = [None]                # M70/M73 state per call level (console/gcode/modal_save.py)
         self.pending: list[tuple[object, float]] = []
 
     # --- references ---
@@ -89,12 +90,15 @@ class Params:
         for k in range(1, CALL_ARGS + 1):
             self.numbered[k] = args[k - 1] if k <= len(args) else 0.0
         self.frames.append({})
+        self.modal_saves.append(None)
         return saved
 
-    def leave_call(self, saved: list[float]) -> None:
+    def leave_call(self, saved: list[float]):
+        """Back to the caller's level; returns the level's M70/M73 save (M73's is restored by the caller)."""
         for k, value in enumerate(saved, start=1):
             self.numbered[k] = value
         self.frames.pop()
+        return self.modal_saves.pop()
 
     @property
     def call_level(self) -> int:

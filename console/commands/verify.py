@@ -28,17 +28,10 @@ def add_arguments(parser) -> None:
 @guarded
 def run(args) -> int:
     profile = profile_or_exit(args.profile)
-    from console.gcode import decode_file
-    from console.gcode.verify import report_for
     machine = machine_data(profile, args.tool_table)
     bar = _ProgressBar()
     try:
-        with program_file_errors(args.file):
-            program = decode_file(args.file, profile, args.dialect, progress=bar.update,
-                                  work_offsets=work_offsets(args), machine=machine)
-        bar.close()
-        with bar.status("estimating the run time with the motion planner"):
-            report = report_for(str(args.file), program, profile, estimate=not args.no_estimate)
+        report = _verify(args, profile, machine, bar)
     finally:
         bar.close()
     if args.json:
@@ -46,6 +39,24 @@ def run(args) -> int:
     else:
         _print_report(report)
     return EXIT_OK if report.ok else EXIT_REFUSED
+
+
+def _verify(args, profile, machine, bar):
+    """Streamed in bounded memory (stream_verify); a program with O-words or M98/M99 is read whole."""
+    from console.gcode import decode_file
+    from console.gcode.stream_verify import verify_streamed
+    from console.gcode.verify import report_for
+    estimate = not args.no_estimate
+    with program_file_errors(args.file):
+        report = verify_streamed(args.file, profile, args.dialect, progress=bar.update,
+                                 work_offsets=work_offsets(args), estimate=estimate, machine=machine)
+        if report is not None:
+            return report
+        program = decode_file(args.file, profile, args.dialect, progress=bar.update,
+                              work_offsets=work_offsets(args), machine=machine)
+    bar.close()
+    with bar.status("estimating the run time with the motion planner"):
+        return report_for(str(args.file), program, profile, estimate=estimate)
 
 
 class _ProgressBar:

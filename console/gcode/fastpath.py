@@ -31,19 +31,32 @@ MIN_RUN = 4                 # shorter runs are not worth the numpy set-up
 
 
 class FastPath:
-    """Decodes runs of plain lines for an Interp; run_from() returns the first line it did not decode."""
+    """Decodes runs of plain lines for an Interp; run_from() returns the first line it did not decode.
 
-    def __init__(self, interp, data: bytes, n_lines: int):
+    data: the program's bytes, or a console.gcode.chunks.ProgramChunks (verify's streaming
+    decoder), lexed one chunk at a time as the decoder reaches it.
+    """
+
+    def __init__(self, interp, data, n_lines: int):
         self.interp = interp
+        self.n_lines = n_lines
+        self.source = data if not isinstance(data, (bytes, bytearray)) else None
+        self.base = self.end = 0                # the lexed lines [base, end)
+        self.slow_until = 0
+        if self.source is None:
+            self._lex(0, bytes(data), n_lines)
+
+    def _lex(self, base: int, data: bytes, n_lines: int) -> None:
         columns = lex_columns(data, n_lines)
         self.values = columns.values
         g = self.values["G"]
         plain = columns.plain & (np.isnan(g) | (g == 0) | (g == 1) | (g == 2) | (g == 3))
-        self.n_lines = n_lines
-        self.breaks = np.flatnonzero(~plain)     # indices of lines the interpreter must read
+        self.base, self.end = base, base + n_lines
+        self.breaks = np.flatnonzero(~plain) + base      # lines the interpreter must read
         # parameters, O-words: all interpreter. Only lines the lexer did not read can hold them ('#', 'O', 'M')
         odd = columns.lines_text(data, np.flatnonzero(~columns.plain))
-        self.slow_until = n_lines if uses_language(odd) else 0
+        if uses_language(odd):
+            self.slow_until = max(self.slow_until, self.end)
 
     def run_from(self, i: int) -> int:
         """Decode plain lines from i on while they last; return the index of the next line to interpret."""
@@ -51,8 +64,14 @@ class FastPath:
         while True:
             if i < self.slow_until or st.ended or not st.absolute or st.comp is not None or st.comp_exit is not None:
                 return i                 # cutter compensation's queue and exit move are the interpreter's
+            if self.source is not None and not self.base <= i < self.end:
+                if i >= self.n_lines:
+                    return i
+                chunk = self.source.chunk_at(i)
+                self._lex(chunk.base, chunk.data, chunk.n_lines)
+                continue
             k = np.searchsorted(self.breaks, i)
-            end = int(self.breaks[k]) if k < len(self.breaks) else self.n_lines
+            end = int(self.breaks[k]) if k < len(self.breaks) else self.end
             end = min(end, i + CHUNK_LINES)
             if end - i < MIN_RUN:
                 return i
@@ -65,9 +84,10 @@ class FastPath:
         interp, st = self.interp, self.interp.state
         sc = interp.scale(st.metric)
         n = b - a
-        words = {letter: self.values[letter][a:b] for letter in "XYZIJKRF"}
+        la, lb = a - self.base, b - self.base             # rows of the lexed chunk
+        words = {letter: self.values[letter][la:lb] for letter in "XYZIJKRF"}
         present = {letter: ~np.isnan(v) for letter, v in words.items()}
-        g_values = self.values["G"][a:b]
+        g_values = self.values["G"][la:lb]
         g = np.where(np.isnan(g_values), -1, g_values).astype(np.int64)
         first_mode = st.motion // 10 if st.motion in (0, 10, 20, 30) else -1
         mode = _ffill(g, g >= 0, first_mode)

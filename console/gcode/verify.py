@@ -32,8 +32,9 @@ class VerifyReport:
 
     def to_json(self) -> dict:
         p = self.program
+        blocks = len(p.blocks) if self.block_count is None else self.block_count
         return {"ok": self.ok, "file": self.file, "dialect": p.dialect, "units": p.units, "lines": p.lines,
-                "blocks": int(len(p.blocks) if self.block_count is None else self.block_count), "errors": [e.to_json() for e in p.errors],
+                "blocks": int(blocks), "errors": [e.to_json() for e in p.errors],
                 "warnings": [w.to_json() for w in self.warnings],
                 "extents": {"min": self.extents_min, "max": self.extents_max},
                 "within_soft_limits": self.within_soft_limits, "feed_length": self.feed_length,

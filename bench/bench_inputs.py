@@ -50,7 +50,8 @@ def measure(args: list[str]) -> dict:
     result = {"exit": proc.returncode, "wall_s": time.perf_counter() - start, "peak_rss_mb": usage.ru_maxrss / 1024}
     try:
         obj = json.loads(out)
-        result["message"] = obj.get("error") or f"{obj.get('blocks')} blocks, ok={obj.get('ok')}"
+        result["message"] = obj.get("error") or (f"{obj.get('blocks')} blocks, ok={obj.get('ok')}, "
+                                                 f"estimate {obj.get('estimated_time_s')} s")
     except ValueError:
         result["message"] = ""
     result["message"] = " / ".join(line.strip() for line in result["message"].splitlines())
@@ -66,13 +67,15 @@ def run(quick: bool = False) -> None:
     big_mb = 20 if quick else 200
     with tempfile.TemporaryDirectory(prefix="bench-inputs-") as tmp:
         tmp = Path(tmp)
-        print(f"verify --json --no-estimate on generated programs (peer: a tenth of the size), "
-              f"and refusals; peak RSS of the verifying process", flush=True)
+        print(f"verify --json (the estimate included, as a user runs it, and without) on generated programs "
+              f"(peer: a tenth of the size), and refusals; peak RSS of the verifying process (wait4); "
+              f"load avg {os.getloadavg()[0]:.1f}", flush=True)
         for mb in (big_mb // 10, big_mb):
             path = tmp / f"prog_{mb}mb.nc"
             size = write_program(path, mb * MB)
-            r = measure(["verify", str(path), "--json", "--no-estimate"])
-            _line(f"verify, {mb} MB program", size / MB, r)
+            for extra, label in (([], "verify"), (["--no-estimate"], "verify --no-estimate")):
+                r = measure(["verify", str(path), "--json", *extra])
+                _line(f"{label}, {mb} MB program", size / MB, r)
             path.unlink()
         sparse = tmp / "sparse_1gib.nc"
         with open(sparse, "wb") as f:

@@ -9,7 +9,7 @@ G_GROUPS: dict[int, int] = {
     170: 2, 180: 2, 190: 2,                                       # plane
     900: 3, 910: 3,                                               # distance mode
     901: 4, 911: 4,                                               # arc centre (IJK) distance mode
-    940: 5,                                                       # feed rate mode
+    930: 5, 940: 5, 950: 5,                                       # feed rate mode (console/gcode/feed_modes.py)
     200: 6, 210: 6,                                               # units
     400: 7, 410: 7, 420: 7, 411: 7, 421: 7,                       # cutter radius compensation
     430: 8, 431: 8, 432: 8, 490: 8,                               # tool length offset
@@ -31,7 +31,7 @@ G_REFUSED: dict[int, str] = {
     711: "lathe roughing cycle", 712: "lathe roughing cycle", 720: "lathe roughing cycle",
     740: "left-hand tapping cycle", 760: "threading cycle",
     840: "tapping cycle", 860: "boring cycle", 870: "back boring cycle",
-    880: "boring cycle", 930: "inverse-time feed mode", 950: "feed per revolution mode",
+    880: "boring cycle",
     960: "constant surface speed", 150: "polar coordinates", 160: "polar coordinates",
     53: "NURBS end", 62: "NURBS (G6.2)", 171: "UVW plane", 181: "UVW plane", 191: "UVW plane", 201: "units", 801: "canned cycle",
 }

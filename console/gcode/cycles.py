@@ -34,6 +34,8 @@ def run_cycle(interp, st, block, motion: int, sc: float, line: int, out: list, f
     if repeats > MAX_REPEATS:
         raise BlockError("E026", w["L"].col, f"L{repeats} repeats is more than {MAX_REPEATS}")
     interp.need_feed(st, block, motion)
+    if st.feed_mode == 930:
+        raise BlockError("E031", col, "canned cycles cannot run in inverse time (G93), as LinuxCNC: G94 first")
     if st.rotation_deg():
         raise BlockError("E067", col, f"canned cycle in a coordinate system turned {st.rotation_deg():g} degrees "
                                       "(G10 L2 R) is not supported here")

@@ -5,7 +5,7 @@ from __future__ import annotations
 from console.gcode.arcs import PLANE_AXES, PLANE_OFFSETS, centre_r, centre_unsigned, check_ijk
 from console.gcode.block import CYCLES, Block, collect, uses
 from console.gcode.canon import Kind
-from console.gcode import cutter_comp, modal_save, offsets, polar, rotary, tool_words
+from console.gcode import cutter_comp, feed_modes, modal_save, offsets, polar, rotary, tool_words
 from console.gcode.cycles import run_cycle
 from console.gcode.errors import BlockError, GcodeError
 from console.gcode.lexer import lex_line
@@ -121,13 +121,13 @@ class Interp:
         rotary.track(self, st, block, motion, line, warns)
         if st.comp is not None or 7 in g:  # records wait behind the move cutter compensation holds back
             out = cutter_comp.QueueSink(st, out)
-        if "F" in w:
-            st.feed_per_min = w["F"].value * sc
+        feed_modes.set_mode_and_f(st, block, sc)
         if "S" in w:
             changed = w["S"].value != st.speed_rpm
             st.speed_rpm = w["S"].value
             if changed and st.spindle_dir and 7 not in block.m:
                 out.append(_rec(Kind.SPINDLE, st, line, p=st.speed_rpm, direction=st.spindle_dir))
+        feed_modes.per_rev_rate(st)
         tool_words.select_and_change(st, block, line, out)
         if 7 in block.m:
             st.spindle_dir = {3: 1, 4: -1, 5: 0}[block.m[7][0]]
@@ -282,9 +282,10 @@ class Interp:
         return st.to_machine(prog)
 
     def need_feed(self, st: ModalState, block: Block, motion: int) -> None:
-        if st.feed_per_min <= 0.0:
-            col = block.motion_col()
-            name = {10: "G1", 20: "G2", 30: "G3"}.get(motion, f"G{motion // 10}")
+        col = block.motion_col()
+        name = {10: "G1", 20: "G2", 30: "G3"}.get(motion, f"G{motion // 10}")
+        feed_modes.check(st, block, name, col)
+        if st.feed_per_min <= 0.0 and st.feed_mode != feed_modes.INVERSE:
             raise BlockError("E016", col, f"{name} with zero feed rate: give an F word (feed per minute) first")
 
     def straight(self, st: ModalState, block: Block, motion: int, sc: float, line: int, out: list,
@@ -292,6 +293,9 @@ class Interp:
         end = self.target(st, block, sc, machine)
         if motion != 0:
             self.need_feed(st, block, motion)
+        if st.comp is not None and st.feed_mode == feed_modes.INVERSE:
+            raise BlockError("E066", block.motion_col(), "cutter radius compensation in inverse time (G93) is not "
+                                                         "supported here: G94 first")
         if st.comp is not None:
             feed = self.rapid_feed(st) if motion == 0 else st.feed_per_min
             cutter_comp.straight(self, st, motion, end, feed, line, block.motion_col(), getattr(out, "real", out))
@@ -300,7 +304,7 @@ class Interp:
             feed = self.rapid_feed(st)
             out.append(_rec(Kind.RAPID, st, line, end=end, feed=feed))
         else:
-            out.append(_rec(Kind.LINE, st, line, end=end, feed=st.feed_per_min))
+            out.append(_rec(Kind.LINE, st, line, end=end, feed=feed_modes.line_rate(st, st.pos, end)))
         st.pos = end
 
     def arc(self, st: ModalState, block: Block, motion: int, sc: float, line: int, out: list) -> None:
@@ -358,10 +362,14 @@ class Interp:
         self.need_feed(st, block, motion)
         centre = [0.0, 0.0, 0.0]
         centre[i1], centre[i2], centre[n] = c1, c2, start[n]
+        if st.comp is not None and st.feed_mode == feed_modes.INVERSE:
+            raise BlockError("E066", col, "cutter radius compensation in inverse time (G93) is not supported here: "
+                                          "G94 first")
         if st.comp is not None:
             cutter_comp.arc(self, st, end, centre, cw, turns, st.feed_per_min, line, col, getattr(out, "real", out))
             return
-        out.append(_rec(Kind.ARC, st, line, end=end, center=tuple(centre), feed=st.feed_per_min,
+        feed = feed_modes.arc_rate(st, start, end, centre, cw, turns)
+        out.append(_rec(Kind.ARC, st, line, end=end, center=tuple(centre), feed=feed,
                         direction=-1 if cw else 1, turns=turns))
         st.pos = end
 

@@ -1,7 +1,7 @@
 """M70-M73: save, invalidate and restore the modal state, per call level, as LinuxCNC documents them.
 
 What is kept (LinuxCNC's list, less what this controller has no mode for): units, plane, distance and arc-distance
-modes, coordinate system, tool length offset, retract mode, G7/G8, path control, F and S, spindle direction,
+modes, feed mode (G93/G94/G95), coordinate system, tool length offset, retract mode, G7/G8, path control, F and S, spindle direction,
 coolant. The motion mode is not restored (LinuxCNC says so). Cutter compensation is LinuxCNC's too, but turning
 it on or off from a saved state has no entry move: a restore that would change it is refused (E069).
 """
@@ -15,7 +15,7 @@ from console.gcode.records import rec as _rec
 
 GROUP = 10                              # M_GROUPS: M70-M73 share one group of their own
 FIELDS = ("metric", "plane", "absolute", "ijk_absolute", "coord_index", "tlo", "retract_r", "diameter_mode",
-          "exact_stop", "feed_per_min", "speed_rpm", "spindle_dir", "coolant")
+          "exact_stop", "feed_mode", "feed_per_rev", "feed_per_min", "speed_rpm", "spindle_dir", "coolant")
 
 
 class Saved:

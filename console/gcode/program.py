@@ -119,8 +119,7 @@ def run_lines(interp: Interp, lines: list[str], max_errors: int, progress, data:
     closed = False                       # by the closing %: an end, as M2 (LinuxCNC)
     next_report = PROGRESS_EVERY_LINES
     while i < total:
-        if fastpath is not None and not interp.state.rotation_deg() and not interp.state.diameter_mode:
-            # the fast path reads neither a turned system (G10 L2 R) nor diameter X words (G7)
+        if fastpath is not None and interp.state.plain_frame():
             i = fastpath.run_from(i)
             next_report = _report(progress, i, total, next_report)
             if i >= total:

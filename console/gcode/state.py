@@ -23,7 +23,10 @@ class ModalState:
     retract_r: bool = False          # G99 (True: back to R) / G98 (back to the start height)
     diameter_mode: bool = False      # G7 (True: X words are diameters, halved) / G8 (radius, the default)
     exact_stop: bool = False         # G61 or G61.1 (True) / G64
-    feed_per_min: float = 0.0        # machine units per minute
+    feed_per_min: float = 0.0        # machine units per minute (G95: per rev x S; G93: unused, see inverse_f)
+    feed_mode: int = 940             # group 5: 930 G93 inverse time, 940 G94, 950 G95 (console/gcode/feed_modes.py)
+    feed_per_rev: float = 0.0        # G95's F, machine units per revolution
+    inverse_f: float | None = None   # G93: this block's F (1/minutes), None when the block has none
     speed_rpm: float = 0.0
     tool_selected: int = 0
     spindle_dir: int = 0             # +1 M3, -1 M4, 0 off
@@ -61,6 +64,10 @@ class ModalState:
         g = self.g92
         t = self.tlo
         return (c[0] + g[0] + t[0], c[1] + g[1] + t[1], c[2] + g[2] + t[2])
+
+    def plain_frame(self) -> bool:
+        """What the fast path assumes: no G10 L2 R turn, radius mode (G8), feed per minute (G94)."""
+        return not self.rotation_deg() and not self.diameter_mode and self.feed_mode == 940
 
     def rotation_deg(self) -> float:
         """The active system's XY rotation (G10 L2 R), degrees counter-clockwise about its origin."""

@@ -103,9 +103,9 @@ def _named_table() -> dict:
         "_absolute": bit(lambda s: s.absolute),
         "_incremental": bit(lambda s: not s.absolute),
         "_ijk_absolute_mode": bit(lambda s: s.ijk_absolute),
-        "_inverse_time": lambda i: 0.0,
-        "_units_per_minute": lambda i: 1.0,
-        "_units_per_rev": lambda i: 0.0,
+        "_inverse_time": lambda i: float(i.state.feed_mode == 930),
+        "_units_per_minute": lambda i: float(i.state.feed_mode == 940),
+        "_units_per_rev": lambda i: float(i.state.feed_mode == 950),
         "_coord_system": lambda i: float(540 + 10 * i.state.coord_index if i.state.coord_index < 6
                                          else 590 + i.state.coord_index - 5),   # G59.1 = 591
         "_retract_r_plane": bit(lambda s: s.retract_r),

@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import argparse
+import faulthandler
 import importlib
 import json
+import signal
 import sys
 
 # name -> (module, one-line help). Modules expose add_arguments(parser) and run(args) -> int.
@@ -60,4 +62,5 @@ def main(argv: list[str] | None = None) -> int:
     module = importlib.import_module(SUBCOMMANDS[args.command][0])
     from console.commands.outcome import finish, install_sigterm
     install_sigterm()
+    faulthandler.register(signal.SIGUSR1, all_threads=True)   # `kill -USR1 PID`: where is it stuck?
     return finish(module.run, args)

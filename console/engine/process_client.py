@@ -42,6 +42,33 @@ def _main_module_hidden():
             setattr(main, k, v)
 
 
+DEFERRED_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+
+@contextlib.contextmanager
+def _signals_deferred():
+    """Ctrl-C or SIGTERM in the middle of spawning would leave a child waiting for its start-up data
+    (it prints a traceback) and no Process to stop: note them, and act on them once the spawn is done,
+    where start() cleans up. Python handlers, not a signal mask: numpy's BLAS threads would take a
+    process-directed signal that the main thread blocks."""
+    if threading.current_thread() is not threading.main_thread():
+        yield                            # only the main thread receives them (the UI starts from a worker)
+        return
+    pending: list[int] = []
+    old = {sig: signal.signal(sig, lambda signum, _frame: pending.append(signum)) for sig in DEFERRED_SIGNALS}
+    try:
+        yield
+    finally:
+        for sig, handler in old.items():
+            signal.signal(sig, handler)
+        for sig in pending[:1]:
+            handler = old[sig]
+            if callable(handler):
+                handler(sig, None)       # KeyboardInterrupt, or the CLI's Terminated
+            elif handler == signal.SIG_DFL:
+                signal.raise_signal(sig)
+
+
 class EngineStartError(RuntimeError):
     """The engine process did not come up."""
 
@@ -73,19 +100,21 @@ class ProcessClient(ClientBase):
             return
         from console.engine.process_main import engine_main
         ctx = mp.get_context("spawn")
-        self.shm = EngineShm.create(self.profile.sample_hz)
-        self._conn, child = ctx.Pipe(duplex=True)
-        self.proc = ctx.Process(target=engine_main, name="mill-engine", daemon=True,
-                                args=(self.profile, self.card_spec, self.shm.name, child, self.options))
+        child = None
         try:
-            with _main_module_hidden():
-                self.proc.start()
+            with _signals_deferred():      # a Ctrl-C or SIGTERM lands after this block, then is cleaned up
+                self.shm = EngineShm.create(self.profile.sample_hz)
+                self._conn, child = ctx.Pipe(duplex=True)
+                self.proc = ctx.Process(target=engine_main, name="mill-engine", daemon=True,
+                                        args=(self.profile, self.card_spec, self.shm.name, child, self.options))
+                with _main_module_hidden():
+                    self.proc.start()
             child.close()
             self._wait_ready()
-        except BaseException:              # Ctrl-C or SIGTERM mid-start: nobody will call close()
-            child.close()
-            if self.proc is not None:
-                self._abandon()
+        except BaseException:              # nobody will call close() on a client that did not start
+            if child is not None:
+                child.close()
+            self._abandon()
             raise
         self._watch_thread = threading.Thread(target=self._watch, name="engine-watch", daemon=True)
         self._watch_thread.start()
@@ -95,13 +124,10 @@ class ProcessClient(ClientBase):
         while not self.shm.ctrl[READY]:
             if self._conn.poll(0):
                 _, _, reason = self._conn.recv()
-                self._abandon()
                 raise EngineStartError(f"engine did not start: {reason}")
             if not self.proc.is_alive():
-                self._abandon()
                 raise EngineStartError(f"engine process exited at start (code {self.proc.exitcode})")
             if time.monotonic() > deadline:
-                self._abandon()
                 raise EngineStartError("engine process did not start in time")
             time.sleep(0.01)
 
@@ -136,13 +162,15 @@ class ProcessClient(ClientBase):
 
     def _abandon(self) -> None:
         """A failed start: nothing left behind (process, pipe, shared memory)."""
-        if self.proc.pid is not None:          # started (an interrupted start() may not have got that far)
+        if self.proc is not None and self.proc.pid is not None:   # an interrupted start may not have spawned
             self.proc.join(1.0)
             if self.proc.is_alive():
                 self._kill()
-        self._conn.close()
-        self.shm.close()
-        self.proc = None
+        if self._conn is not None:
+            self._conn.close()
+        if self.shm is not None:
+            self.shm.close()
+        self.proc = self._conn = self.shm = None
 
     def _kill(self) -> None:
         self.proc.kill()

@@ -126,7 +126,14 @@ def test_a_signal_ends_run_cleanly_with_one_object_and_no_segment_left(tmp_path,
     assert _segments(proc.pid), "the engine never started"
     time.sleep(1.0)
     proc.send_signal(sig)
-    out, err = proc.communicate(timeout=TIMEOUT_S)
+    try:
+        out, err = proc.communicate(timeout=TIMEOUT_S)
+    except subprocess.TimeoutExpired:
+        proc.send_signal(signal.SIGUSR1)                   # the CLI prints every thread's stack
+        time.sleep(1.0)
+        proc.kill()
+        out, err = proc.communicate()
+        pytest.fail(f"run did not end within {TIMEOUT_S} s of {sig.name}; its stacks:\n{err}")
     assert proc.returncode == 2, err
     assert words in _one_object(out)["error"]
     assert "Traceback" not in err

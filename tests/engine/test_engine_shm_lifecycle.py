@@ -114,3 +114,31 @@ def test_ctrl_c_while_the_engine_starts_leaves_no_process_and_no_segment(monkeyp
     assert client.proc is None, "start() kept a half-started engine"
     assert not [p for p in multiprocessing.active_children() if p.name == "mill-engine"], "engine left running"
     assert not [n for n in _segments() if owner_of(n) == os.getpid()], "shared memory left behind"
+
+
+def test_ctrl_c_in_the_middle_of_the_spawn_waits_for_start_to_clean_up(monkeypatch):
+    """SIGINT while the child is being spawned: acted on once the spawn is done, then cleaned up."""
+    import multiprocessing
+    from multiprocessing import process as mp_process
+
+    from console.engine import process_client
+    from console.profile import load_profile
+
+    client = process_client.ProcessClient(load_profile("lc30a"), realtime=False)
+    real_start = mp_process.BaseProcess.start
+    engine_pids = []
+
+    def start_then_interrupt(proc):
+        os.kill(os.getpid(), signal.SIGINT)     # lands mid-spawn, as a user's Ctrl-C may
+        real_start(proc)
+        engine_pids.append(proc.pid)
+
+    monkeypatch.setattr(mp_process.BaseProcess, "start", start_then_interrupt)
+    with pytest.raises(KeyboardInterrupt):
+        client.start()
+    monkeypatch.undo()
+    assert engine_pids, "the spawn itself was interrupted"
+    assert client.proc is None
+    assert not [p for p in multiprocessing.active_children() if p.name == "mill-engine"], "engine left running"
+    assert not [n for n in _segments() if owner_of(n) == os.getpid()], "shared memory left behind"
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler, "Ctrl-C handler not restored"

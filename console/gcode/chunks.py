@@ -1,10 +1,11 @@
 """A program file read in chunks of whole lines: what the streaming decoder holds instead of the whole text.
 
 ProgramChunks opens the file with the same bounds as read_program (a regular file, no larger
-than gcode.max_program_mb: refused before reading), reads it once to count its lines and keep
-the first and last chunk, then serves the decoder: `lines` is a sequence of the file's lines
-that reads forward chunk by chunk (the decoder's order) and re-reads from the start for any
-other order; `chunk_at(i)` gives the chunk holding line i (its bytes, for the fast path).
+than gcode.max_program_mb: refused before reading; a line longer than MAX_LINE_BYTES is
+refused too), reads it once to count its lines and keep the last chunk, then serves the
+decoder: `lines` is a sequence of the file's lines that reads forward chunk by chunk (the
+decoder's order) and re-reads from the start for any other order; `chunk_at(i)` gives the
+chunk holding line i (its bytes, for the fast path).
 Lines are split on \\n as split_lines does, a UTF-8 byte-order mark skipped.
 """
 
@@ -14,6 +15,7 @@ from console.gcode.tape import strip_bom
 from console.profile.input_files import MB, InputRefused, check_regular
 
 CHUNK_BYTES = 2 * MB
+MAX_LINE_BYTES = 1 * MB     # a longer line is no part program (a NUL-filled file, a binary): refused
 
 
 class Chunk:
@@ -101,6 +103,9 @@ class ProgramChunks:
                     base += chunk.n_lines
                     yield chunk
                 rest = data[cut:]
+                if len(rest) > max(MAX_LINE_BYTES, self.chunk_bytes):
+                    raise InputRefused(self.path, f"line {base + 1} is longer than {MAX_LINE_BYTES // MB} MB: "
+                                                  "not a part program, refused")
                 if not block:
                     return
 

@@ -114,3 +114,15 @@ def test_cli_verify_streams_a_big_file_in_bounded_memory(tmp_path):
     assert out.returncode == 0 and report["ok"], out.stderr[-500:]
     assert report["blocks"] > 300_000
     assert peak_mb < BOUND_MB, f"peak RSS {peak_mb:.0f} MB for a {SIZE_MB} MB program"
+
+
+def test_a_line_longer_than_a_megabyte_is_refused_naming_it(tmp_path):
+    path = tmp_path / "zeros.ngc"
+    with open(path, "wb") as f:
+        f.write(b"G0 X1\n")
+        f.truncate(3 << 20)                          # then 3 MB of NUL bytes, no newline: a sparse file
+    out = subprocess.run([sys.executable, "-m", "console", "verify", str(path), "--json"], capture_output=True,
+                         text=True, timeout=120)
+    report = json.loads(out.stdout)
+    assert out.returncode == 2 and not report["ok"]
+    assert "line 2 is longer than 1 MB" in report["error"]

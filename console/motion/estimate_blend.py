@@ -20,7 +20,7 @@ import math
 import numpy as np
 
 from console.gcode.canon import Kind
-from console.motion.blend import CURVE_SHARE, JUMP_SHARE, REVERSAL_RAD, TANGENT_RAD, Limits, is_arc
+from console.motion.blend import CURVE_SHARE, JUMP_SHARE, REVERSAL_RAD, TANGENT_RAD, TANGENT_SHARE, Limits, is_arc
 from console.motion.blend import end_tangent, start_tangent
 from console.motion.estimate_fast import dwell_samples, plan_counts
 from console.motion.lookahead import G64, PLAN_SHARE
@@ -368,7 +368,7 @@ def _blend_limits(lim, u1, u2, theta, d, ok):
     with np.errstate(divide="ignore"):
         per_v = np.where(inplane & (peak > 1e-12), vel / np.where(peak > 1e-12, peak, 1.0), np.inf)
     v = np.minimum(v, per_v.min(axis=1))
-    return {"L": r * safe / lim.blu, "v": v, "at": (1.0 - CURVE_SHARE) * a}
+    return {"L": r * safe / lim.blu, "v": v, "at": TANGENT_SHARE * a}
 
 
 __all__ = ["blended_samples", "is_arc"]

@@ -178,12 +178,13 @@ class Interp:
     def g10(self, st: ModalState, block: Block, sc: float, line: int, out) -> None:
         w, col = block.w, block.g[0][1]
         level = w["L"].value if "L" in w else None
-        if level not in (1, 2, 10, 20):
+        if level not in (1, 2, 10, 11, 20):
             shown = "no L word" if level is None else f"L{level:g}"
-            raise BlockError("E062", col, f"G10 needs L1, L10 (tool table), L2 or L20 (coordinate system): {shown}")
+            raise BlockError("E062", col, f"G10 needs L1, L10, L11 (tool table), L2 or L20 (coordinate system): "
+                                          f"{shown}")
         if "P" not in w:
             raise BlockError("E062", col, f"G10 L{level:g} needs a P word")
-        if level in (1, 10):
+        if level in (1, 10, 11):
             tool_words.set_tool_entry(self, st, block, int(level), sc)
         else:
             offsets.g10_coord(st, block, int(level), sc, line, out)

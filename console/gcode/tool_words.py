@@ -96,14 +96,15 @@ def _h_tool(st, block, col: int) -> Tool:
 
 
 def set_tool_entry(interp, st, block, level: int, sc: float) -> None:
-    """G10 L1 (values as given) and G10 L10 (values that make the current position read as given)."""
+    """G10 L1 (values as given), G10 L10 (values that make the current position read as given) and G10 L11
+    (the same, as if G59.3 were the system in effect and G92 off: rs274 probed)."""
     w = block.w
     p = w["P"].value
     if p != int(p) or p < 1 or p > MAX_TOOL:
         raise BlockError("E062", w["P"].col, f"G10 L{level} P is the tool number, a whole number from 1 (P{p:g})")
     tool = find_tool(st, p, w["P"].col, "P")
     offset = list(tool.offset)
-    work = st.work_offset()
+    work = st.coord_offsets[8] if level == 11 else st.work_offset()
     for i, a in enumerate("XYZ"):
         if a in w:
             v = w[a].value * sc

@@ -13,13 +13,12 @@ from console.engine.faults import FaultMonitor
 from console.engine.frame_gap import FrameGaps
 from console.engine.phases import CLU, FAULTS, PHASES, PLANNER, PUBLISH, READ, UNWRAP, WRITE
 from console.engine.pitch import PitchComp
+from console.engine.transitions import ZERO3, ZERO_DAC, Transitions
 from console.profile import AXES
 from console.servo.counter import CounterUnwrapper
 
 EVENT_BACKLOG = 4096     # events kept for a slow client before the oldest are dropped
 NO_PHASES = (0,) * (PUBLISH - UNWRAP)
-ZERO3 = (0.0, 0.0, 0.0)
-ZERO_DAC = (0, 0, 0)
 
 
 def _default_clu(profile):
@@ -27,8 +26,9 @@ def _default_clu(profile):
     return Clu(profile)
 
 
-class Engine:
-    """Everything the cycle needs, preallocated. Commands live in commands.py; sources in jog/homing/program.
+class Engine(Transitions):
+    """Everything the cycle needs, preallocated. Commands live in commands.py; sources in jog/homing/program;
+    state changes in transitions.py.
 
     The cycle, in order: read the card, unwrap the counters, check faults (a fault
     zeroes the DAC and drops enable in this same sample), advance the motion
@@ -348,70 +348,3 @@ class Engine:
         (x, y, z), (px, py, pz) = self.actual, self.actual_prev
         speed_per_min = math.sqrt((x - px) ** 2 + (y - py) ** 2 + (z - pz) ** 2) / self.period_s * 60.0
         self.feed_actual += 0.2 * (speed_per_min - self.feed_actual)   # ~5-sample smoothing
-
-    # ------------------------------------------------------------------ transitions
-    def set_state(self, state: TaskState, auto_state: AutoState = AutoState.NONE) -> None:
-        if state != self.state or auto_state != self.auto_state:
-            self.state = state
-            self.auto_state = auto_state
-            self.touch_text()
-
-    def keep_takeup(self) -> None:
-        """A program or MDI left the motor ahead of the path by its backlash takeup: it stays there."""
-        ref, path = self.ref, self.path_ref
-        self.comp[:] = (ref[0] - path[0], ref[1] - path[1], ref[2] - path[2])
-        for i in range(3):
-            self.mech_dir[i] = -1 if self.comp[i] < -0.5 * self.profile.axes[AXES[i]].backlash else 1
-
-    def drop_amps(self) -> None:
-        if self.source is not None and self.source.name in ("program", "mdi"):
-            self.keep_takeup()               # else the DRO jumps by the takeup when amps go off mid-run
-        self.enabled = False
-        self.source = None
-        self.vel[:] = ZERO3
-        self.acc[:] = ZERO3
-        self.dac[:] = ZERO_DAC
-
-    def enter_fault(self, reason: str) -> None:
-        if self.state in (TaskState.FAULT, TaskState.ESTOP):
-            return      # E-stop is the stronger latch: the fault shows again once it is reset
-        self.drop_amps()
-        self.fault = reason
-        self.set_state(TaskState.FAULT)
-        self.emit("fault", reason, sample=self.sample)
-
-    def enter_estop(self, reason: str) -> None:
-        self.drop_amps()
-        if self.state != TaskState.ESTOP:
-            self.fault = reason
-            self.set_state(TaskState.ESTOP)
-            self.emit("fault", reason, sample=self.sample)
-
-    def _lost_card(self, reason: str) -> None:
-        self.homed = [False, False, False]   # counts may have been missed: homing is no longer valid
-        self.enter_fault(f"card lost: {reason}")
-        try:
-            self.card.write([0, 0, 0], False)
-        except Exception:
-            pass
-
-    def rehome_axis(self, axis: int, counts: int) -> None:
-        """Homing: from this sample on, this axis's current raw counter means `counts`."""
-        raw = self.raw
-        old = self.unwrap[axis].counts
-        self.unwrap[axis].reset(raw[axis], counts)
-        self.counts[axis] = int(counts)      # this sample's CLU already sees the new count
-        all_counts = np.array([u.counts for u in self.unwrap], dtype=float)
-        self.clu.reset(raw, all_counts)
-        delta = (counts - old) * self._upc[axis]
-        self.actual[axis] += delta
-        self.actual_prev[axis] += delta
-        self.ref[axis] += delta              # no jump in following error
-        self.servo_ref[axis] += delta
-        self.path_ref[axis] += delta
-        # The index defines where the motor is; a takeup an earlier program left (comp) is not
-        # carried into the new coordinates, as on the first homing (else the DRO reads the backlash).
-        self.comp[axis] = 0.0
-        self.pitch.shift(axis, delta)
-        if self.source is not None and hasattr(self.source, "shift"):
-            self.source.shift(axis, delta)

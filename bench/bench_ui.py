@@ -48,12 +48,12 @@ def _start_prediction(app, profile) -> None:
     _long_program(path, profile)
     start = app.link.snapshot.status.machine_pos
     report = verify_program(path, profile, "ngc", start=start, estimate=False)
-    app.main.program = LoadedProgram(str(path), [], report, "verified")
-    app.main.start_prediction()
+    app.main.programs.program = LoadedProgram(str(path), [], report, "verified")
+    app.main.programs.start_prediction()
 
 
 def _predicting(app) -> bool:
-    job = app.main.prediction
+    job = app.main.programs.prediction
     child = getattr(job, "_child", None)
     return child is not None and child.poll() is None
 
@@ -91,6 +91,7 @@ async def _measure(profile, size, seconds: float) -> dict:
             status = app.link.snapshot.status
             polls = app.main._polls
             travel = max(xs) - min(xs)
+            await pilot.pause(0.2)        # the last posted keys are handled before the app (and its screens) go
             return {"size": f"{size[0]}x{size[1]}", "virtual": virtual, "wall_s": wall,
                     "dro_hz": (dro.renders - renders0) / wall, "plot_hz": (plot.redraws - redraws0) / wall,
                     "cpu_pct": 100.0 * cpu / wall, "poll_hz": (polls - polls0) / wall,

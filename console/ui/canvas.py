@@ -49,6 +49,14 @@ class BrailleCanvas:
         self.points(*segment_dots(np.asarray(dx, float), np.asarray(dy, float), max_dots,
                                   bounds=(self.dots_x, self.dots_y)), style)
 
+    def series(self, dx: np.ndarray, dy: np.ndarray, style: str) -> None:
+        """A time series (dx not decreasing, no NaN) as a polyline: more points than dot columns are first
+        reduced to each column's first, lowest, highest and last point, which draw the same dots."""
+        dx, dy = np.asarray(dx, float), np.asarray(dy, float)
+        if dx.size > 4 * self.dots_x:
+            dx, dy = column_envelope(dx, dy)
+        self.polyline(dx, dy, style)
+
     def label(self, row: int, col: int, text: str, style: str = "") -> None:
         self._labels.append((row, col, text, style))
 
@@ -123,3 +131,15 @@ def segment_dots(dx: np.ndarray, dy: np.ndarray, max_dots: int,
     px = x0[seg] + (x1[seg] - x0[seg]) * frac
     py = y0[seg] + (y1[seg] - y0[seg]) * frac
     return np.rint(px).astype(np.int64), np.rint(py).astype(np.int64)
+
+
+def column_envelope(dx: np.ndarray, dy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per dot column (dx rounded), the points first, min, max, last in that order: a dense series's picture
+    from four points a column (1 kHz x 5 s = 5000 samples into a 50-dot-wide plot cost ~50 ms a redraw)."""
+    col = np.rint(dx)
+    starts = np.flatnonzero(np.r_[True, col[1:] != col[:-1]])
+    ends = np.r_[starts[1:], col.size] - 1
+    lo, hi = np.minimum.reduceat(dy, starts), np.maximum.reduceat(dy, starts)
+    xs = np.stack([dx[starts], col[starts], col[starts], dx[ends]], axis=1).ravel()
+    ys = np.stack([dy[starts], lo, hi, dy[ends]], axis=1).ravel()
+    return xs, ys

@@ -47,3 +47,28 @@ def test_canvas_dots_and_colours():
     assert [str(span.style) for span in text.spans] == ["red", "green"]
     xs, ys = segment_dots(np.array([0.0, 10.0]), np.array([0.0, 0.0]), 1000)
     assert len(xs) == 11 and set(ys) == {0}
+
+
+@pytest.mark.parametrize("width,height,samples", [(25, 8, 5000), (60, 16, 5000), (60, 16, 700), (10, 4, 41)])
+def test_a_dense_series_draws_the_same_dots_from_four_points_a_column(width, height, samples):
+    """The following-error plot at 1 kHz: 5000 samples into a few dozen dot columns, same picture."""
+    rng = np.random.default_rng(samples)
+    dx = np.linspace(0, 2 * width - 1, samples)
+    dy = 2 * height + np.cumsum(rng.normal(0, 0.3, samples)) + rng.normal(0, 2, samples)
+    full, reduced = BrailleCanvas(width, height), BrailleCanvas(width, height)
+    full.polyline(dx, dy, "red")
+    reduced.series(dx, dy, "red")
+    assert np.array_equal(full.mask_of(0), reduced.mask_of(0))
+    assert full.rows() == reduced.rows()
+
+
+def test_contour_error_is_the_following_error_across_the_path():
+    from console.engine.api import TRACE_DTYPE
+    from console.ui.widgets.ferror_plot import contour_error
+    tr = np.zeros(50, TRACE_DTYPE)
+    tr["ref"][:, 0] = np.linspace(0, 1, 50)              # moving along X
+    tr["ferr"][:, 0] = 0.004                              # lag along the path: no contour error
+    tr["ferr"][:, 1] = 0.001                              # off the path: all of it
+    assert np.allclose(contour_error(tr), 0.001)
+    tr["ref"][:, 0] = 0.0                                 # at rest: the whole error counts
+    assert np.allclose(contour_error(tr), np.hypot(0.004, 0.001))

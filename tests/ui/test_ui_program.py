@@ -135,3 +135,23 @@ async def test_command_palette_lists_actions_with_reasons(setup):
         commands = {c.title: c.help for c in app.get_system_commands(app.main)}
         assert "Run" in commands and "disabled: no program loaded" in commands["Run"]
         assert "Jog X+" in commands and "E-stop" in commands
+
+
+async def test_the_footer_is_rebuilt_only_when_a_key_changes_state(setup):
+    """A running program changes line every block; the footer's keys stay as they are (a rebuild costs
+    tens of ms of the UI thread: at a new line a second it starved the DRO on a loaded PC)."""
+    client, app, tmp = setup
+    async with app.run_test(size=(80, 24)) as pilot:
+        await run_good_program(pilot, app, client, tmp)
+        calls = []
+        original = app.main.refresh_bindings
+        app.main.refresh_bindings = lambda: (calls.append(client.status().line), original())[1]
+        lines = set()
+        while len(lines) < 3 and client.status().state == TaskState.AUTO and client.t < 120:
+            await advance(pilot, app, client, 0.1)
+            lines.add(client.status().line)
+        assert client.status().state == TaskState.AUTO and len(lines) >= 3, lines
+        assert calls == []
+        await pilot.press("p")                          # hold: Pause goes, Resume comes
+        await advance(pilot, app, client, 0.5)
+        assert client.status().auto_state == AutoState.HELD and len(calls) >= 1

@@ -37,6 +37,7 @@ STATUS_POLL_S = 0.04      # 25 Hz: the DRO goal is 20 refreshes a second
 TRACE_EVERY = 2           # SyncLink reads the trace every 2nd poll; the plot redraws on each new trace
 HIDDEN_WHEN_REFUSED = ("pause", "resume", "reset_fault")   # not in the footer when they cannot act
 MOVING = (TaskState.AUTO, TaskState.MDI, TaskState.JOG, TaskState.HOMING)
+GATED = tuple(dict.fromkeys(b.action.split("(")[0] for b in main_bindings()))   # each action of the keys once
 
 
 class MessageLog(RichLog):
@@ -73,6 +74,7 @@ class MainScreen(Screen):
         self._trace_generation = -1
         self._last_state = None
         self._from_calibrate = False
+        self._gates = ()
 
     @property
     def status(self):
@@ -155,7 +157,7 @@ class MainScreen(Screen):
                 self.say(text, severity)
             self._last_state = key
             self.update_jog_text()
-            self.refresh_bindings()
+            self._refresh_gates()
 
     def _show(self, snap, status) -> None:
         self.query_one(StatusLine).show(status, self.programs.label(status))
@@ -243,6 +245,14 @@ class MainScreen(Screen):
         if action in HIDDEN_WHEN_REFUSED:
             return False if self.refusal_for(action) else True   # hide: not applicable now
         return None if self.refusal_for(action) else True        # dim: forbidden now, reason on press
+
+    def _refresh_gates(self) -> None:
+        """Rebuild the footer only when a key's state (allowed, dimmed, hidden) changed: a running program
+        changes line every block, and a rebuild costs the UI thread tens of ms."""
+        gates = tuple(self.check_action(action, ()) for action in GATED)
+        if gates != self._gates:
+            self._gates = gates
+            self.refresh_bindings()
 
     def on_key(self, event: events.Key) -> None:
         if self._taken_by_focus(event.key):

@@ -17,12 +17,13 @@ def contour_error(trace: np.ndarray) -> np.ndarray:
     """Following error perpendicular to the reference velocity (the contour error of a line)."""
     if len(trace) < 3:
         return np.zeros(len(trace))
-    vel = np.gradient(trace["ref"], axis=0)
-    speed = np.linalg.norm(vel, axis=1, keepdims=True)
-    unit = np.divide(vel, speed, out=np.zeros_like(vel), where=speed > 0)
-    err = trace["ferr"]
-    along = np.sum(err * unit, axis=1, keepdims=True)
-    return np.linalg.norm(err - along * unit, axis=1)
+    ref = np.ascontiguousarray(trace["ref"]).T          # (3, n): a trace row's fields are strided; copy once
+    err = np.ascontiguousarray(trace["ferr"]).T
+    vel = np.gradient(ref, axis=1)
+    speed2 = np.einsum("ij,ij->j", vel, vel)
+    along = np.divide(np.einsum("ij,ij->j", err, vel), speed2, out=np.zeros(len(trace)), where=speed2 > 0)
+    perp = err - along * vel
+    return np.sqrt(np.einsum("ij,ij->j", perp, perp))
 
 
 class FerrorPlot(CanvasWidget):
@@ -55,7 +56,7 @@ class FerrorPlot(CanvasWidget):
             dx = t / self.window_s * (canvas.dots_x - 1)
             mid = (canvas.dots_y - 1) / 2
             for s, style in zip(series, AXIS_STYLES + (CONTOUR_STYLE,)):
-                canvas.polyline(dx, mid - s / scale * mid, style)
+                canvas.series(dx, mid - s / scale * mid, style)
         mid = (canvas.dots_y - 1) / 2
         for sign in (1, -1):  # the trip limit, dotted
             y = mid - sign * self.limit / scale * mid

@@ -14,6 +14,7 @@ from console.engine.phases import PHASES
 from console.profile import load_profile
 
 RATES_HZ = (150.0, 1000.0)
+CARD_PHASES = ("read", "write")      # the card's own work (here the simulated plant) and the frame gap
 GOAL_1KHZ = ("goals at 1 kHz: CPU per sample p50 < 30 us and p99 < 60 us; lateness p99.9 <= 1.2x the bare "
              "clock's; 0 overruns")
 SEED = "seed (1988, 80286): the cycle used about half of its 6.7 ms period (~3300 us)"
@@ -55,6 +56,9 @@ def _print_rate(hz: float, m: dict, bare: Figures, virtual_us: float) -> None:
     for name in PHASES:
         ph = rows[f"{name}_ns"].astype(np.float64) / 1e3
         print(f"  {'  ' + name:<22}{_us(np.percentile(ph, [50, 99, 99.9]).tolist() + [ph.max()])}")
+    own = sum(rows[f"{name}_ns"].astype(np.float64) for name in PHASES if name not in CARD_PHASES) / 1e3
+    print(f"  {'  all but the card':<22}{_us(np.percentile(own, [50, 99, 99.9]).tolist() + [own.max()])}"
+          f"   (without read and write, which are the simulated card's)")
     print(f"  garbage collections at idle points during the run: {m['gc_collections']}")
 
 

@@ -47,6 +47,8 @@ class PlannerControls:
 
     def set_single_block(self, on: bool) -> None:
         self._single = bool(on)
+        if self._single and self._run is not None:
+            self._end_run_at_block_end()        # run_hookup.py: not only after what is queued
 
     def set_optional_stop(self, on: bool) -> None:
         """M1 stops only while this switch is on (default on)."""

@@ -52,6 +52,7 @@ class Run:
         self.queued = 0.0                  # BLU from the start of pieces[i] to the end of the queue
         self.more = True
         self._last_op = None
+        self._taken: list = []             # the ops whose pieces are queued, in order (single block gives some back)
         self._append(first_op)
         self._plan(0, full=True)
         self._fill()
@@ -93,6 +94,7 @@ class Run:
             self.queued += first.L
         pieces[-1].op_end = True
         self._last_op = op
+        self._taken.append(op)
 
     def _corner(self, prev, op, u1, u2, theta):
         """(blend piece, rest of this op's line or None) for a G64 corner, else None with prev.jump set."""
@@ -244,9 +246,68 @@ class Run:
             if self.i > 512:
                 del pieces[:self.i]
                 self.i = 0
+                self._drop_taken()
         if self.more and (self.queued - self.s < self.horizon or len(pieces) - self.i < MIN_AHEAD):
             self._fill()
         return False
+
+    def _drop_taken(self) -> None:
+        """Forget the ops before the current piece's (they cannot be given back any more)."""
+        op, taken = self.pieces[0].op, self._taken
+        k = 0
+        while k < len(taken) and taken[k] is not op:
+            k += 1
+        if k < len(taken):
+            del taken[:k]
+
+    def end_at_block_end(self) -> list:
+        """End the run at rest at the first block end it can still stop at; the ops after it, given back.
+
+        Stopping there must need no harder braking than the plan's (PLAN_SHARE of the
+        gentlest deceleration on the way), else the next block end is taken. A line
+        cut short by the blend after it gets its corner back; the blend and everything
+        after it leave the queue.
+        """
+        pieces, v = self.pieces, self.v
+        a = math.inf
+        dist = -self.s
+        for j in range(self.i, len(pieces)):
+            pc = pieces[j]
+            a = min(a, PLAN_SHARE * pc.dcl)
+            full = pc.L + (self._restored(pc) if pc.full_end is not None else 0.0)
+            if pc.op_end and pc.op.block_end and dist + full >= v * v / (2.0 * a) + 2.0 * v:
+                return self._cut_after(j)
+            dist += pc.L
+        return []
+
+    def _restored(self, pc) -> float:
+        """BLU a shortened line gets back when its corner is restored."""
+        return math.dist(pc.path.end, pc.full_end) / self.lim.blu
+
+    def _cut_after(self, j: int) -> list:
+        pieces = self.pieces
+        pc = pieces[j]
+        if j == len(pieces) - 1 and not self.more:
+            return []                                   # it ends there already
+        if pc.full_end is not None:
+            old = pc.L
+            pc.path = LinePath(pc.path.start, pc.full_end)
+            pc.L = pc.path.length / self.lim.blu
+            pc.full_end = None
+            self.queued += pc.L - old
+        pc.jump = 0.0
+        for extra in pieces[j + 1:]:
+            self.queued -= extra.L
+        del pieces[j + 1:]
+        k = len(self._taken) - 1
+        while self._taken[k] is not pc.op:
+            k -= 1
+        back = self._taken[k + 1:]
+        del self._taken[k + 1:]
+        self.more = False
+        self._last_op = pc.op
+        self._plan(0, full=True)
+        return back
 
     def _crossing_budget(self, beyond: float, up: float, down: float):
         """Acceleration budget of a sample that runs `beyond` BLU past this piece: every piece it touches."""

@@ -15,6 +15,7 @@ from console.motion import ops as O
 from console.motion.backlash import OffsetRamp
 from console.motion.blend import Limits
 from console.motion.lookahead import Run, horizon_blu
+from console.motion.run_hookup import RunHookup
 from console.motion.controls import _SETTLE, PlannerControls, PlannerState
 from console.motion.speed import next_speed_blu
 from console.motion.stream import MotionParams, OpStream
@@ -23,7 +24,7 @@ from console.motion.trapezoid import MIN_RATE_BLU
 __all__ = ["Planner", "PlannerState"]
 
 
-class Planner(PlannerControls):
+class Planner(RunHookup, PlannerControls):
     """Per-sample reference generator; see docs/INTERFACES.md (motion/)."""
 
     def __init__(self, profile, blocks: np.ndarray, start=(0.0, 0.0, 0.0), *, dialect=None):
@@ -193,48 +194,6 @@ class Planner(PlannerControls):
         elif v == 0.0 and self.state is PlannerState.HOLDING:
             self.feed_per_min = 0.0
             self._rest_now()
-
-    def _run_sample(self) -> None:
-        """One sample of a blended run: the look-ahead's speed, the piece's geometry."""
-        run = self._run
-        done = run.advance(self._hold or self._abort)
-        pc = run.pieces[run.i]
-        op = pc.op
-        s = run.s
-        x, y, z = pc.path.point(s / pc.L) if pc.L > 0.0 else pc.path.end
-        dx, dy, dz = x - self._px, y - self._py, z - self._pz
-        self._px, self._py, self._pz = x, y, z
-        if self._ramp is not None:
-            self._ramp.update(dx, dy, dz)
-            self._cx, self._cy, self._cz = self._ramp.offset
-        self.line, self.block_index = op.line, op.block_index
-        self._op = op
-        self.distance_to_go = (pc.L - s) * self.params.blu + pc.rest_op
-        v = run.v
-        self._v = self._vs = v
-        self._takeup_sample = False
-        self._output()
-        self.feed_per_min = v * self._to_per_min
-        if done:
-            self._run = None
-            self._v = 0.0
-            self._op_done(op)
-        elif v == 0.0 and self.state is PlannerState.HOLDING:
-            self.feed_per_min = 0.0
-            self._rest_now()
-
-    def _joinable(self, last):
-        """The next op if it continues the run after `last` (a move in the same path mode), else None."""
-        if last.block_end and self._single:
-            return None
-        while self._qi >= len(self._queue):
-            if not self._extend_queue():
-                return None
-        op = self._queue[self._qi]
-        if op.kind != O.MOVE or op.mode != last.mode or op.tol != last.tol:
-            return None
-        self._qi += 1
-        return op
 
     def _target(self, op) -> float:
         if op.kind == O.TAKEUP:

@@ -145,3 +145,29 @@ def test_seed_1_inch_at_24_ipm_is_still_60_315_62_samples():
     planner = Planner(prof, blocks, (0.0, 0.0, 0.0))
     path = record(planner)[0]
     assert len(path) == 60 + 315 + 62
+
+
+def test_single_block_pressed_mid_run_stops_at_the_end_of_the_block_it_can_stop_at():
+    """Not at the end of what the look-ahead had queued (~11 blocks on): the current block, or the next."""
+    prof = limited_profile()
+    blocks = polygon()                            # 36 sides of 3.5 mm at 2000 mm/min, one run
+    planner = Planner(prof, blocks, START)
+    path, idx, stops, pressed = [], [], [], None
+    for k in range(200_000):
+        if k == 900:
+            pressed = planner.block_index
+            planner.set_single_block(True)
+        if not planner.tick():
+            break
+        path.append(planner.path_ref_tuple), idx.append(planner.block_index)
+        if planner.state is PlannerState.STEP_WAIT:
+            stops.append((planner.block_index, planner.path_ref_tuple))
+            planner.set_single_block(False)
+            planner.step()
+    path, idx = np.array(path), np.array(idx)
+    assert stops and stops[0][0] in (pressed, pressed + 1), (pressed, stops)
+    assert stops[0][1] == tuple(blocks[stops[0][0]]["end"])       # exactly on its end point
+    assert len(stops) == 1
+    assert path_deviation(blocks, START, idx, path) <= TOL
+    assert np.all(axis_acceleration(path, prof.sample_hz, START) <= limits_of(prof)[1] * (1 + 1e-6))
+    assert tuple(path[-1]) == tuple(blocks[-2]["end"])                # and the program still ends

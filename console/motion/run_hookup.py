@@ -1,0 +1,67 @@
+"""The planner's side of a blended run (G61 / G64): one sample of it, the ops it takes, single block mid-run.
+
+A mixin of Planner (planner.py): it reads and writes the planner's position,
+queue and state; the run itself (lookahead.Run) knows nothing of them.
+"""
+
+from __future__ import annotations
+
+from console.motion import ops as O
+from console.motion.controls import PlannerState
+
+
+class RunHookup:
+    """Planner methods for the blended run in `self._run`."""
+
+    def _run_sample(self) -> None:
+        """One sample of a blended run: the look-ahead's speed, the piece's geometry."""
+        run = self._run
+        done = run.advance(self._hold or self._abort)
+        pc = run.pieces[run.i]
+        op = pc.op
+        s = run.s
+        x, y, z = pc.path.point(s / pc.L) if pc.L > 0.0 else pc.path.end
+        dx, dy, dz = x - self._px, y - self._py, z - self._pz
+        self._px, self._py, self._pz = x, y, z
+        if self._ramp is not None:
+            self._ramp.update(dx, dy, dz)
+            self._cx, self._cy, self._cz = self._ramp.offset
+        self.line, self.block_index = op.line, op.block_index
+        self._op = op
+        self.distance_to_go = (pc.L - s) * self.params.blu + pc.rest_op
+        v = run.v
+        self._v = self._vs = v
+        self._takeup_sample = False
+        self._output()
+        self.feed_per_min = v * self._to_per_min
+        if done:
+            self._run = None
+            self._v = 0.0
+            self._op_done(op)
+        elif v == 0.0 and self.state is PlannerState.HOLDING:
+            self.feed_per_min = 0.0
+            self._rest_now()
+
+    def _joinable(self, last):
+        """The next op if it continues the run after `last` (a move in the same path mode), else None."""
+        if last.block_end and self._single:
+            return None
+        while self._qi >= len(self._queue):
+            if not self._extend_queue():
+                return None
+        op = self._queue[self._qi]
+        if op.kind != O.MOVE or op.mode != last.mode or op.tol != last.tol:
+            return None
+        self._qi += 1
+        return op
+
+    def _end_run_at_block_end(self) -> None:
+        """Single block set during a run: it ends at the first block end it can still stop at.
+
+        The ops the run had queued beyond that point go back to the front of the
+        planner's queue, so the next run starts with them after the step.
+        """
+        back = self._run.end_at_block_end()
+        if back:
+            self._queue = back + self._queue[self._qi:]
+            self._qi = 0

@@ -199,8 +199,8 @@ def _entry(st, kind, end, feed, line, col) -> None:
     comp = st.comp
     cx, cy = st.pos[0], st.pos[1]
     px, py = end[0], end[1]
-    if math.hypot(px - cx, py - cy) <= comp.radius:
-        raise BlockError("E064", col, "the entry move after G41/G42 must be longer than the tool radius "
+    if math.hypot(px - cx, py - cy) < comp.radius:          # equal is fine: rs274 accepts it (probed)
+        raise BlockError("E064", col, "the entry move after G41/G42 must be at least the tool radius long "
                                       f"({comp.radius:.4f}): start farther from the part (as LinuxCNC)")
     alpha = math.atan2(py - cy, px - cx) + (HALF_PI if comp.side == LEFT else -HALF_PI)
     tool_end = (px + comp.radius * math.cos(alpha), py + comp.radius * math.sin(alpha), end[2])
@@ -352,7 +352,7 @@ def _entry_arc(st, end, centre, cw: bool, turns: int, feed: float, line: int, co
     r, side = comp.radius, comp.side
     cx, cy, cz = st.pos
     ex, ey = end[0], end[1]
-    if math.hypot(ex - cx, ey - cy) <= r:
+    if math.hypot(ex - cx, ey - cy) <= r:   # rs274 takes equal too, but makes a degenerate full circle of it
         raise BlockError("E064", col, "the entry arc after G41/G42 must end farther than the tool radius "
                                       f"({r:.4f}) from its start (as LinuxCNC)")
     turn = -turns if cw else turns

@@ -50,9 +50,33 @@ def expression(draw, depth=0) -> str:
     return f"EXISTS[#<{draw(_names)}>]" if draw(st.booleans()) else f"-{draw(expression(depth + 1))}"
 
 
+_modal = st.sampled_from(["G7", "G8", "G93", "G94", "G95", "G17", "G18", "G90", "G91", "G90.1", "G91.1", "M70",
+                          "M71", "M72", "M73", "M3 S1000", "M5", "G40", "G49", "T1 M6 G43", "T4 M6", "G41 D2",
+                          "G92.1", "G92.3", "G54", "G55", "G59.3", "S0"])
+_templates = st.sampled_from(["G10 L2 P{p} R{e}", "G10 L2 P{p} X{e} Y{e} R{e}", "G10 L20 P{p} X{e}",
+                              "G10 L11 P{p} Z{e}", "G10 L1 P{p} Z{e} R{e}", "G1 @{e} ^{e} F{e}", "G91 G0 ^{e}",
+                              "G0 @{e}", "G1 X{e} A{e} B{e} F{e}", "G92 A{e}", "G92 X{e} C{e}", "G0 A{e}",
+                              "G2 X{e} Y{e} I{e} F{e}", "G3 X{e} Z{e} K{e} F{e}", "G81 X{e} R{e} Z{e} F{e}",
+                              "G1 X{e} F{e}", "G0 X{e} Y{e}", "G10 L2 P{p} X{e} A{e}"])
+
+
+@st.composite
+def machine_line(draw) -> str:
+    """The newer grammar: G10 L2 R, G7/G8, G93/G95, polar @ ^, A B C, M70-M73, G10 L11, with any values."""
+    if draw(st.booleans()):
+        return draw(_modal)
+    text = draw(_templates)
+    while "{" in text:
+        value = draw(expression()) if "{e}" in text else draw(st.sampled_from(["0", "1", "2", "9", "-1", "0.5"]))
+        text = text.replace("{e}" if "{e}" in text else "{p}", value, 1)
+    return text
+
+
 @st.composite
 def line(draw) -> str:
-    kind = draw(st.integers(0, 7))
+    kind = draw(st.integers(0, 8))
+    if kind == 8:
+        return draw(machine_line())
     if kind == 0:
         return f"{_param(draw)} = {draw(expression())}"
     if kind == 1:

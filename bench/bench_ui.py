@@ -102,12 +102,41 @@ async def _measure(profile, size, seconds: float) -> dict:
         client.close()
 
 
+async def _peer(size, seconds: float) -> float:
+    """The same machine's ceiling: a bare Textual app repainting one number on the console's poll timer."""
+    from textual.app import App
+    from textual.widgets import Static
+
+    from console.ui.screens.main import STATUS_POLL_S
+
+    class Peer(App):
+        def compose(self):
+            yield Static("0", id="n")
+
+        def on_mount(self) -> None:
+            self.count = 0
+            self.set_interval(STATUS_POLL_S, self.tick)
+
+        def tick(self) -> None:
+            self.count += 1
+            self.query_one("#n", Static).update(str(self.count))
+
+    app = Peer()
+    async with app.run_test(size=size) as pilot:
+        start, t0 = app.count, time.perf_counter()
+        await asyncio.sleep(seconds)
+        rate = (app.count - start) / (time.perf_counter() - t0)
+        await pilot.pause()
+    return rate
+
+
 def run(quick: bool = False) -> None:
     profile = load_profile("bench-mill-mm")
     seconds = 3.0 if quick else 10.0
     print(f"profile {profile.name}: engine {profile.sample_hz:.0f} Hz; jogging X back and forth {seconds:.0f} s "
           f"per size (headless Textual, the full render pipeline runs)")
     rows = [asyncio.run(_measure(profile, size, seconds)) for size in ((80, 24), (160, 48))]
+    peer_hz = asyncio.run(_peer((80, 24), min(seconds, 5.0)))
     print(f"{'size':>8} {'DRO refresh/s':>14} {'plot redraw/s':>14} {'UI CPU % core':>14} "
           f"{'engine Hz':>10} {'X range':>8}  engine")
     for r in rows:
@@ -117,6 +146,10 @@ def run(quick: bool = False) -> None:
               f"{r['engine_hz']:>10.0f} {r['travel']:>8.2f}  {where}; state {r['state']}; {pred}")
         if r["fault"]:   # a faulted engine stops the jog, so the DRO has nothing to repaint: say why
             print(f"{'':>8} engine fault during the run: {r['fault']}")
+    import os
+    from console.ui.screens.main import STATUS_POLL_S
+    print(f"peer: a bare Textual app repainting one number every {1000 * STATUS_POLL_S:.0f} ms ran {peer_hz:.1f} "
+          f"repaints/s in the same run (load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)")
     worst_hz = min(r["dro_hz"] for r in rows)
     worst_cpu = max(r["cpu_pct"] for r in rows)
     print("(DRO refresh = repaints of the DRO widget, which repaints only when a shown value changes; "

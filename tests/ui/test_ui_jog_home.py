@@ -200,3 +200,17 @@ async def test_touch_off_sets_the_selected_axis(setup):
         await advance(pilot, app, client)
         assert ("touch_off", {"axis": "y", "value": 1.5}) in client.commands
         assert "1.5000" in widget_text(app, "#dro")
+
+
+async def test_a_held_refused_key_says_why_once_not_thirty_times_a_second(setup):
+    client, app = setup
+    async with app.run_test(size=(80, 24)) as pilot:
+        await advance(pilot, app, client)
+        for _ in range(15):                               # an arrow held for half a second: key repeats
+            await pilot.press("right")
+        assert log_text(app).count("E-stop is active") == 1
+        await pilot.press("left")                         # another key: its own reason
+        assert "Jog X-: E-stop is active" in log_text(app)
+        await pilot.pause(1.1)
+        await pilot.press("right")                        # pressed again later: said again
+        assert log_text(app).count("Jog X+: E-stop is active") == 2

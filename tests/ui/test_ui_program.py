@@ -154,4 +154,6 @@ async def test_the_footer_is_rebuilt_only_when_a_key_changes_state(setup):
         assert calls == []
         await pilot.press("p")                          # hold: Pause goes, Resume comes
         await advance(pilot, app, client, 0.5)
+        await pilot.pause(0.6)                          # rebuilt at most every 0.5 s
         assert client.status().auto_state == AutoState.HELD and len(calls) >= 1
+        assert app.main.check_action("resume", ()) and not app.main.check_action("pause", ())

@@ -25,7 +25,8 @@ from console.motion.blend import end_tangent, start_tangent
 from console.motion.estimate_fast import dwell_samples, plan_counts
 from console.motion.lookahead import G64, PLAN_SHARE
 from console.motion.path import path_of
-from console.motion.stream import LOOKAHEAD_BLOCKS, arc_pieces, takeup_op
+from console.motion.naive_cam import extends
+from console.motion.stream import LOOKAHEAD_BLOCKS, arc_pieces, path_tolerances, takeup_op
 from console.motion.trapezoid import MIN_DELTA_BLU
 
 _BREAKS = (Kind.DWELL, Kind.SPINDLE, Kind.COOLANT, Kind.TOOL_CHANGE, Kind.STOP, Kind.OPTIONAL_STOP, Kind.END)
@@ -40,6 +41,7 @@ def blended_samples(params, blocks, start) -> float:
     if params.mode == "takeup" and any(b > 0 for b in params.backlash):
         mv, takeup = _with_takeups(params, blocks, mv)
         total += takeup
+    mv = _merge(params, mv)
     exact = mv["mode"] == 0
     if exact.any():
         total += float(plan_counts(np.where(exact, mv["lblu"], 0.0), mv["rate"], params.acl_blu,
@@ -74,7 +76,7 @@ def _moves(params, blocks, start) -> dict:
         arcs[int(k)] = path_of(int(Kind.ARC), tuple(starts[k]), tuple(mend[k]), b["center"], int(b["plane"]),
                                int(b["direction"]), int(b["turns"]))
         length[k] = arcs[int(k)].length
-    mode, tol = _path_modes(params, blocks, kind)
+    mode, tol, q = _path_modes(params, blocks, kind)
     # a stop-like block between two moves (or before the first) ends the run
     breaks = np.cumsum(np.isin(kind, [int(k) for k in _BREAKS]))
     before = np.concatenate(([0], breaks[midx[:-1]])) if len(midx) else np.zeros(0, dtype=np.int64)
@@ -91,13 +93,13 @@ def _moves(params, blocks, start) -> dict:
     else:
         kept_at = np.arange(len(midx))
         brk_k = brk
-    mode_k, tol_k = mode[midx][kept_at], tol[midx][kept_at]
+    mode_k, tol_k, q_k = mode[midx][kept_at], tol[midx][kept_at], q[midx][kept_at]
     chg = np.ones(len(kept_at), dtype=bool)
-    chg[1:] = (mode_k[1:] != mode_k[:-1]) | (tol_k[1:] != tol_k[:-1])
+    chg[1:] = (mode_k[1:] != mode_k[:-1]) | (tol_k[1:] != tol_k[:-1]) | (q_k[1:] != q_k[:-1])
     rate = _rates_of(params, mkind, blocks, midx, d, length, arcs, kept_at)
     return {"n": len(kept_at), "raw": midx[kept_at], "starts": starts[kept_at], "ends": mend[kept_at], "d": d[kept_at],
             "length": length[kept_at], "lblu": length[kept_at] / params.blu, "rate": rate,
-            "rapid": mkind[kept_at] == int(Kind.RAPID), "mode": mode_k, "tol": tol_k,
+            "rapid": mkind[kept_at] == int(Kind.RAPID), "mode": mode_k, "tol": tol_k, "q": q_k,
             "brk": brk_k | chg, "arcs": {i: arcs[int(k)] for i, k in enumerate(kept_at) if int(k) in arcs},
             "dwell": dwell}
 
@@ -200,22 +202,57 @@ def _lookahead(blocks, raw, sdir):
 
 
 def _path_modes(params, blocks, kind):
-    """op.mode and op.tol of every block (OpStream._set_path_mode, forward filled)."""
+    """op.mode, op.tol and op.q of every block (OpStream._set_path_mode, forward filled)."""
     n = len(kind)
     mode = np.full(n, params.path_mode, dtype=np.int64)
     tol = np.full(n, params.path_tolerance, dtype=np.float64)
+    q = np.full(n, params.naive_cam_tolerance, dtype=np.float64)
     at = np.nonzero(kind == int(Kind.PATH_MODE))[0]
     if len(at) == 0:
-        return mode, tol
+        return mode, tol, q
     code = np.round(np.asarray(blocks["p"][at], dtype=np.float64) * 10).astype(np.int64)
     m = np.where(code == 611, 0, np.where(code == 610, 1, 2))
-    p = np.asarray(blocks["center"][at, 0], dtype=np.float64)
-    t = np.where((code == 640) & (p >= 0.0), p, params.path_tolerance)
+    pq = [path_tolerances(params, int(c), float(p), float(qq))
+          for c, p, qq in zip(code, blocks["center"][at, 0], blocks["center"][at, 1])]
     idx = np.searchsorted(at, np.arange(n), side="right") - 1       # last PATH_MODE at or before
     has = idx >= 0
     mode[has] = m[idx[has]]
-    tol[has] = t[idx[has]]
-    return mode, tol
+    tol[has] = np.array([t for t, _ in pq])[idx[has]]
+    q[has] = np.array([v for _, v in pq])[idx[has]]
+    return mode, tol, q
+
+
+def _merge(params, mv):
+    """G64 Q: chains of feed lines merged as the look-ahead merges them (naive_cam.extends)."""
+    cand = (mv["mode"] == G64) & (mv["q"] > 0.0) & ~mv["rapid"]
+    cand[list(mv["arcs"])] = False
+    if not cand.any():
+        return mv
+    starts, ends, rate, q = mv["starts"].tolist(), mv["ends"].tolist(), mv["rate"].tolist(), mv["q"].tolist()
+    brk = mv["brk"].tolist()
+    first, last = [], []
+    chain = None                                    # first row of the chain being built
+    for k in range(mv["n"]):
+        if (chain is not None and cand[k] and not brk[k] and rate[k] == rate[chain]
+                and extends(starts[chain], ends[chain:k], ends[k], q[k])):
+            last[-1] = k
+            continue
+        first.append(k), last.append(k)
+        chain = k if cand[k] else None
+    if len(first) == mv["n"]:
+        return mv
+    first, last = np.asarray(first), np.asarray(last)
+    out = {key: (val[first] if isinstance(val, np.ndarray) else val) for key, val in mv.items()}
+    out["ends"] = mv["ends"][last]
+    out["raw"] = mv["raw"][last]
+    out["d"] = out["ends"] - out["starts"]
+    merged = last > first
+    out["length"] = np.where(merged, np.sqrt((out["d"] ** 2).sum(axis=1)), out["length"])
+    out["lblu"] = out["length"] / params.blu
+    row = {int(f): j for j, f in enumerate(first)}
+    out["arcs"] = {row[k]: path for k, path in mv["arcs"].items()}
+    out["n"] = len(first)
+    return out
 
 
 # ---- the pieces and the two passes ----

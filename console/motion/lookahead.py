@@ -16,6 +16,7 @@ import math
 
 from console.motion.blend import (JUMP_SHARE, REVERSAL_RAD, TANGENT_RAD, BlendArc, blend_distance,
                                   end_tangent, start_tangent, turn_angle)
+from console.motion.naive_cam import Chain
 from console.motion.path import LinePath
 from console.motion.speed import stop_speed_blu
 
@@ -53,8 +54,12 @@ class Run:
         self.more = True
         self._last_op = None
         self._taken: list = []             # the ops whose pieces are queued, in order (single block gives some back)
-        self._append(first_op)
-        self._plan(0, full=True)
+        self._chain = Chain(limits.blu)    # G64 Q: lines waiting to be merged into one move
+        self._src_last = first_op          # the last op taken from the source
+        for op in self._chain.offer(first_op):
+            self._append(op)
+        if self.pieces:
+            self._plan(0, full=True)
         self._fill()
 
     # ---- building the queue ----
@@ -63,12 +68,16 @@ class Run:
         added = False
         while self.more and (self.queued - self.s < self.horizon or len(self.pieces) - self.i < MIN_AHEAD) \
                 and len(self.pieces) - self.i < MAX_AHEAD:
-            op = self.src(self._last_op)
+            op = self.src(self._src_last)
             if op is None:
                 self.more = False
-                break
-            self._append(op)
-            added = True
+                ready = self._chain.flush()
+            else:
+                self._src_last = op
+                ready = self._chain.offer(op)
+            for ready_op in ready:
+                self._append(ready_op)
+                added = True
         if added:
             self._plan(min(n0, len(self.pieces)))
 
@@ -112,8 +121,14 @@ class Run:
                 if arc.r > 0.0 and arc.length > 0.0:
                     self._shorten(prev, corner, u1, d)
                     blend = lim.blend(arc, op, (prev_op, op))
+                    if prev_op.marks is not None:        # a merged move before: its first half shows that one's block
+                        blend.before, blend.s0 = prev_op, prev_op.length_blu - d / lim.blu
                     rest = LinePath(arc.end, op.path.end)
-                    return blend, (lim.line(rest, op) if rest.length > 0.0 else None)
+                    if rest.length <= 0.0:
+                        return blend, None
+                    piece = lim.line(rest, op)
+                    piece.s0 = d / lim.blu
+                    return blend, piece
         prev.jump = lim.jump_limit(u1, u2)
         return None
 
@@ -302,8 +317,9 @@ class Run:
         k = len(self._taken) - 1
         while self._taken[k] is not pc.op:
             k -= 1
-        back = self._taken[k + 1:]
+        back = self._taken[k + 1:] + self._chain.ops
         del self._taken[k + 1:]
+        self._chain.ops = []
         self.more = False
         self._last_op = pc.op
         self._plan(0, full=True)

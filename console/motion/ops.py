@@ -18,7 +18,7 @@ class Op:
 
     __slots__ = ("kind", "line", "block_index", "path", "length_blu", "rate_blu", "is_rapid",
                  "block_end", "rest_after", "comp_from", "comp_to", "samples", "event",
-                 "optional", "mode", "tol", "_trap")
+                 "optional", "mode", "tol", "q", "marks", "_trap")
 
     def __init__(self, kind: int, line: int, block_index: int):
         self.kind = kind
@@ -37,6 +37,8 @@ class Op:
         self.optional = False       # STOP: M1
         self.mode = 0               # MOVE: path control, 0 G61.1 exact stop, 1 G61 exact path, 2 G64 blend
         self.tol = 0.0              # MOVE in G64: path tolerance P, machine units
+        self.q = 0.0                # MOVE in G64: naive-CAM merge tolerance Q, machine units (0: no merging)
+        self.marks = None           # a merged move (naive_cam.py): (distances along it in BLU, the ops merged)
         self._trap = None
 
     def trap(self, acl_blu: float, dcl_blu: float, scale: float = 1.0):

@@ -10,6 +10,25 @@ from console.motion import ops as O
 from console.motion.controls import PlannerState
 
 
+def _merged_block(op, s_blu: float):
+    """The programmed block a merged move (G64 Q) is passing: the first whose end lies ahead."""
+    ends, ops = op.marks
+    for k, end in enumerate(ends):
+        if s_blu < end:
+            return ops[k]
+    return op
+
+
+def _shown(pc, s_blu: float):
+    """The programmed block a piece of a merged move is on (a blend: the move before for its first half)."""
+    if pc.before is not None:
+        if s_blu < 0.5 * pc.L:
+            return _merged_block(pc.before, pc.s0 + s_blu)
+        s_blu -= 0.5 * pc.L
+        return pc.op if pc.op.marks is None else _merged_block(pc.op, s_blu)
+    return _merged_block(pc.op, s_blu + pc.s0)
+
+
 class RunHookup:
     """Planner methods for the blended run in `self._run`."""
 
@@ -26,7 +45,8 @@ class RunHookup:
         if self._ramp is not None:
             self._ramp.update(dx, dy, dz)
             self._cx, self._cy, self._cz = self._ramp.offset
-        self.line, self.block_index = op.line, op.block_index
+        shown = op if (op.marks is None and pc.before is None) else _shown(pc, s)
+        self.line, self.block_index = shown.line, shown.block_index
         self._op = op
         self.distance_to_go = (pc.L - s) * self.params.blu + pc.rest_op
         v = run.v
@@ -50,7 +70,7 @@ class RunHookup:
             if not self._extend_queue():
                 return None
         op = self._queue[self._qi]
-        if op.kind != O.MOVE or op.mode != last.mode or op.tol != last.tol:
+        if op.kind != O.MOVE or op.mode != last.mode or op.tol != last.tol or op.q != last.q:
             return None
         self._qi += 1
         return op

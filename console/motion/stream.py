@@ -85,6 +85,7 @@ class OpStream:
         self._next_path = None          # (index, path) cache for the look-ahead
         self.path_mode = params.path_mode
         self.tol = params.path_tolerance
+        self.q = params.naive_cam_tolerance
 
     def _path(self, j: int, start):
         if self._next_path is not None and self._next_path[0] == j:
@@ -151,11 +152,14 @@ class OpStream:
         return [op]
 
     def _set_path_mode(self, b) -> None:
-        """G61.1 / G61 / G64 [P]: the mode of the moves that follow (G64 without P: the profile's tolerance)."""
+        """G61.1 / G61 / G64 [P [Q]]: the mode of the moves that follow.
+
+        G64 without P: the profile's P and Q. G64 P without Q: Q = P, as LinuxCNC
+        (rs274 -g prints SET_NAIVECAM_TOLERANCE with P's value).
+        """
         code = round(float(b["p"]) * 10)
         self.path_mode = {611: 0, 610: 1, 640: 2}[code]
-        tol = float(b["center"][0])
-        self.tol = tol if (code == 640 and tol >= 0.0) else self.p.path_tolerance
+        self.tol, self.q = path_tolerances(self.p, code, float(b["center"][0]), float(b["center"][1]))
 
     def _motion_ops(self, j, b, kind, line):
         start = self.pos
@@ -185,12 +189,21 @@ class OpStream:
             op.length_blu = piece.length / self.p.blu
             op.rate_blu = rate
             op.is_rapid = kind == Kind.RAPID
-            op.mode, op.tol = self.path_mode, self.tol
+            op.mode, op.tol, op.q = self.path_mode, self.tol, self.q
             rest -= piece.length
             op.rest_after = max(rest, 0.0) if k < len(pieces) - 1 else 0.0
             out.append(op)
         out[-1].block_end = True
         return out
+
+
+def path_tolerances(params, code: int, p: float, q: float):
+    """(P, Q) of a PATH_MODE block: given values, else the profile's; Q defaults to a given P."""
+    if code != 640:
+        return params.path_tolerance, params.naive_cam_tolerance
+    if p < 0.0:
+        return params.path_tolerance, (q if q >= 0.0 else params.naive_cam_tolerance)
+    return p, (q if q >= 0.0 else p)
 
 
 def arc_pieces(path, backlash):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from console.gcode.canon import Kind
 from console.gcode.errors import BlockError
-from console.gcode.state import axis_scale
+from console.gcode.state import axis_scale, rotate_xy
 from console.gcode.records import rec as _rec
 
 PECK_CLEARANCE_INCH = 0.010     # LinuxCNC G83_RAPID_DELTA: rapid back down to this far above the last peck
@@ -36,9 +36,6 @@ def run_cycle(interp, st, block, motion: int, sc: float, line: int, out: list, f
     interp.need_feed(st, block, motion)
     if st.feed_mode == 930:
         raise BlockError("E031", col, "canned cycles cannot run in inverse time (G93), as LinuxCNC: G94 first")
-    if st.rotation_deg():
-        raise BlockError("E067", col, f"canned cycle in a coordinate system turned {st.rotation_deg():g} degrees "
-                                      "(G10 L2 R) is not supported here")
     off = st.offset()
     x, y, current = st.pos
     if st.cycle_il is None:              # LinuxCNC's initial level: where this run of cycle blocks began
@@ -110,6 +107,16 @@ def _sticky(st, block, motion: int, sc: float, col: int) -> None:
 def _hole_xy(st, block, sc: float, off, x: float, y: float) -> tuple[float, float]:
     w = block.w
     sx = axis_scale(st, "X", sc)                 # G7: X is a diameter
+    rotation = st.rotation_deg()
+    if rotation:                                 # G10 L2 R: X and Y (and G91's steps) in the turned frame
+        dx = w["X"].value * sx if "X" in w else None
+        dy = w["Y"].value * sc if "Y" in w else None
+        if st.absolute:
+            px, py, pz = st.to_program((x, y, st.pos[2]))
+            end = st.to_machine((px if dx is None else dx, py if dy is None else dy, pz))
+            return end[0], end[1]
+        ux, uy = rotate_xy(dx or 0.0, dy or 0.0, rotation)
+        return x + ux, y + uy
     if st.absolute:
         hx = w["X"].value * sx + off[0] if "X" in w else x
         hy = w["Y"].value * sc + off[1] if "Y" in w else y

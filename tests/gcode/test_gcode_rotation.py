@@ -24,10 +24,10 @@ def test_a_turned_system_turns_absolute_and_incremental_moves(mm):
     assert ends == [(10.0, 1.0, 0.0), (10.0, 3.0, 0.0)]
 
 
-def test_arcs_off_the_xy_plane_and_canned_cycles_are_refused_in_a_turned_system(mm):
+def test_arcs_off_the_xy_plane_are_refused_in_a_turned_system(mm):
     start = "G21 F100\nG10 L2 P1 R60\nG0 X0 Y0 Z0\n"
     assert _codes(decode_text(start + "G18 G2 X1 Z1 I0.5 K0.5\nM2\n", mm, "ngc")) == [(4, "E067")]
-    assert _codes(decode_text(start + "G81 X1 Y1 R1 Z-1\nM2\n", mm, "ngc")) == [(4, "E067")]
+    assert _codes(decode_text(start + "G19 G3 Y1 Z1 J0.5 K0.5\nM2\n", mm, "ngc")) == [(4, "E067")]
     assert _codes(decode_text(start + "G10 L2 P1 R0\nG18 G2 X1 Z1 I0.5 K0.5\nM2\n", mm, "ngc")) == []
 
 

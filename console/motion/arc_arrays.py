@@ -51,7 +51,10 @@ class ArcArrays:
         self.sweep = np.where(ccw, sweep, -sweep)
         self.dn = end[rows, self.n] - start[rows, self.n]
         r_mean = 0.5 * (self.r0 + self.r1)
-        self.length = _exact(math.hypot, r_mean * sweep, self.dn)
+        arc_len = r_mean * sweep
+        self.length = np.abs(arc_len)               # math.hypot(x, 0.0) is |x| exactly: planar arcs
+        helix = np.flatnonzero(self.dn != 0.0)
+        self.length[helix] = _exact(math.hypot, arc_len[helix], self.dn[helix])
 
     def __len__(self) -> int:
         return len(self.r0)

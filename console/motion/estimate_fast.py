@@ -218,7 +218,12 @@ def _pieces(params, arcs, arc_rows, real, sdir, length, takeup):
     lo, hi = np.where(cut, u0[ap] + du * 0.0, 0.0), np.where(cut, u0[ap] + du * 1.0, 1.0)
     d0[ap], d1[ap] = arcs.axis_dirs(arc_i, lo, hi)
     if takeup:          # the look-ahead reads an arc's start as path.axis_dirs()[0]: the tangent at u = 1e-6
-        sdir[arc_rows] = arcs.dirs_at(np.arange(len(arcs)), np.full(len(arcs), 1e-6))
+        real_arcs = np.flatnonzero(real[arc_rows])
+        head = first[arc_rows[real_arcs]]                  # each real arc's first piece
+        same = u1[head] * 1e-3 >= 1e-6                    # its d0 was taken at 0 + 1e-6 too
+        sdir[arc_rows[real_arcs[same]]] = d0[head[same]]
+        other = real_arcs[~same]
+        sdir[arc_rows[other]] = arcs.dirs_at(other, np.full(len(other), 1e-6))
     return owner, piece_len, d0, d1
 
 

@@ -54,6 +54,8 @@ def mixed_program(seed: int, scale: float, feed: float, n: int = 400):
             rad = rnd.uniform(0.02, 1.0) * scale
             quarter = [k * math.pi / 2 for k in range(-4, 5)]
             phi = rnd.choice(quarter) if rnd.random() < 0.3 else rnd.uniform(-math.pi, math.pi)
+            if rnd.random() < 0.1:        # just short of a quadrant point: a first cut within u < 1e-3
+                phi = rnd.choice(quarter) + rnd.choice([-1, 1]) * 10 ** rnd.uniform(-7, -4)
             c = list(pos)
             c[a] -= rad * math.cos(phi)
             c[b] -= rad * math.sin(phi)

@@ -12,6 +12,7 @@ import numpy as np
 from console.gcode.canon import Block, Kind, Plane, blocks_to_array
 from console.motion import Planner, estimate_time_s
 from console.motion.chord import profile_chord_bound
+from console.motion.estimate import count_samples
 from console.motion.lower_bound import lower_bound_s
 from console.offline.reference import path_deviation, planner_figures
 from console.profile import load_profile
@@ -123,7 +124,15 @@ def stellabee(quick: bool) -> None:
           f"lower bound sum(length / min(F, limits)) {bound:.1f} s")
     print(f"  G61.1 estimate {t_exact:9.1f} s = {t_exact / bound:5.2f}x the bound   ({c_exact:.1f} s CPU)")
     print(f"  G64 P{prof.path_tolerance:g} estimate {t_blend:7.1f} s = {t_blend / bound:5.2f}x the bound   "
-          f"({c_blend:.1f} s CPU; goal 1.3x)")
+          f"({c_blend:.1f} s CPU, junction speeds; goal 1.3x)")
+    t0 = time.process_time()
+    t_run = count_samples(prof, blocks, start) * prof.period_s     # the planner itself, sample by sample
+    c_run = time.process_time() - t0
+    print(f"  G64 P{prof.path_tolerance:g} planner  {t_run:7.1f} s: the estimate is {100 * (t_blend / t_run - 1):+.2f}% "
+          f"off ({c_run:.1f} s CPU)")
+    for q in (0.02, 0.05, 0.1):             # G64 Q: LinuxCNC's naive-CAM merge (the profile's Q is 0)
+        t_q = estimate_time_s(dataclasses.replace(prof, naive_cam_tolerance=q), blocks, start)
+        print(f"  G64 P{prof.path_tolerance:g} Q{q:g} estimate {t_q:7.1f} s = {t_q / bound:5.2f}x the bound")
 
 
 def polygon(n_sides: int = 360, radius: float = 50.0, feed: float = 1000.0):

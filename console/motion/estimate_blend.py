@@ -15,13 +15,11 @@ planner's steps are whole samples).
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from console.gcode.canon import Kind
-from console.motion.blend import CURVE_SHARE, JUMP_SHARE, REVERSAL_RAD, TANGENT_RAD, TANGENT_SHARE, Limits, is_arc
-from console.motion.blend import end_tangent, start_tangent
+from console.motion.blend import REVERSAL_RAD, TANGENT_RAD, Limits, end_tangent, start_tangent
+from console.motion.blend_arrays import blend_distances, blend_limits, jump_limits, line_limits, turn_angles
 from console.motion.estimate_fast import dwell_samples, plan_counts
 from console.motion.lookahead import G64, PLAN_SHARE
 from console.motion.path import path_of
@@ -270,7 +268,7 @@ def _blended_time(params, mv, sel) -> float:
     arcs = {j: mv["arcs"][int(i)] for j, i in enumerate(idx) if int(i) in mv["arcs"]}
     # per move: limits of its line (or arc) piece, tangents at both ends
     dcos = mv["d"][idx] / np.where(mv["length"][idx] > 0, mv["length"][idx], 1.0)[:, None]
-    acl, dcl, vgeo = _line_limits(lim, dcos)
+    acl, dcl, vgeo = line_limits(lim, dcos)
     t0, t1 = dcos.copy(), dcos.copy()
     for j, path in arcs.items():
         pc = lim.arc(path, None)
@@ -280,13 +278,13 @@ def _blended_time(params, mv, sel) -> float:
     line[list(arcs)] = False
     # junction j between move j-1 and j (j >= 1, same run)
     u1, u2 = t1[:-1], t0[1:]
-    theta = _turn(u1, u2)
+    theta = turn_angles(u1, u2)
     inner = ~first[1:]
     corner = inner & (theta > TANGENT_RAD)
     tol = mv["tol"][idx][1:]
     blend = (corner & (mv["mode"][idx][1:] == G64) & (tol > 0.0) & (theta < REVERSAL_RAD)
              & line[:-1] & line[1:])
-    d_mu = _blend_distance(theta, tol, mv["length"][idx][:-1], mv["length"][idx][1:])
+    d_mu = blend_distances(theta, tol, mv["length"][idx][:-1], mv["length"][idx][1:])
     d_mu = np.where(blend, d_mu, 0.0)
     d_in = np.concatenate(([0.0], d_mu))                      # cut from the start of each move
     # never more than what the blend before left of the line (Run._corner)
@@ -294,8 +292,8 @@ def _blended_time(params, mv, sel) -> float:
     blend &= d_mu > 0.0
     d_in = np.concatenate(([0.0], d_mu))
     d_out = np.concatenate((d_mu, [0.0]))                     # cut from its end
-    jump = np.where(corner & ~blend, _jump(lim, u1, u2), np.inf)
-    bl = _blend_limits(lim, u1, u2, theta, np.where(blend, d_mu, 0.0), blend)
+    jump = np.where(corner & ~blend, jump_limits(lim, u1, u2), np.inf)
+    bl = blend_limits(lim, u1, u2, theta, np.where(blend, d_mu, 0.0), blend)
     # interleave: move piece j at 2j, junction piece after it at 2j+1 (zero length when no blend)
     m = 2 * n
     PL = np.zeros(m)
@@ -349,63 +347,4 @@ def _passes(L, acl, dcl, target, run_end, last) -> float:
     return float(np.where(L > 0.0, time, 0.0).sum())
 
 
-def _line_limits(lim, dcos):
-    """Limits.line for every move as arrays: tangential accel, decel and speed limit."""
-    c = np.abs(dcos)
-    acc = np.asarray(lim.axis_acc)
-    vel = np.asarray(lim.axis_vel)
-    with np.errstate(divide="ignore"):
-        per_a = np.where(c > 1e-12, acc / np.where(c > 1e-12, c, 1.0), np.inf)
-        per_v = np.where(c > 1e-12, vel / np.where(c > 1e-12, c, 1.0), np.inf)
-    return (np.minimum(lim.acl, per_a.min(axis=1)), np.minimum(lim.dcl, per_a.min(axis=1)),
-            per_v.min(axis=1))
-
-
-def _turn(u1, u2):
-    """blend.turn_angle for arrays of unit vectors."""
-    c = np.clip((u1 * u2).sum(axis=1), -1.0, 1.0)
-    chord = np.sqrt(((u2 - u1) ** 2).sum(axis=1))
-    return np.where(c > 0, 2.0 * np.arcsin(np.minimum(1.0, 0.5 * chord)), np.arccos(c))
-
-
-def _blend_distance(theta, tol, len1, len2):
-    """blend.blend_distance for arrays."""
-    half = 0.5 * theta
-    with np.errstate(divide="ignore", invalid="ignore"):
-        d_tol = tol * np.tan(half) / (2.0 * np.sin(0.5 * half) ** 2)
-    return np.minimum(np.where(np.isfinite(d_tol), d_tol, 0.0), np.minimum(0.5 * len1, 0.5 * len2))
-
-
-def _jump(lim, u1, u2):
-    """Limits.jump_limit for arrays."""
-    du = np.abs(u2 - u1)
-    acc = np.asarray(lim.axis_acc)
-    with np.errstate(divide="ignore"):
-        v = np.where(du > 1e-12, JUMP_SHARE * acc / np.where(du > 1e-12, du, 1.0), np.inf)
-    return v.min(axis=1)
-
-
-def _blend_limits(lim, u1, u2, theta, d, ok):
-    """Limits.blend of the corner arcs (BlendArc's radius, normal and per-axis tangent peaks) as arrays."""
-    safe = np.where(ok, theta, 1.0)
-    r = np.where(ok, d / np.tan(0.5 * safe), 0.0)
-    cos_t = (u1 * u2).sum(axis=1)
-    w = u2 - cos_t[:, None] * u1
-    nw = np.sqrt((w * w).sum(axis=1))
-    nrm = w / np.where(nw > 0, nw, 1.0)[:, None]
-    inplane = (np.abs(u1) > 1e-12) | (np.abs(nrm) > 1e-12)
-    acc = np.asarray(lim.axis_acc)
-    a = np.minimum(min(lim.acl, lim.dcl), np.where(inplane, acc, np.inf).min(axis=1))
-    v = np.sqrt(CURVE_SHARE * a * r / lim.blu)
-    # largest |tangent| of each axis over the arc: t(phi) = u1 cos(phi) + n sin(phi)
-    ends = np.maximum(np.abs(u1), np.abs(u1 * np.cos(safe)[:, None] + nrm * np.sin(safe)[:, None]))
-    phi = np.mod(np.arctan2(nrm, u1), math.pi)
-    peak = np.where(phi <= safe[:, None], np.hypot(u1, nrm), ends)
-    vel = np.asarray(lim.axis_vel)
-    with np.errstate(divide="ignore"):
-        per_v = np.where(inplane & (peak > 1e-12), vel / np.where(peak > 1e-12, peak, 1.0), np.inf)
-    v = np.minimum(v, per_v.min(axis=1))
-    return {"L": r * safe / lim.blu, "v": v, "at": TANGENT_SHARE * a}
-
-
-__all__ = ["blended_samples", "is_arc"]
+__all__ = ["blended_samples"]

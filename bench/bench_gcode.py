@@ -54,7 +54,11 @@ def _env() -> dict:
 
 
 def _timed(cmd: list[str], repeats: int) -> tuple[float, float, subprocess.CompletedProcess]:
-    """Best wall time and its child CPU time over `repeats` whole-process runs (after one warm-up)."""
+    """Best wall time and best child CPU time over `repeats` whole-process runs (after one warm-up).
+
+    Each minimum on its own: on a loaded PC the run with the least wall time is not always the one
+    with the least CPU time, and the least of each is the closest to the program's own cost.
+    """
     best_wall, best_cpu, result = math.inf, math.inf, None
     env = _env()
     subprocess.run(cmd, capture_output=True, cwd=ROOT, env=env)
@@ -65,8 +69,7 @@ def _timed(cmd: list[str], repeats: int) -> tuple[float, float, subprocess.Compl
         wall = time.perf_counter() - start
         after = resource.getrusage(resource.RUSAGE_CHILDREN)
         cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-        if wall < best_wall:
-            best_wall, best_cpu = wall, cpu
+        best_wall, best_cpu = min(best_wall, wall), min(best_cpu, cpu)
     return best_wall, best_cpu, result
 
 
@@ -82,13 +85,13 @@ def _rs274_cmd(path: Path) -> list[str] | None:
 
 def run(quick: bool = False) -> None:
     n_lines = 20_000 if quick else 100_000
-    repeats = 1 if quick else 3
+    repeats = 1 if quick else 5
     with tempfile.TemporaryDirectory() as tmp:
         _PYCACHE[0] = str(Path(tmp) / "pycache")
         path = Path(tmp) / "bench.ngc"
         path.write_text(generate(n_lines))
         print(f"program: {n_lines} lines of N.. G1/G2/G3 with F changes ({path.stat().st_size / 1e6:.1f} MB), "
-              f"best of {repeats} whole-process runs (start-up included, bytecode cached), "
+              f"best wall and best cpu of {repeats} whole-process runs (start-up included, bytecode cached), "
               f"load avg {os.getloadavg()[0]:.1f}")
         _compare(path, n_lines, repeats)
         if STELLABEE.exists():

@@ -5,7 +5,7 @@ from __future__ import annotations
 from console.gcode.arcs import PLANE_AXES, PLANE_OFFSETS, centre_r, centre_unsigned, check_ijk
 from console.gcode.block import CYCLES, Block, collect, uses
 from console.gcode.canon import Kind
-from console.gcode import cutter_comp, feed_modes, modal_save, offsets, polar, rotary, tool_words
+from console.gcode import cutter_comp, feed_modes, modal_save, nurbs, offsets, polar, rotary, tool_words
 from console.gcode.cycles import run_cycle
 from console.gcode.errors import BlockError, GcodeError
 from console.gcode.lexer import lex_line
@@ -113,6 +113,7 @@ class Interp:
             st.metric = g[6][0] == 210
         sc = self.scale(st.metric)
         block = polar.resolve(self, st, block, sc)
+        nurbs.guard(st, block)
         w = block.w
         motion = g[1][0] if 1 in g else st.motion
         self.prev_motion = st.motion
@@ -199,6 +200,8 @@ class Interp:
     def motion(self, st: ModalState, block: Block, motion: int, nonmodal, sc: float, line: int, out,
                warns: list) -> bool:
         w, g = block.w, block.g
+        if motion in (nurbs.OPEN, nurbs.CLOSE) or st.nurbs is not None:
+            return nurbs.step(self, st, block, motion, sc, line, out)
         if motion in (0, 10) and block.has_axes():
             self.straight(st, block, motion, sc, line, out, nonmodal == 530)
             if motion == 0 and self.dialect == "rs274d" and st.feed_per_min > self.profile.rapid_feed:

@@ -48,6 +48,7 @@ class ModalState:
     home30: Vec3 = ZERO              # #5181-#5183 (G30 / G30.1)
     comp: object = None              # cutter compensation state (console/gcode/cutter_comp.py), None = G40
     comp_exit: Vec3 | None = None    # after G40, until the next move: the programmed point moves refer to
+    nurbs: tuple | None = None       # G5.2 open: (order, ((x, y, weight), ...)) machine XY (console/gcode/nurbs.py)
     cycle_r: float | None = None     # last canned-cycle R (program value x units scale, no offset)
     cycle_z: float | None = None
     cycle_p: float = 0.0
@@ -67,7 +68,7 @@ class ModalState:
 
     def plain_frame(self) -> bool:
         """What the fast path assumes: no G10 L2 R turn, radius mode (G8), feed per minute (G94)."""
-        return not self.rotation_deg() and not self.diameter_mode and self.feed_mode == 940
+        return not self.rotation_deg() and not self.diameter_mode and self.feed_mode == 940 and self.nurbs is None
 
     def rotation_deg(self) -> float:
         """The active system's XY rotation (G10 L2 R), degrees counter-clockwise about its origin."""

@@ -98,8 +98,18 @@ def _moves(params, blocks, start) -> dict:
     return {"n": len(kept_at), "raw": midx[kept_at], "starts": starts[kept_at], "ends": mend[kept_at], "d": d[kept_at],
             "length": length[kept_at], "lblu": length[kept_at] / params.blu, "rate": rate,
             "rapid": mkind[kept_at] == int(Kind.RAPID), "mode": mode_k, "tol": tol_k, "q": q_k,
-            "brk": brk_k | chg, "arcs": {i: arcs[int(k)] for i, k in enumerate(kept_at) if int(k) in arcs},
+            "brk": brk_k | chg, "arcs": _renumber(arcs, kept_at),
             "dwell": dwell}
+
+
+def _renumber(arcs: dict, rows) -> dict:
+    """{position in rows: path} for the arcs whose row is in the sorted array `rows`."""
+    if not arcs:
+        return {}
+    keys = np.fromiter(arcs, dtype=np.int64, count=len(arcs))
+    at = np.searchsorted(rows, keys)
+    ok = (at < len(rows)) & (rows[np.minimum(at, len(rows) - 1)] == keys)
+    return {int(j): arcs[int(k)] for j, k in zip(at[ok], keys[ok])}
 
 
 def _rates_of(params, mkind, blocks, midx, d, length, arcs, kept_at) -> np.ndarray:
@@ -265,7 +275,7 @@ def _blended_time(params, mv, sel) -> float:
     first[0] = True
     first[1:] |= idx[1:] != idx[:-1] + 1                      # a G61.1 move between: separate runs
     tgt_op = np.where(rapid, rate, np.minimum(rate, lim.max_rate))
-    arcs = {j: mv["arcs"][int(i)] for j, i in enumerate(idx) if int(i) in mv["arcs"]}
+    arcs = _renumber(mv["arcs"], idx)
     # per move: limits of its line (or arc) piece, tangents at both ends
     dcos = mv["d"][idx] / np.where(mv["length"][idx] > 0, mv["length"][idx], 1.0)[:, None]
     acl, dcl, vgeo = line_limits(lim, dcos)

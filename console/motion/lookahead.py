@@ -3,7 +3,8 @@
 A run is the moves between two points where the machine must stop (program
 end, M0/M1, dwell, single block, events, takeups, a path-mode change). Its
 pieces (blend.py) are queued as far ahead as the machine needs to stop from its
-highest speed; the backward pass gives each piece's end speed (`vend`), so the
+highest speed (and at least MIN_AHEAD pieces); lines within G64 Q are merged
+first (naive_cam.py); the backward pass gives each piece's end speed (`vend`), so the
 end of the queue can always be stopped at. Per sample the speed moves toward
 the piece's target by at most its acceleration and under the curve that
 reaches `vend` at the piece's end: one sqrt, no look-ahead work in the loop.

@@ -2,8 +2,9 @@
 
 Each move runs the seed's §3.3.2 trapezoid ("nominal") unless the operator
 intervenes mid-move (override change, hold, abort); then the rest of that move
-follows speed.py sample by sample. Every move ends at rest exactly on its end
-point (G61 exact stop, the seed's behaviour). Distances are BLU, speeds
+follows speed.py sample by sample. In G61.1 every move ends at rest exactly on
+its end point (the seed's behaviour); moves in G61/G64 run as look-ahead runs
+(lookahead.py, sampled through run_hookup.py). Distances are BLU, speeds
 BLU/sample; outputs are machine units. Pure: no clocks, no I/O.
 """
 

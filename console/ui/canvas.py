@@ -49,13 +49,16 @@ class BrailleCanvas:
         self.points(*segment_dots(np.asarray(dx, float), np.asarray(dy, float), max_dots,
                                   bounds=(self.dots_x, self.dots_y)), style)
 
-    def series(self, dx: np.ndarray, dy: np.ndarray, style: str) -> None:
-        """A time series (dx not decreasing, no NaN) as a polyline: more points than dot columns are first
-        reduced to each column's first, lowest, highest and last point, which draw the same dots."""
-        dx, dy = np.asarray(dx, float), np.asarray(dy, float)
+    def series(self, dx: np.ndarray, dy: np.ndarray, styles) -> None:
+        """Time series on one time axis (dx not decreasing, no NaN; dy (n,) or (k, n), one style each) as
+        polylines: more points than dot columns are first reduced to each column's first, lowest, highest
+        and last point, which draw the same dots."""
+        dx, dy = np.asarray(dx, float), np.atleast_2d(np.asarray(dy, float))
+        styles = [styles] if isinstance(styles, str) else styles
         if dx.size > 4 * self.dots_x:
             dx, dy = column_envelope(dx, dy)
-        self.polyline(dx, dy, style)
+        for row, style in zip(dy, styles):
+            self.polyline(dx, row, style)
 
     def label(self, row: int, col: int, text: str, style: str = "") -> None:
         self._labels.append((row, col, text, style))
@@ -139,7 +142,7 @@ def column_envelope(dx: np.ndarray, dy: np.ndarray) -> tuple[np.ndarray, np.ndar
     col = np.rint(dx)
     starts = np.flatnonzero(np.r_[True, col[1:] != col[:-1]])
     ends = np.r_[starts[1:], col.size] - 1
-    lo, hi = np.minimum.reduceat(dy, starts), np.maximum.reduceat(dy, starts)
-    xs = np.stack([dx[starts], col[starts], col[starts], dx[ends]], axis=1).ravel()
-    ys = np.stack([dy[starts], lo, hi, dy[ends]], axis=1).ravel()
+    lo, hi = np.minimum.reduceat(dy, starts, axis=-1), np.maximum.reduceat(dy, starts, axis=-1)
+    xs = np.stack([dx[starts], col[starts], col[starts], dx[ends]], axis=-1).ravel()
+    ys = np.stack([dy[..., starts], lo, hi, dy[..., ends]], axis=-1).reshape(*dy.shape[:-1], -1)
     return xs, ys

@@ -72,3 +72,15 @@ def test_contour_error_is_the_following_error_across_the_path():
     assert np.allclose(contour_error(tr), 0.001)
     tr["ref"][:, 0] = 0.0                                 # at rest: the whole error counts
     assert np.allclose(contour_error(tr), np.hypot(0.004, 0.001))
+
+
+def test_several_series_on_one_time_axis_draw_as_each_alone():
+    rng = np.random.default_rng(7)
+    dx = np.linspace(0, 49, 3000)
+    ys = 16 + np.cumsum(rng.normal(0, 0.2, (3, 3000)), axis=1)
+    together = BrailleCanvas(25, 8)
+    together.series(dx, ys, ("red", "green", "blue"))
+    for i, style in enumerate(("red", "green", "blue")):
+        alone = BrailleCanvas(25, 8)
+        alone.polyline(dx, ys[i], style)
+        assert np.array_equal(together.mask_of(i), alone.mask_of(0))

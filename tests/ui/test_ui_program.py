@@ -143,6 +143,7 @@ async def test_the_footer_is_rebuilt_only_when_a_key_changes_state(setup):
     client, app, tmp = setup
     async with app.run_test(size=(80, 24)) as pilot:
         await run_good_program(pilot, app, client, tmp)
+        await pilot.pause(1.1)                          # a rebuild the run's start deferred has happened
         calls = []
         original = app.main.refresh_bindings
         app.main.refresh_bindings = lambda: (calls.append(client.status().line), original())[1]
@@ -154,6 +155,6 @@ async def test_the_footer_is_rebuilt_only_when_a_key_changes_state(setup):
         assert calls == []
         await pilot.press("p")                          # hold: Pause goes, Resume comes
         await advance(pilot, app, client, 0.5)
-        await pilot.pause(0.6)                          # rebuilt at most every 0.5 s
+        await pilot.pause(1.1)                          # rebuilt at most every FOOTER_MIN_S (1 s)
         assert client.status().auto_state == AutoState.HELD and len(calls) >= 1
         assert app.main.check_action("resume", ()) and not app.main.check_action("pause", ())

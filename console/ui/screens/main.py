@@ -36,7 +36,7 @@ from console.ui.widgets.status_line import StatusLine
 
 STATUS_POLL_S = 0.04      # 25 Hz: the DRO goal is 20 refreshes a second
 REFUSAL_REPEAT_S = 1.0    # the same refusal again only after the key was left alone this long
-FOOTER_MIN_S = 0.5        # the footer's keys are rebuilt at most this often
+FOOTER_MIN_S = 1.0        # the footer's keys are rebuilt at most this often (a rebuild: ~20 ms at 160x48)
 TRACE_EVERY = 2           # SyncLink reads the trace every 2nd poll; the plot redraws on each new trace
 HIDDEN_WHEN_REFUSED = ("pause", "resume", "reset_fault")   # not in the footer when they cannot act
 MOVING = (TaskState.AUTO, TaskState.MDI, TaskState.JOG, TaskState.HOMING)

@@ -13,12 +13,14 @@ CONTOUR_STYLE = "yellow"
 LIMIT_STYLE = "magenta"
 
 
-def contour_error(trace: np.ndarray) -> np.ndarray:
-    """Following error perpendicular to the reference velocity (the contour error of a line)."""
+def contour_error(trace: np.ndarray, err: np.ndarray | None = None) -> np.ndarray:
+    """Following error perpendicular to the reference velocity (the contour error of a line).
+
+    err: the trace's following error as a (3, n) array when the caller made it already."""
     if len(trace) < 3:
         return np.zeros(len(trace))
     ref = np.ascontiguousarray(trace["ref"]).T          # (3, n): a trace row's fields are strided; copy once
-    err = np.ascontiguousarray(trace["ferr"]).T
+    err = np.ascontiguousarray(trace["ferr"]).T if err is None else err
     vel = np.gradient(ref, axis=1)
     speed2 = np.einsum("ij,ij->j", vel, vel)
     along = np.divide(np.einsum("ij,ij->j", err, vel), speed2, out=np.zeros(len(trace)), where=speed2 > 0)
@@ -48,15 +50,15 @@ class FerrorPlot(CanvasWidget):
         peak = 0.0
         if len(tr) >= 2:
             t = tr["t"] - tr["t"][-1] + self.window_s
-            keep = t >= 0
-            tr, t = tr[keep], t[keep]
-            series = [tr["ferr"][:, i] for i in range(3)] + [contour_error(tr)]
-            peak = float(max(np.max(np.abs(s)) for s in series)) if len(tr) else 0.0
+            first = int(np.searchsorted(t, 0.0))           # the trace is in time order: a view, no copy
+            tr, t = tr[first:], t[first:]
+            err = np.ascontiguousarray(tr["ferr"]).T         # (3, n)
+            series = np.vstack([err, contour_error(tr, err)])
+            peak = float(np.abs(series).max()) if series.size else 0.0
             scale = max(scale, peak * 1.1)
             dx = t / self.window_s * (canvas.dots_x - 1)
             mid = (canvas.dots_y - 1) / 2
-            for s, style in zip(series, AXIS_STYLES + (CONTOUR_STYLE,)):
-                canvas.series(dx, mid - s / scale * mid, style)
+            canvas.series(dx, mid - series / scale * mid, AXIS_STYLES + (CONTOUR_STYLE,))
         mid = (canvas.dots_y - 1) / 2
         for sign in (1, -1):  # the trip limit, dotted
             y = mid - sign * self.limit / scale * mid

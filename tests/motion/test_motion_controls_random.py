@@ -6,6 +6,7 @@ from dataclasses import replace
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from console.gcode.canon import Kind
 from console.motion import Planner, PlannerState
 from console.motion.path import distance_to_path
 from test_motion_invariants import programs
@@ -22,7 +23,8 @@ def drive(profile, blocks, actions, abort_at=None):
     starts, pos = [], (0.0, 0.0, 0.0)
     for b in blocks:
         starts.append(pos)
-        if math.dist(pos, tuple(b["end"])) >= 1e-9 * profile.blu:
+        # an arc back to its start is a full circle (ArcPath), however close the two points are
+        if int(b["kind"]) == Kind.ARC or math.dist(pos, tuple(b["end"])) >= 1e-9 * profile.blu:
             pos = tuple(float(v) for v in b["end"])
     prev_v, prev_idx, ovr, t = 0.0, None, 1.0, 0
     while t < 200_000:

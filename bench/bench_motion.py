@@ -91,7 +91,8 @@ def _measure(name: str, n_lines: int, size: float, feed: float, mode: str | None
           f"(wall clock)  "
           f"backlash={prof.backlash_mode}")
     print(f"{'':14s} estimate_time_s {est:9.1f} s program time in {t_est:.2f} s CPU "
-          f"({t_est / n_lines * 1e6:.1f} us/line), samples match: {round(est * prof.sample_hz) == n}")
+          f"({t_est / n_lines * 1e6:.1f} us/line), samples {round(est * prof.sample_hz)} vs the planner's {n} "
+          f"({100 * (est * prof.sample_hz / n - 1):+.3f}%)")
     print(f"{'':14s} chord bound at {cb.feed_per_min:g} {prof.unit_name}/min: segment {cb.segment_len:.5f} "
           f"{prof.unit_name}, error < 1 BLU above r = {cb.min_radius_seed:.4f} (seed's tangent step), "
           f"{cb.min_radius_chord:.4f} (our chords)")

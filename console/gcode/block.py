@@ -122,15 +122,16 @@ def uses(block: Block, motion: int) -> None:
     arc = motion in (20, 30) and free
     cycle = motion in CYCLES and free
     nurbs = motion == 52 and free             # G5.2: P weights, L order
+    spline = motion in (50, 51) and free      # G5: I J P Q; G5.1: I J
     g10 = nonmodal == 100
     for letter in ("I", "J", "K"):
-        if letter in w and not arc:
+        if letter in w and not (arc or spline and letter != "K"):
             raise BlockError("E033", w[letter].col, f"{letter} word with no G2 or G3 to use it")
     if "R" in w and not (arc or cycle or g10):
         raise BlockError("E033", w["R"].col, "R word with no G2, G3, G10 or canned cycle to use it")
-    if "P" in w and not (arc or nurbs or nonmodal == 40 or g10 or motion in DWELL_CYCLES and cycle or block.gcode(13) == 640):
+    if "P" in w and not (arc or nurbs or motion == 50 and spline or nonmodal == 40 or g10 or motion in DWELL_CYCLES and cycle or block.gcode(13) == 640):
         raise BlockError("E033", w["P"].col, "P word with no G2, G3, G4, G10, G64, G82 or G89 to use it")
-    if "Q" in w and not ((motion in PECK_CYCLES and cycle) or block.gcode(13) == 640 or block.m.get(6, (0,))[0] == 61):
+    if "Q" in w and not ((motion in PECK_CYCLES and cycle) or motion == 50 and spline or block.gcode(13) == 640 or block.m.get(6, (0,))[0] == 61):
         raise BlockError("E033", w["Q"].col, "Q word with no G73, G83, G64 or M61 to use it")
     if "L" in w and not (cycle or g10 or nurbs):
         raise BlockError("E033", w["L"].col, "L word with no G10 or canned cycle to use it")

@@ -7,6 +7,7 @@ G_GROUPS: dict[int, int] = {
     0: 1, 10: 1, 20: 1, 30: 1, 800: 1, 810: 1, 820: 1, 830: 1,   # motion
     730: 1, 850: 1, 890: 1,                                       # canned cycles G73, G85, G89
     52: 1, 53: 1,                                                 # G5.2 / G5.3 NURBS (console/gcode/nurbs.py)
+    50: 1, 51: 1,                                                 # G5 / G5.1 splines (console/gcode/splines.py)
     170: 2, 180: 2, 190: 2,                                       # plane
     900: 3, 910: 3,                                               # distance mode
     901: 4, 911: 4,                                               # arc centre (IJK) distance mode
@@ -26,7 +27,7 @@ G_GROUPS: dict[int, int] = {
 
 # Known to RS274NGC / LinuxCNC but refused here: code -> what it is (named in the error message)
 G_REFUSED: dict[int, str] = {
-    50: "cubic spline", 51: "quadratic spline", 330: "spindle-synchronised motion", 331: "rigid tapping", 382: "probing", 383: "probing",
+    330: "spindle-synchronised motion", 331: "rigid tapping", 382: "probing", 383: "probing",
     384: "probing", 385: "probing", 521: "local coordinates",
     700: "lathe finishing cycle", 710: "lathe roughing cycle",
     711: "lathe roughing cycle", 712: "lathe roughing cycle", 720: "lathe roughing cycle",
@@ -34,7 +35,7 @@ G_REFUSED: dict[int, str] = {
     840: "tapping cycle", 860: "boring cycle", 870: "back boring cycle",
     880: "boring cycle",
     960: "constant surface speed", 150: "polar coordinates", 160: "polar coordinates",
-    62: "NURBS (G6.2)", 171: "UVW plane", 181: "UVW plane", 191: "UVW plane", 201: "units", 801: "canned cycle",
+    62: "Fanuc-style NURBS", 171: "UVW plane", 181: "UVW plane", 191: "UVW plane", 201: "units", 801: "canned cycle",
 }
 
 MOTION = 1

@@ -79,6 +79,7 @@ CODES: dict[str, str] = {
     "E068": "polar coordinates (@, ^) with X or Y, or in G7 diameter mode",
     "E069": "M72 with nothing saved, or a modal restore that would switch cutter compensation",
     "E070": "G5.2 ... G5.3 NURBS used wrongly (points, weights, order, or not closed)",
+    "E071": "G5 / G5.1 spline used wrongly (missing I J or P Q, not in G17, Z given)",
     "E067": "not available in a turned coordinate system (G10 L2 R): G18/G19 arcs, rs274d arcs",
     "E063": "G28.1/G30.1 used wrongly",
     "E064": "cutter compensation: entry move too short or not a straight line",

@@ -5,7 +5,7 @@ from __future__ import annotations
 from console.gcode.arcs import PLANE_AXES, PLANE_OFFSETS, centre_r, centre_unsigned, check_ijk
 from console.gcode.block import CYCLES, Block, collect, uses
 from console.gcode.canon import Kind
-from console.gcode import cutter_comp, feed_modes, modal_save, nurbs, offsets, polar, rotary, tool_words
+from console.gcode import cutter_comp, feed_modes, modal_save, nurbs, offsets, polar, rotary, splines, tool_words
 from console.gcode.cycles import run_cycle
 from console.gcode.errors import BlockError, GcodeError
 from console.gcode.lexer import lex_line
@@ -202,6 +202,11 @@ class Interp:
         w, g = block.w, block.g
         if motion in (nurbs.OPEN, nurbs.CLOSE) or st.nurbs is not None:
             return nurbs.step(self, st, block, motion, sc, line, out)
+        if motion != splines.CUBIC:
+            st.spline_c2 = None              # only a G5 straight after a G5 may mirror its control point
+        if motion in (splines.CUBIC, splines.QUADRATIC) and block.has_axes():
+            splines.move(self, st, block, motion, sc, line, out)
+            return True
         if motion in (0, 10) and block.has_axes():
             self.straight(st, block, motion, sc, line, out, nonmodal == 530)
             if motion == 0 and self.dialect == "rs274d" and st.feed_per_min > self.profile.rapid_feed:

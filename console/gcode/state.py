@@ -48,6 +48,7 @@ class ModalState:
     home30: Vec3 = ZERO              # #5181-#5183 (G30 / G30.1)
     comp: object = None              # cutter compensation state (console/gcode/cutter_comp.py), None = G40
     comp_exit: Vec3 | None = None    # after G40, until the next move: the programmed point moves refer to
+    spline_c2: tuple | None = None   # the last G5's second control point (a G5 without I J mirrors it)
     nurbs: tuple | None = None       # G5.2 open: (order, ((x, y, weight), ...)) machine XY (console/gcode/nurbs.py)
     cycle_r: float | None = None     # last canned-cycle R (program value x units scale, no offset)
     cycle_z: float | None = None

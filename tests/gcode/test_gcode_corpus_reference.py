@@ -18,7 +18,7 @@ REFERENCE = Path(__file__).parent / "corpus_reference" / "reference.json"
 REL_TOL = 5e-4
 ABS_TOL_MM = 1e-6
 # Floors: the figures of 2026-12-16 as features landed (18:00 UTC: 237 and 234 of 289); target 90%.
-MIN_VERIFIED = 271
+MIN_VERIFIED = 272
 MIN_SAME_LENGTHS = 263
 
 pytestmark = pytest.mark.skipif(not CORPUS.is_dir(), reason="LinuxCNC corpus not present")

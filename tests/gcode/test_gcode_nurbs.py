@@ -32,7 +32,7 @@ def _distance_to_path(points: np.ndarray, path: np.ndarray) -> np.ndarray:
 
 
 def test_the_nurbs_case_is_here():
-    assert "nurbs_g5_2" in CASES
+    assert "nurbs_g5_2" in CASES and "splines_g5_g5_1" in CASES
 
 
 @pytest.mark.parametrize("name", CASES)
@@ -65,3 +65,15 @@ def test_nurbs_errors_name_the_line(mm, text, line, why):
 def test_after_g53_axis_words_need_a_motion_code_again(mm):
     program = decode_text("G21 F100\nG5.2 P1 L3\nX0 Y1 P1\nX2 Y2 P1\nG5.3\nX5\nM2\n", mm, "ngc")
     assert [(e.line, e.code) for e in program.errors] == [(6, "E024")]
+
+
+@pytest.mark.parametrize("text, line, why", [
+    ("G5 X1 Y1 I0 J1\nM2\n", 2, "P and Q"),
+    ("G5 X1 Y1 P0 Q1\nM2\n", 2, "must follow another G5"),
+    ("G1 X1\nG5 X2 Y1 P0 Q1\nM2\n", 3, "must follow another G5"),               # a G1 between: no mirror
+    ("G5.1 X1 Y1 I1\nM2\n", 2, "I and J"),
+    ("G18 G5.1 X1 Y1 I1 J0\nM2\n", 2, "XY plane"),
+])
+def test_spline_errors_name_the_line(mm, text, line, why):
+    first = decode_text("G21 F100\n" + text, mm, "ngc").errors[0]
+    assert (first.line, first.code) == (line, "E071") and why in first.message, first

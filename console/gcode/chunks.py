@@ -12,7 +12,7 @@ Lines are split on \\n as split_lines does, a UTF-8 byte-order mark skipped.
 from __future__ import annotations
 
 from console.gcode.tape import strip_bom
-from console.profile.input_files import MB, InputRefused, check_regular
+from console.profile.input_files import MB, InputRefused, read_chunks
 
 CHUNK_BYTES = 2 * MB
 MAX_LINE_BYTES = 1 * MB     # a longer line is no part program (a NUL-filled file, a binary): refused
@@ -52,7 +52,6 @@ class ProgramChunks:
         self.limit_name = f"gcode.max_program_mb = {limit_mb:g} in the profile"
         self.path = path
         self.chunk_bytes = chunk_bytes
-        check_regular(path, self.max_bytes, self.limit_name)   # a FIFO, a device, an oversized file: refused
         self.n_lines = 0
         self.has_percent = False
         self.tail = None
@@ -86,28 +85,21 @@ class ProgramChunks:
         raise IndexError(i)
 
     def _read(self):
-        """Chunks of whole lines, the byte-order mark skipped; InputRefused if the file grows past the limit."""
-        with open(self.path, "rb") as f:
-            base, total, rest, first = 0, 0, b"", True
-            while True:
-                block = f.read(self.chunk_bytes)
-                total += len(block)
-                if total > self.max_bytes:
-                    raise InputRefused(self.path, f"grew above the limit ({self.limit_name}) while read")
-                data = rest + block
-                if first:
-                    data, first = strip_bom(data), False
-                cut = data.rfind(b"\n") + 1 if block else len(data)
-                if cut:
-                    chunk = Chunk(base, data[:cut])
-                    base += chunk.n_lines
-                    yield chunk
-                rest = data[cut:]
-                if len(rest) > max(MAX_LINE_BYTES, self.chunk_bytes):
-                    raise InputRefused(self.path, f"line {base + 1} is longer than {MAX_LINE_BYTES // MB} MB: "
-                                                  "not a part program, refused")
-                if not block:
-                    return
+        """Chunks of whole lines, the byte-order mark skipped; InputRefused as read_chunks refuses a file."""
+        base, rest, first = 0, b"", True
+        for block in read_chunks(self.path, self.max_bytes, self.limit_name, self.chunk_bytes):
+            data = rest + block
+            if first:
+                data, first = strip_bom(data), False
+            cut = data.rfind(b"\n") + 1 if block else len(data)
+            if cut:
+                chunk = Chunk(base, data[:cut])
+                base += chunk.n_lines
+                yield chunk
+            rest = data[cut:]
+            if len(rest) > max(MAX_LINE_BYTES, self.chunk_bytes):
+                raise InputRefused(self.path, f"line {base + 1} is longer than {MAX_LINE_BYTES // MB} MB: "
+                                              "not a part program, refused")
 
 
 class FileLines:

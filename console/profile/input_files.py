@@ -38,6 +38,27 @@ def read_bounded(path, max_bytes: int, limit_name: str) -> bytes:
         os.close(fd)
 
 
+def read_chunks(path, max_bytes: int, limit_name: str, chunk_bytes: int):
+    """The file's bytes in blocks of up to chunk_bytes (for a reader that streams), with read_bounded's checks.
+
+    The checks run on the descriptor the blocks are read from, before the first block.
+    """
+    fd = _open_checked(path, max_bytes, limit_name)
+    try:
+        os.set_blocking(fd, True)
+        total = 0
+        while True:
+            block = os.read(fd, chunk_bytes)
+            total += len(block)
+            if total > max_bytes:            # it grew while we read
+                raise InputRefused(path, f"grew above the {_size(max_bytes)} limit ({limit_name}) while read")
+            yield block
+            if not block:
+                return
+    finally:
+        os.close(fd)
+
+
 def check_regular(path, max_bytes: int, limit_name: str) -> int:
     """The same checks without reading (for a reader that streams): returns the size in bytes."""
     fd = _open_checked(path, max_bytes, limit_name)

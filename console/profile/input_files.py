@@ -22,20 +22,7 @@ class InputRefused(OSError):
 
 def read_bounded(path, max_bytes: int, limit_name: str) -> bytes:
     """The file's bytes, or InputRefused; OSError (missing, unreadable, a directory) as open() raises it."""
-    fd = _open_checked(path, max_bytes, limit_name)
-    try:
-        os.set_blocking(fd, True)
-        chunks, total = [], 0
-        while True:
-            chunk = os.read(fd, min(MB, max_bytes + 1 - total))
-            if not chunk:
-                return b"".join(chunks)
-            chunks.append(chunk)
-            total += len(chunk)
-            if total > max_bytes:            # it grew while we read
-                raise InputRefused(path, f"grew above the {_size(max_bytes)} limit ({limit_name}) while read")
-    finally:
-        os.close(fd)
+    return b"".join(read_chunks(path, max_bytes, limit_name, min(MB, max_bytes + 1)))
 
 
 def read_chunks(path, max_bytes: int, limit_name: str, chunk_bytes: int):

@@ -118,8 +118,11 @@ def _segments(owner: int):
     (signal.SIGINT, "interrupted"),
     (signal.SIGTERM, "terminated")])
 def test_a_signal_ends_run_cleanly_with_one_object_and_no_segment_left(tmp_path, sig, words):
+    # A suite started in the background of a script inherits SIGINT ignored (POSIX), and a command
+    # rightly keeps it so: give the run what a terminal gives it.
     proc = subprocess.Popen([sys.executable, "-m", "console", "run", _long_program(tmp_path), "--json"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + TIMEOUT_S
     while time.monotonic() < deadline and not _segments(proc.pid):
         time.sleep(0.05)                                   # the engine is up once its memory exists

@@ -57,12 +57,15 @@ _templates = st.sampled_from(["G10 L2 P{p} R{e}", "G10 L2 P{p} X{e} Y{e} R{e}", 
                               "G10 L11 P{p} Z{e}", "G10 L1 P{p} Z{e} R{e}", "G1 @{e} ^{e} F{e}", "G91 G0 ^{e}",
                               "G0 @{e}", "G1 X{e} A{e} B{e} F{e}", "G92 A{e}", "G92 X{e} C{e}", "G0 A{e}",
                               "G2 X{e} Y{e} I{e} F{e}", "G3 X{e} Z{e} K{e} F{e}", "G81 X{e} R{e} Z{e} F{e}",
-                              "G1 X{e} F{e}", "G0 X{e} Y{e}", "G10 L2 P{p} X{e} A{e}"])
+                              "G1 X{e} F{e}", "G0 X{e} Y{e}", "G10 L2 P{p} X{e} A{e}",
+                              "G5 X{e} Y{e} I{e} J{e} P{e} Q{e} F{e}", "G5 X{e} Y{e} P{e} Q{e}",
+                              "G5.1 X{e} Y{e} I{e} J{e} F{e}", "G5.2 P{e} L{p}", "G5.2 X{e} Y{e} P{e}",
+                              "X{e} Y{e} P{e}", "G5.3"])
 
 
 @st.composite
 def machine_line(draw) -> str:
-    """The newer grammar: G10 L2 R, G7/G8, G93/G95, polar @ ^, A B C, M70-M73, G10 L11, with any values."""
+    """The newer grammar: G10 L2 R, G7/G8, G93/G95, polar @ ^, A B C, M70-M73, G10 L11, G5/G5.1/G5.2, any values."""
     if draw(st.booleans()):
         return draw(_modal)
     text = draw(_templates)

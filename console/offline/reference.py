@@ -62,14 +62,17 @@ def reference_figures(blocks, start, block_index, ref, path_ref, hz: float) -> d
 
 
 def program_tolerance(profile, blocks) -> float:
-    """The largest G64 P in effect anywhere in the program (0 if it never blends)."""
+    """The largest deviation the program allows anywhere: G64 P plus Q (naive-CAM merge), 0 if it never blends."""
     from console.gcode.canon import Kind
+    from console.motion.stream import MotionParams, path_tolerances
+    params = MotionParams(profile)
     modes = blocks[blocks["kind"] == int(Kind.PATH_MODE)]
-    tol = profile.path_tolerance if profile.path_mode == "G64" else 0.0
+    tol = profile.path_tolerance + profile.naive_cam_tolerance if profile.path_mode == "G64" else 0.0
     for m in modes:
-        if round(float(m["p"]) * 10) == 640:
-            p = float(m["center"][0])
-            tol = max(tol, p if p >= 0.0 else profile.path_tolerance)
+        code = round(float(m["p"]) * 10)
+        if code == 640:
+            p, q = path_tolerances(params, code, float(m["center"][0]), float(m["center"][1]))
+            tol = max(tol, p + q)
     return tol
 
 

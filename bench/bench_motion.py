@@ -185,8 +185,8 @@ def corpus(quick: bool) -> None:
         if tol > 0 and got["max_path_deviation"] / tol > worst[0]:
             worst = (got["max_path_deviation"] / tol, str(f.relative_to(root)))
     print(f"trajectory-planner corpus ({len(files)} files under {'5' if quick else '60'} kB): {ran} ran, "
-          f"{refused} refused by the decoder, {len(bad)} outside P or an axis limit, "
-          f"largest deviation/P {worst[0]:.3f} ({worst[1]}), {time.process_time() - t0:.0f} s CPU")
+          f"{refused} refused by the decoder, {len(bad)} outside P + Q or an axis limit, "
+          f"largest deviation/(P + Q) {worst[0]:.3f} ({worst[1]}), {time.process_time() - t0:.0f} s CPU")
     for line in bad:
         print(f"  OUTSIDE: {line}")
 

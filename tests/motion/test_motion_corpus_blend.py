@@ -1,4 +1,4 @@
-"""LinuxCNC's trajectory-planner test programs (issue 13): within their own G64 P, inside the axis limits."""
+"""LinuxCNC's trajectory-planner test programs (issue 13): within their own G64 P (+ Q), inside the axis limits."""
 
 from pathlib import Path
 

@@ -5,9 +5,9 @@ from __future__ import annotations
 import contextlib
 import sys
 
-from console.commands.common import (EXIT_OK, EXIT_REFUSED, EXIT_USAGE, CliError, add_dialect_option,
-                                     add_json_option, add_profile_option, add_work_offset_option, emit_json,
-                                     guarded, profile_or_exit, program_file_errors, work_offsets)
+from console.commands.common import (EXIT_OK, EXIT_REFUSED, add_dialect_option, add_json_option,
+                                     add_profile_option, add_work_offset_option, emit_json, guarded,
+                                     profile_or_exit, program_file_errors, work_offsets)
 
 from console.commands.machine_files import add_tool_table_option, machine_data
 

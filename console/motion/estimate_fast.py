@@ -179,7 +179,6 @@ def _pieces(params, arcs, arc_rows, real, sdir, length, takeup):
     A line is one piece; an arc is one piece, or with takeups (stream.arc_pieces) cut
     where an axis with backlash reverses. None: too many cuts for arrays.
     """
-    rows = np.flatnonzero(real)
     n_pieces = np.ones(len(sdir), dtype=np.int64)
     cut_arc = cut_u = np.zeros(0)
     if arcs is not None and takeup:

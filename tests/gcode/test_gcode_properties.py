@@ -53,6 +53,10 @@ def test_the_mdi_property_fails_when_the_decoder_raises(monkeypatch):
 
 
 _coord = st.floats(min_value=-10, max_value=10, allow_nan=False).map(lambda v: round(v, 4))
+# Arc centre offsets of at least 0.01: the zero-radius and radius-mismatch tolerances are set per unit
+# (as LinuxCNC's), so a 0.004 mm radius is an arc in a G21 program but "zero radius" once written in inches.
+_offset = st.tuples(st.floats(min_value=0.01, max_value=10), st.sampled_from([1, -1])).map(
+    lambda t: round(t[0] * t[1], 4))
 
 
 @st.composite
@@ -66,7 +70,8 @@ def _program(draw):
         elif choice < 6:
             plane = draw(st.sampled_from(["G17", "G18", "G19"]))
             offsets = {"G17": "I{} J{}", "G18": "I{} K{}", "G19": "J{} K{}"}[plane]
-            lines.append(f"{plane} G{draw(st.sampled_from('23'))} {offsets.format(x, y)} P{draw(st.integers(1, 3))}")
+            i, j = draw(_offset), draw(_offset)
+            lines.append(f"{plane} G{draw(st.sampled_from('23'))} {offsets.format(i, j)} P{draw(st.integers(1, 3))}")
         elif choice == 6:
             lines.append(f"G4 P{abs(x)}")
         elif choice == 7:

@@ -4,14 +4,14 @@ One screen with helpers that each have one job: machine_commands.py (what a
 machine key sends), program_keeper.py (the part program: load, verify, the
 engine's copy, prediction), session_keeper.py (offsets and recent files across
 restarts), main_dialogs.py (the dialogs and their answers), rules.py (whether a
-key may act now, and why not). The action_* methods below are the key table's
+key may act now, and why not), key_gate.py (when the footer and a refusal are
+refreshed). The action_* methods below are the key table's
 targets; each hands over to its helper.
 """
 
 from __future__ import annotations
 
 import os
-import time
 
 from textual import events
 from textual.app import ComposeResult
@@ -22,6 +22,7 @@ from textual.widgets import Footer, RichLog
 from console.engine.api import TaskState
 from console.ui.engine_notes import EngineNotes
 from console.ui.jog_settings import JogSettings, jog_line
+from console.ui.key_gate import FooterGate, RefusalVoice
 from console.ui.keys import by_key, main_bindings
 from console.ui.machine_commands import MachineCommands
 from console.ui.program_keeper import Loaded, Predicted, ProgramKeeper
@@ -35,8 +36,6 @@ from console.ui.widgets.report import VerifyReport
 from console.ui.widgets.status_line import StatusLine
 
 STATUS_POLL_S = 0.04      # 25 Hz: the DRO goal is 20 refreshes a second
-REFUSAL_REPEAT_S = 1.0    # the same refusal again only after the key was left alone this long
-FOOTER_MIN_S = 1.0        # the footer's keys are rebuilt at most this often (a rebuild: ~20 ms at 160x48)
 TRACE_EVERY = 2           # SyncLink reads the trace every 2nd poll; the plot redraws on each new trace
 HIDDEN_WHEN_REFUSED = ("pause", "resume", "reset_fault")   # not in the footer when they cannot act
 MOVING = (TaskState.AUTO, TaskState.MDI, TaskState.JOG, TaskState.HOMING)
@@ -77,10 +76,8 @@ class MainScreen(Screen):
         self._trace_generation = -1
         self._last_state = None
         self._from_calibrate = False
-        self._gates = ()
-        self._footer_at = -FOOTER_MIN_S      # when the footer was last rebuilt (monotonic s)
-        self._footer_due = False
-        self._refused = ("", 0.0)           # the last refusal said, and when its key last came
+        self.footer = FooterGate()
+        self.refusals = RefusalVoice()
 
     @property
     def status(self):
@@ -253,23 +250,15 @@ class MainScreen(Screen):
         return None if self.refusal_for(action) else True        # dim: forbidden now, reason on press
 
     def _refresh_gates(self) -> None:
-        """Rebuild the footer only when a key's state (allowed, dimmed, hidden) changed, and at most every
-        FOOTER_MIN_S: a running program changes line every block, a jog starts and stops, and a rebuild
-        costs the UI thread tens of ms. A key pressed meanwhile is still checked when pressed (on_key)."""
-        gates = tuple(self.check_action(action, ()) for action in GATED)
-        if gates == self._gates:
-            return
-        wait = self._footer_at + FOOTER_MIN_S - time.monotonic()
-        if wait > 0:
-            if not self._footer_due:
-                self._footer_due = True
-                self.set_timer(wait, self._footer_timer)
-            return
-        self._gates, self._footer_at = gates, time.monotonic()
-        self.refresh_bindings()
+        """The footer follows the keys' states, held back by key_gate.FooterGate."""
+        wait = self.footer.decide(tuple(self.check_action(action, ()) for action in GATED))
+        if wait == 0.0:
+            self.refresh_bindings()
+        elif wait:
+            self.set_timer(wait, self._look_again)
 
-    def _footer_timer(self) -> None:
-        self._footer_due = False
+    def _look_again(self) -> None:
+        self.footer.looked_again()
         self._refresh_gates()
 
     def on_key(self, event: events.Key) -> None:
@@ -283,16 +272,11 @@ class MainScreen(Screen):
         for binding in self.KEYS.get(event.key, ()):
             reason = self.refusal_for(binding.action.split("(")[0])
             if reason:
-                self._say_refusal(f"{binding.description}: {reason}")
+                text = f"{binding.description}: {reason}"
+                if self.refusals.should_say(text):
+                    self.say(text, "warning")
                 event.stop()
                 return
-
-    def _say_refusal(self, text: str) -> None:
-        """A held key repeats 30 times a second: its refusal is said once, again only after a pause."""
-        now = time.monotonic()
-        if text != self._refused[0] or now - self._refused[1] > REFUSAL_REPEAT_S:
-            self.say(text, "warning")
-        self._refused = (text, now)
 
     def _taken_by_focus(self, key: str) -> bool:
         """A focused widget has the key: one of its bindings (first in the active chain), or it types it."""

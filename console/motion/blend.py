@@ -6,11 +6,10 @@ between two lines is replaced by a circular arc tangent to both, as large as
 the tolerance P and half of each line allow; other junctions (G61, arcs) keep
 the corner and limit the speed so the velocity jump in one sample stays inside
 half of each axis's acceleration (the sample that crosses such a junction
-changes its speed by at most the other half). On curved pieces 65% of the
-acceleration goes to the centripetal v^2/r and 50% to the speed change: the two
-are at right angles, so no axis sees more than sqrt(0.65^2 + 0.5^2) = 82% of
-its limit (the rest is for samples that cross between pieces; 0.75 and 0.6,
-96%, exceeded an axis's limit in the random-program test).
+changes its speed by at most the other half). On curved pieces half of the
+acceleration goes to the centripetal v^2/r, half to the speed change, so no
+axis sees more than its limit (65% + 50%, at right angles, passed the random
+programs but exceeded an axis limit by 3.6% on LinuxCNC's 51MeanderAve.ngc).
 """
 
 from __future__ import annotations
@@ -19,7 +18,7 @@ import math
 
 from console.motion.path import ArcPath, LinePath
 
-CURVE_SHARE = 0.65          # of the acceleration: centripetal on curved pieces (was 0.5)
+CURVE_SHARE = 0.5           # of the acceleration: centripetal on curved pieces
 TANGENT_SHARE = 0.5         # of the acceleration: speed change on curved pieces (at right angles to the above)
 JUMP_SHARE = 0.5            # of each axis's acceleration: the velocity jump at a corner kept sharp
 TANGENT_RAD = 1e-9          # directions closer than this are one straight line

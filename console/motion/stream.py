@@ -154,8 +154,8 @@ class OpStream:
     def _set_path_mode(self, b) -> None:
         """G61.1 / G61 / G64 [P [Q]]: the mode of the moves that follow.
 
-        G64 without P: the profile's P and Q. G64 P without Q: Q = P, as LinuxCNC
-        (rs274 -g prints SET_NAIVECAM_TOLERANCE with P's value).
+        G64 without P or Q: the profile's P and Q (LinuxCNC takes Q = P when only P is
+        given; not here: merged moves left the corpus programs' P + Q, see docs/decisions.md).
         """
         code = round(float(b["p"]) * 10)
         self.path_mode = {611: 0, 610: 1, 640: 2}[code]
@@ -198,12 +198,10 @@ class OpStream:
 
 
 def path_tolerances(params, code: int, p: float, q: float):
-    """(P, Q) of a PATH_MODE block: given values, else the profile's; Q defaults to a given P."""
+    """(P, Q) of a PATH_MODE block: given values, else the profile's."""
     if code != 640:
         return params.path_tolerance, params.naive_cam_tolerance
-    if p < 0.0:
-        return params.path_tolerance, (q if q >= 0.0 else params.naive_cam_tolerance)
-    return p, (q if q >= 0.0 else p)
+    return (p if p >= 0.0 else params.path_tolerance), (q if q >= 0.0 else params.naive_cam_tolerance)
 
 
 def arc_pieces(path, backlash):

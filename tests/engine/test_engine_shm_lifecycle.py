@@ -127,6 +127,9 @@ def test_ctrl_c_in_the_middle_of_the_spawn_waits_for_start_to_clean_up(monkeypat
     client = process_client.ProcessClient(load_profile("lc30a"), realtime=False)
     real_start = mp_process.BaseProcess.start
     engine_pids = []
+    # Ctrl-C as a terminal delivers it (a suite started in a script's background inherits SIGINT ignored,
+    # which start() rightly keeps)
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
 
     def start_then_interrupt(proc):
         os.kill(os.getpid(), signal.SIGINT)     # lands mid-spawn, as a user's Ctrl-C may
@@ -134,11 +137,14 @@ def test_ctrl_c_in_the_middle_of_the_spawn_waits_for_start_to_clean_up(monkeypat
         engine_pids.append(proc.pid)
 
     monkeypatch.setattr(mp_process.BaseProcess, "start", start_then_interrupt)
-    with pytest.raises(KeyboardInterrupt):
-        client.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            client.start()
+        assert signal.getsignal(signal.SIGINT) is signal.default_int_handler, "Ctrl-C handler not restored"
+    finally:
+        signal.signal(signal.SIGINT, previous)
     monkeypatch.undo()
     assert engine_pids, "the spawn itself was interrupted"
     assert client.proc is None
     assert not [p for p in multiprocessing.active_children() if p.name == "mill-engine"], "engine left running"
     assert not [n for n in _segments() if owner_of(n) == os.getpid()], "shared memory left behind"
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler, "Ctrl-C handler not restored"

@@ -110,37 +110,16 @@ def test_unplugging_faults_within_three_periods(emulator_factory, profile, cards
     assert periods <= 3
 
 
-def test_a_hung_card_faults_the_host_when_the_cards_watchdog_would(emulator_factory, profile, cards):
-    """Silence is tolerated as long as the card's own watchdog would wait (5 periods here), not longer."""
+def test_a_hung_card_faults_the_host_within_three_periods(emulator_factory, profile, cards):
     emu, path = emulator_factory(SimCard(profile), stall_after_s=0.0)
-    card = open_card(path, profile, cards, reply_timeout_s=0.02, watchdog_s=5 * profile.period_s)
-    assert card.lost_after_misses == 5
+    card = open_card(path, profile, cards, reply_timeout_s=0.02)
     assert card.read().status.ok
     statuses = []
-    for _ in range(7):
+    for _ in range(5):
         card.write([10, 10, 10], True)
         statuses.append(card.read().status)
-    assert [s.ok for s in statuses] == [True] * 4 + [False] * 3
-    assert "5 periods" in statuses[4].reason
-
-
-def test_late_replies_within_the_watchdog_span_do_not_lose_the_card(emulator_factory, profile, cards):
-    """A loaded PC's tty layer holding the card's replies for 4 periods is not a lost card (it was, at 3)."""
-    emu, path = emulator_factory(SimCard(profile))
-    period = profile.period_s
-    card = open_card(path, profile, cards, reply_timeout_s=period, watchdog_s=5 * period)
-    assert wait_for(lambda: (card.write([10, 10, 10], True), card.read().status.ok)[1], 1.0)
-    missing = card.missing_frames
-    emu.pause(60.0)                              # the bytes are held ...
-    time.sleep(0.05)                             # (the emulator's thread is holding by now)
-    for _ in range(4):                           # ... for 4 periods (each read waits one for its reply)
-        card.write([10, 10, 10], True)
-        card.read()
-    emu.pause(0.0)                               # ... then delivered in a burst
-    assert card.missing_frames - missing == 4
-    card.reply_timeout_s = GENEROUS_S            # the next reply may take a loaded machine a while
-    assert wait_for(lambda: (card.write([10, 10, 10], True), card.read().status.ok)[1], 1.0), \
-        card.read().status.reason
+    assert [s.ok for s in statuses] == [True, True, False, False, False]
+    assert "3 periods" in statuses[2].reason
 
 
 def test_watchdog_zeroes_the_dac_and_stays_faulted_until_reset(emulator_factory, profile, cards):
@@ -216,8 +195,8 @@ def test_a_new_session_after_a_watchdog_trip_starts_clean(emulator_factory, prof
 
 def test_clear_faults_reconnects_after_a_lost_link(emulator_factory, profile, cards):
     emu, path = emulator_factory(FakePlant(profile), stall_after_s=0.0)
-    card = open_card(path, profile, cards, reply_timeout_s=0.02, watchdog_s=5 * profile.period_s)
-    for _ in range(card.lost_after_misses + 1):
+    card = open_card(path, profile, cards, reply_timeout_s=0.02)
+    for _ in range(4):
         card.write([0, 0, 0], False)
         card.read()
     assert not card.read().status.ok

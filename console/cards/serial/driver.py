@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import time
 
 from console.cards.base import AXIS_COUNT, CardReading, CardStatus
@@ -11,11 +10,7 @@ from console.cards.serial.decoder import StreamDecoder
 from console.cards.serial.errors import ErrorCounter
 from console.cards.serial.port import DEFAULT_BAUD, LinkLost, Port
 
-# Consecutive periods without a good reply before the link is lost: as many as the card's watchdog
-# spans (it gives up on the host after that long), and never fewer than 3. A late reply (a loaded
-# PC's tty layer can hold bytes for tens of ms) costs those periods on the last counts, as LinuxCNC's
-# hostmot2 reuses a late packet's data; a closed or broken link is lost at once (LinkLost).
-MIN_LOST_AFTER_MISSES = 3
+LOST_AFTER_MISSES = 3          # consecutive periods without a good reply = link lost
 REQUEST_TRIES = 5
 REQUEST_TIMEOUT_S = 0.05
 
@@ -37,7 +32,6 @@ class SerialCard:
         # The reply to a write must be back before the next read needs it: by default 0.8 period.
         self.reply_timeout_s = 0.8 * self.period_s if reply_timeout_s is None else reply_timeout_s
         self.watchdog_s = max(5 * self.period_s, 0.02) if watchdog_s is None else watchdog_s
-        self.lost_after_misses = max(MIN_LOST_AFTER_MISSES, math.ceil(self.watchdog_s / self.period_s - 1e-9))
         self.port = Port(path_or_url, baudrate=baudrate, write_timeout_s=max(self.period_s, 0.01))
         self.decoder = StreamDecoder(fr.card_frame_sizes(None))
         self.errors = ErrorCounter()
@@ -264,7 +258,7 @@ class SerialCard:
             self.missing_frames += 1
             self._misses += 1
             self.errors.bad()
-            if self._misses >= self.lost_after_misses:
+            if self._misses >= LOST_AFTER_MISSES:
                 self._lose(f"no frames from the card for {self._misses} periods")
 
     def _lose(self, reason: str) -> None:

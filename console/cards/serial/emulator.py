@@ -50,7 +50,6 @@ class CardEmulator:
         self._arm_gen = [0] * AXES
         self.started = False
         self.stalled = False
-        self._paused_until = 0.0             # tests: bytes held until then (pause())
         self._start_time = 0.0
         self._last_host_time: float | None = None   # None: watchdog not armed (no cyclic frame yet)
         self._last_tick: int | None = None
@@ -72,11 +71,6 @@ class CardEmulator:
     def unplug(self) -> None:
         """Close the link as if the cable were pulled (done by the serving thread)."""
         self._unplug.set()
-        self._wake()
-
-    def pause(self, seconds: float) -> None:
-        """Tests: hold every byte both ways for `seconds`, then go on (a loaded PC's tty layer)."""
-        self._paused_until = time.monotonic() + seconds
         self._wake()
 
     def _wake(self) -> None:
@@ -108,10 +102,6 @@ class CardEmulator:
         """Wait for bytes or the next clock event, then handle both."""
         if self._unplug.is_set() and not self.link.closed:
             self.link.close()
-        held_s = self._paused_until - time.monotonic()
-        if held_s > 0:
-            self._hold(held_s)
-            return
         fd = None if (self.link.closed or self.stalled) else self.link.fileno()
         fds = [self._wake_r] + ([fd] if fd is not None else [])
         try:
@@ -130,15 +120,6 @@ class CardEmulator:
             if data:
                 self._receive(data)
         self._clock(time.monotonic())
-
-    def _hold(self, seconds: float) -> None:
-        """While paused: nothing read, answered or clocked (the card itself sees nothing late)."""
-        try:
-            ready, _, _ = select.select([self._wake_r], [], [], seconds)
-        except (OSError, ValueError):
-            ready = []
-        if ready:
-            os.read(self._wake_r, 64)
 
     def _wait_s(self) -> float:
         if not self.started or self.stalled:

@@ -89,7 +89,8 @@ async def test_cancel_halfway_leaves_the_profile_byte_identical(setup):
         t0 = client.status().time_s
         await pilot.press("enter")                      # the check step: homes, then runs a program
         await _until(pilot, lambda: client.status().time_s > t0 + 2.0)
-        assert w.state == "running" and client.status().state == "HOMING"
+        # halfway: homing or the program after it (Pilot's press waits for idle, so how far is not fixed)
+        assert w.state == "running" and client.status().state in ("HOMING", "AUTO")
         await pilot.press("escape")
         assert w.state in ("cancelling", "cancelled")   # the axes decelerate before settings go back
         await _until(pilot, lambda: w.state == "cancelled")

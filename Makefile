@@ -29,7 +29,7 @@ run: $(STAMP_RUN)
 	$(PY) -m console ui $(ARGS)
 
 test: $(STAMP_TEST)
-	$(PY) -m pytest -n 2 $(ARGS)
+	$(PY) -m pytest -n 2 --dist loadgroup $(ARGS)
 
 bench: $(STAMP_BENCH)
 	$(PY) -m console bench $(ARGS)

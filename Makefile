@@ -28,8 +28,11 @@ $(STAMP_BENCH): pyproject.toml | $(PY)
 run: $(STAMP_RUN)
 	$(PY) -m console ui $(ARGS)
 
+# Real-clock tests (marked realtime) run last, alone: beside a busy suite their SCHED_FIFO engines
+# were held off for tens of ms on a fully loaded 2-CPU VM. (Exit 5: ARGS selected none of a phase.)
 test: $(STAMP_TEST)
-	$(PY) -m pytest -n 2 --dist loadgroup $(ARGS)
+	$(PY) -m pytest -n 2 -m "not realtime" $(ARGS) || [ $$? -eq 5 ]
+	$(PY) -m pytest -p no:xdist -m realtime $(ARGS) || [ $$? -eq 5 ]
 
 bench: $(STAMP_BENCH)
 	$(PY) -m console bench $(ARGS)

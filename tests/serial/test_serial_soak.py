@@ -22,11 +22,11 @@ from near_home import write_near_home_profile
 from serial_helpers import fast_homing, stop_process
 from soak_runner import Soak, run_sequence
 
-ROUNDS_SET = int(os.environ.get("MILL_SOAK_ROUNDS", "0") or 0)
-
 from console.cards.serial import SerialCard
 from console.engine import connect
 from console.profile import load_profile
+
+ROUNDS = int(os.environ.get("MILL_SOAK_ROUNDS", "0") or 0)     # make soak sets it
 
 VIRTUAL_WATCHDOG_S = 2.0       # the test's own pauses between sleep() calls must not trip the card
 VIRTUAL_REPLY_S = 0.5          # nor a reply the loaded pty hands over late: virtual time waits for it
@@ -89,7 +89,7 @@ def test_soak_on_the_virtual_clock_over_a_real_pty(emulator, near_home):
 # Opt-in (make soak, or MILL_SOAK_REALTIME=1): on the 2-CPU VM the suite runs on, it failed about every
 # other clean-clone run this session, even alone at load 1 (host frame gaps of 48 ms in HOMING, 322 ms
 # while reconnecting in FAULT), so it cannot gate CI until those gaps are explained. Known, in the notes.
-@pytest.mark.skipif(os.environ.get("MILL_SOAK_REALTIME") != "1" and ROUNDS_SET <= 0,
+@pytest.mark.skipif(os.environ.get("MILL_SOAK_REALTIME") != "1" and ROUNDS <= 0,
                     reason="real-clock soak: make soak or MILL_SOAK_REALTIME=1 (load-sensitive on this VM)")
 @pytest.mark.parametrize("link", [("--tcp", "0")])
 def test_soak_on_the_real_clock_keeps_every_frame_gap_under_half_the_watchdog(emulator, near_home):
@@ -120,7 +120,6 @@ def test_soak_on_the_real_clock_keeps_every_frame_gap_under_half_the_watchdog(em
     assert counts()["watchdog_trips"] <= 1      # the one at the end: the engine closed, frames stopped
 
 
-ROUNDS = int(os.environ.get("MILL_SOAK_ROUNDS", "0") or 0)
 
 
 @pytest.mark.realtime

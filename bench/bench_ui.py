@@ -14,6 +14,9 @@ GOAL_CPU_PCT = 30.0
 KEY_REPEAT_S = 1 / 30     # a keyboard's auto-repeat (25-33 Hz); each repeat renews the 0.15 s jog keep-alive
 
 
+SPIRAL_SEGMENTS = 12000
+
+
 def _client(profile):
     """The engine process if it can start here, else the in-process virtual engine (its CPU then counts)."""
     from console.engine import connect
@@ -25,14 +28,15 @@ def _client(profile):
 
 
 def _long_program(path, profile) -> None:
-    """A 3000-segment spiral inside the bench mill's travel: its prediction outlasts the measurement."""
+    """A 12000-segment spiral inside the bench mill's travel: its prediction (7.5 s alone for 3000 segments
+    on an idle 2-CPU machine) outlasts the 10 s measurement."""
     lo = [profile.axes[a].soft_min for a in "xy"]
     hi = [profile.axes[a].soft_max for a in "xy"]
     cx, cy = (lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2
     r_max = 0.4 * min(hi[0] - lo[0], hi[1] - lo[1])
     lines = ["G90 G21 F2000"]
-    for k in range(3000):
-        a, r = k * 0.05, r_max * (0.2 + 0.8 * k / 3000)
+    for k in range(SPIRAL_SEGMENTS):
+        a, r = k * 0.05, r_max * (0.2 + 0.8 * k / SPIRAL_SEGMENTS)
         lines.append(f"G1 X{cx + r * math.cos(a):.3f} Y{cy + r * math.sin(a):.3f}")
     lines.append("M2")
     path.write_text("\n".join(lines) + "\n")
@@ -157,4 +161,6 @@ def run(quick: bool = False) -> None:
           "prediction's simulation runs in a child process, niced, and is not counted)")
     print(f"goal: >= {GOAL_REFRESH_HZ:.0f} refreshes/s -> {'met' if worst_hz >= GOAL_REFRESH_HZ else 'MISSED'}"
           f" ({worst_hz:.1f}); < {GOAL_CPU_PCT:.0f}% of one core -> "
-          f"{'met' if worst_cpu < GOAL_CPU_PCT else 'MISSED'} ({worst_cpu:.1f}%)")
+          f"{'met' if worst_cpu < GOAL_CPU_PCT else 'MISSED'} ({worst_cpu:.1f}%)"
+          + ("" if all(r["predicting"] for r in rows) else
+             "; NOT the goal's condition: the prediction was not running throughout"))

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from ui_fakes import FakeEngineClient
 from ui_helpers import advance, make_app, widget_text
 
@@ -35,3 +37,19 @@ async def test_the_real_engines_figure_reaches_the_screen(lc30a):
             assert f"gap {status.max_frame_gap_ms:.1f}ms" in widget_text(app, "#status")
     finally:
         client.close()
+
+
+async def test_a_long_program_name_gives_way_to_the_card_at_80_columns(lc30a):
+    client = FakeEngineClient(lc30a)
+    client.frame_gap_ms = 12.5
+    app = make_app(client, lc30a)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await advance(pilot, app, client)
+        widget = app.main.query_one("#status")
+        old = client.status()
+        status = replace(old, line=1234, block_index=567, blocks_total=25652, loop=replace(old.loop, overruns=226))
+        widget.show(status, ("fusion360_mpcnc_adaptive_roughing_long_name.ngc", True))
+        second = widget.render().plain.split("\n")[1]
+        assert len(second) <= 80, second
+        assert second.endswith("card fake"), second
+        assert "line 1234 blk 567/25652 f…" in second, second     # the name gave way, marked

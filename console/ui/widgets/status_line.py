@@ -7,6 +7,7 @@ from textual.widget import Widget
 
 from console.engine.api import AutoState, Status, TaskState
 
+PROGRAM_COLUMNS = 34       # the most the line/block/program part takes on a wide screen
 GAP_WARN_PERIODS = 2.0     # a gap this many sample periods long means at least one period went without a frame
 _MODE = {TaskState.AUTO: "AUTO", TaskState.MDI: "MDI", TaskState.HOMING: "MANUAL:HOMING",
          TaskState.JOG: "MANUAL:JOG"}
@@ -80,13 +81,26 @@ class StatusLine(Widget):
             where = f"line {s.line}" if s.line else "line -"
             if s.blocks_total and self._counted:   # another program's counts (a wizard's) are not shown
                 where += f" blk {s.block_index}/{s.blocks_total}"
-            line.append(f" {where} {self._program}"[:34], "cyan")
-            lp = s.loop
-            late = "yellow" if lp.overruns else ""
-            line.append(f"  {lp.rate_hz:.0f} Hz")
-            line.append(f" late p99 {lp.lateness_p99_us / 1000:.1f}ms ovr {lp.overruns}", late)
-            # the longest the card went without a frame since the engine started (its watchdog's concern)
-            missed = lp.rate_hz and s.max_frame_gap_ms * lp.rate_hz / 1000.0 >= GAP_WARN_PERIODS
-            line.append(f" gap {s.max_frame_gap_ms:.1f}ms", "yellow" if missed else "")
-            line.append(f"  card {s.card or '?'}")
+            tail = self._loop_text(s)
+            # the program's name gives way first: the loop, the gap and the card always fit at 80 columns
+            room = max(len(where) + 1, min(PROGRAM_COLUMNS, (self.size.width or 80) - tail.cell_len))
+            line.append(_cut(f" {where} {self._program}", room), "cyan")
+            line.append_text(tail)
         return line
+
+    @staticmethod
+    def _loop_text(s: Status) -> Text:
+        lp = s.loop
+        tail = Text(f"  {lp.rate_hz:.0f} Hz")
+        tail.append(f" late p99 {lp.lateness_p99_us / 1000:.1f}ms ovr {lp.overruns}",
+                    "yellow" if lp.overruns else "")
+        # the longest the card went without a frame since the engine started (its watchdog's concern)
+        missed = lp.rate_hz and s.max_frame_gap_ms * lp.rate_hz / 1000.0 >= GAP_WARN_PERIODS
+        tail.append(f" gap {s.max_frame_gap_ms:.1f}ms", "yellow" if missed else "")
+        tail.append(f"  card {s.card or '?'}")
+        return tail
+
+
+def _cut(text: str, columns: int) -> str:
+    """text in at most columns characters, an ellipsis marking a cut."""
+    return text if len(text) <= columns else text[:columns - 1] + "…"

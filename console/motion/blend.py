@@ -29,7 +29,7 @@ class Piece:
     """One piece of a run: a path with u = s / length in [0, 1] and its limits."""
 
     __slots__ = ("path", "L", "op", "ops", "acl", "dcl", "vgeo", "target", "vend",
-                 "jump", "op_end", "full_end", "rest_op", "s0", "before")
+                 "jump", "op_end", "full_end", "rest_op", "s0")
 
     def __init__(self, path, length_blu: float, op, ops, acl: float, dcl: float, vgeo: float):
         self.path = path
@@ -45,7 +45,6 @@ class Piece:
         self.full_end = None        # a line shortened by a blend: where its op really ends
         self.rest_op = 0.0          # units of the op's path after this piece
         self.s0 = 0.0               # BLU of the op's path before this piece (a line after a blend)
-        self.before = None          # a blend after a merged move (G64 Q): that move (s0: where the blend leaves it)
 
     def __repr__(self) -> str:
         return f"Piece({type(self.path).__name__}, L={self.L:.3f}, vend={self.vend:.4f})"

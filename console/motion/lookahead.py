@@ -122,8 +122,6 @@ class Run:
                 if arc.r > 0.0 and arc.length > 0.0:
                     self._shorten(prev, corner, u1, d)
                     blend = lim.blend(arc, op, (prev_op, op))
-                    if prev_op.marks is not None:        # a merged move before: its first half shows that one's block
-                        blend.before, blend.s0 = prev_op, prev_op.length_blu - d / lim.blu
                     rest = LinePath(arc.end, op.path.end)
                     if rest.length <= 0.0:
                         return blend, None

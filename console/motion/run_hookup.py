@@ -19,13 +19,31 @@ def _merged_block(op, s_blu: float):
     return op
 
 
-def _shown(pc, s_blu: float):
-    """The programmed block a piece of a merged move is on (a blend: the move before for its first half)."""
-    if pc.before is not None:
+def _along(op, point, blu: float) -> float:
+    """BLU along a merged move's line where `point` projects (negative before its start)."""
+    p0, u = op.path.start, op.path.dcos
+    return ((point[0] - p0[0]) * u[0] + (point[1] - p0[1]) * u[1] + (point[2] - p0[2]) * u[2]) / blu
+
+
+def _shown(pc, s_blu: float, point, blu: float):
+    """The programmed block a piece of a merged move is on.
+
+    A line piece of a merged move is the merged line itself, so its distance
+    along it tells. A blend's first half is within P of the line before the
+    corner, its second half of the line after it; each half shows the block
+    where the point projects on its line (that line is within Q of the block
+    found there or the one before it, so the two hold the point within P + Q;
+    arc length would run ahead of the projection and show a block too late).
+    The first half of a blend after a plain move shows the first block of the
+    merged move after it: the block before that one is the plain move's.
+    """
+    if len(pc.ops) == 2:                                          # a corner blend: (move before, move after)
+        before, op = pc.ops
         if s_blu < 0.5 * pc.L:
-            return _merged_block(pc.before, pc.s0 + s_blu)
-        s_blu -= 0.5 * pc.L
-        return pc.op if pc.op.marks is None else _merged_block(pc.op, s_blu)
+            if before.marks is not None:
+                return _merged_block(before, _along(before, point, blu))
+            return op.marks[1][0]
+        return op if op.marks is None else _merged_block(op, _along(op, point, blu))
     return _merged_block(pc.op, s_blu + pc.s0)
 
 
@@ -45,7 +63,7 @@ class RunHookup:
         if self._ramp is not None:
             self._ramp.update(dx, dy, dz)
             self._cx, self._cy, self._cz = self._ramp.offset
-        shown = op if (op.marks is None and pc.before is None) else _shown(pc, s)
+        shown = op if (op.marks is None and pc.ops[0].marks is None) else _shown(pc, s, (x, y, z), self.params.blu)
         self.line, self.block_index = shown.line, shown.block_index
         self._op = op
         self.distance_to_go = (pc.L - s) * self.params.blu + pc.rest_op

@@ -12,7 +12,9 @@ NC = (Path(__file__).resolve().parents[3] / "shared" / "corpus" / "linuxcnc" / "
       / "circular-arcs" / "nc_files")
 PROGRAMS = ["quick-tests/tolerance_parabolic_check.ngc", "quick-tests/arc-arc-neartangent.ngc",
             "quick-tests/square_spiral.ngc", "quick-tests/naive_cam_corner2.ngc",
-            "quick-tests/rapid_3d_corners.ngc", "quick-tests/sam-circle_lines.ngc"]
+            "quick-tests/rapid_3d_corners.ngc", "quick-tests/sam-circle_lines.ngc",
+            # G64 Q: merged moves, and the blends into and out of them, show the block they pass
+            "performance/line-contouring-xz.ngc", "performance/Cereal.ngc"]
 
 
 @pytest.mark.parametrize("name", PROGRAMS)

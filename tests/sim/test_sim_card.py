@@ -129,3 +129,19 @@ def test_estop_input_cuts_the_drives(lc30a):
         card.write([100, 0, 0], True)
     assert card.read().status.estop_input
     assert card.motor_pos(0) == 3.0
+
+
+def test_one_reading_refilled_in_place_and_a_lost_link_reading_kept_apart(lc30a):
+    """read() refills one reading (no object per sample); the link-lost reading is a copy that stays put."""
+    card = SimCard(lc30a)
+    first = card.read()
+    for _ in range(20):
+        card.write([60, 0, 0], True)
+    assert card.read() is first and first.counters[0] > 0          # the same object, this sample's values
+    card.inject("link_lost")
+    stale = card.read()
+    held = list(stale.counters)
+    card.clear_faults()
+    for _ in range(20):
+        card.write([60, 0, 0], True)
+    assert card.read().counters[0] > held[0] and stale.counters == held

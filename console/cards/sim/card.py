@@ -47,9 +47,14 @@ class SimCard:
         self._index_raw = [0] * AXIS_COUNT
         self._faults: dict[str, set[int]] = {f: set() for f in FAULTS}
         self._estop = False
-        self._stale: CardReading | None = None
         self._switches, self._linear = self._switch_table()
         self._status = CardStatus(ok=True)       # shared by readings until the E-stop input changes
+        # read() fills one reading in place (valid until the next read): no object per sample
+        self._out = CardReading(table_pos=[0.0] * AXIS_COUNT, status=self._status)
+        self._read_once = False
+        self._plain = True                       # no fault, no noise, no index armed: write() takes its short path
+        self._drive_ok = True                    # no E-stop and no lost link: the drives take the DAC
+        self._note_modes()
         self.samples = 0
         self.is_open = False
 
@@ -61,21 +66,22 @@ class SimCard:
         self.is_open = False
 
     def read(self) -> CardReading:
+        """This sample's inputs. The SimCard refills one reading in place: it holds until the next read()."""
         if self._faults["link_lost"]:
-            stale = self._stale or self._reading()
-            return CardReading(stale.counters, stale.index_latched, stale.index_counts, stale.home_switch,
-                               stale.limit_min, stale.limit_max, stale.table_pos,
-                               CardStatus(ok=False, reason="link lost", estop_input=self._estop))
-        self._stale = self._reading()
-        return self._stale
+            stale = self._out if self._read_once else self._reading()
+            return CardReading(list(stale.counters), list(stale.index_latched), list(stale.index_counts),
+                               list(stale.home_switch), list(stale.limit_min), list(stale.limit_max),
+                               list(stale.table_pos), CardStatus(ok=False, reason="link lost",
+                                                                 estop_input=self._estop))
+        return self._reading()
 
     def write(self, dac_counts, enable: bool) -> None:
         """Hold these DAC counts for one period and advance the mill (amps off: drives coast to rest)."""
-        drive_on = enable and not self._estop and not self._faults["link_lost"]
-        stalled, polarity = self._faults["stall"], self._faults["wrong_polarity"]
-        if not (stalled or polarity or self._faults["encoder_loss"] or self._noise or any(self._index_armed)):
+        drive_on = enable and self._drive_ok
+        if self._plain:
             self._write_plain(dac_counts if drive_on else (0, 0, 0))
             return
+        stalled, polarity = self._faults["stall"], self._faults["wrong_polarity"]
         for i in range(AXIS_COUNT):
             plant = self.plants[i]
             volts = dac_counts[i] * self._kdac if drive_on else 0.0
@@ -87,18 +93,34 @@ class SimCard:
                 plant.step(volts)
             self._advance_encoder(i)
         self.samples += 1
+        self._note_modes()
 
     def _write_plain(self, dac_counts) -> None:
         """write() with no fault, no noise and no index armed: the common case, kept cheap."""
-        kdac, cpu, counts, floor = self._kdac, self._cpu, self._counts, math.floor
-        for i, plant in enumerate(self.plants):
-            plant.step(dac_counts[i] * kdac)
-            counts[i] = floor(plant.motor_pos * cpu[i] + 0.5)
+        kdac, (c0, c1, c2), counts, floor = self._kdac, self._cpu, self._counts, math.floor
+        p0, p1, p2 = self.plants
+        p0.step(dac_counts[0] * kdac)
+        p1.step(dac_counts[1] * kdac)
+        p2.step(dac_counts[2] * kdac)
+        counts[0] = floor(p0.motor_pos * c0 + 0.5)
+        counts[1] = floor(p1.motor_pos * c1 + 0.5)
+        counts[2] = floor(p2.motor_pos * c2 + 0.5)
         self.samples += 1
+
+    def _note_modes(self) -> None:
+        """After anything that changes a fault, the E-stop input, the noise or an index latch."""
+        f = self._faults
+        self._plain = not (f["stall"] or f["wrong_polarity"] or f["encoder_loss"] or self._noise
+                           or any(self._index_armed))
+        self._drive_ok = not (self._estop or f["link_lost"])
+        out = self._out
+        out.index_latched[:] = self._index_latched
+        out.index_counts[:] = self._index_raw
 
     def arm_index(self, axis: int) -> None:
         self._index_armed[axis] = True
         self._index_latched[axis] = False
+        self._note_modes()
 
     # --- test and calibration hooks ---
     def true_table_pos(self) -> list[float]:
@@ -120,14 +142,17 @@ class SimCard:
         if fault not in self._faults:
             raise ValueError(f"unknown fault {fault!r} (expected one of {', '.join(FAULTS)})")
         self._faults[fault].update(range(AXIS_COUNT) if axis is None else (int(axis),))
+        self._note_modes()
 
     def set_estop_input(self, pressed: bool) -> None:
         """Open (pressed) or close the E-stop chain; pressed also cuts the amplifiers."""
         self._estop = bool(pressed)
+        self._note_modes()
 
     def clear_faults(self) -> None:
         for axes in self._faults.values():
             axes.clear()
+        self._note_modes()
 
     # --- internals ---
     def _count_of(self, i: int) -> int:
@@ -151,22 +176,26 @@ class SimCard:
                 self._index_armed[i] = False
 
     def _reading(self) -> CardReading:
-        t0, t1, t2 = (p.table_pos for p in self.plants)
-        sw = self._switches
-        home = [sw[0][1] and (t0 <= sw[0][0] if sw[0][2] else t0 >= sw[0][0]),
-                sw[1][1] and (t1 <= sw[1][0] if sw[1][2] else t1 >= sw[1][0]),
-                sw[2][1] and (t2 <= sw[2][0] if sw[2][2] else t2 >= sw[2][0])]
-        lmin = [t0 <= sw[0][3], t1 <= sw[1][3], t2 <= sw[2][3]]
-        lmax = [t0 >= sw[0][4], t1 >= sw[1][4], t2 >= sw[2][4]]
-        table = [t0, t1, t2]
+        """The plant's state into the one reading, in place (its index lists are kept by _note_modes)."""
+        out = self._out
+        p0, p1, p2 = self.plants
+        t0, t1, t2 = p0.table_pos, p1.table_pos, p2.table_pos
+        s0, s1, s2 = self._switches
+        home, lmin, lmax, table = out.home_switch, out.limit_min, out.limit_max, out.table_pos
+        home[0] = s0[1] and (t0 <= s0[0] if s0[2] else t0 >= s0[0])
+        home[1] = s1[1] and (t1 <= s1[0] if s1[2] else t1 >= s1[0])
+        home[2] = s2[1] and (t2 <= s2[0] if s2[2] else t2 >= s2[0])
+        lmin[0], lmin[1], lmin[2] = t0 <= s0[3], t1 <= s1[3], t2 <= s2[3]
+        lmax[0], lmax[1], lmax[2] = t0 >= s0[4], t1 >= s1[4], t2 >= s2[4]
+        table[0], table[1], table[2] = t0, t1, t2
         for i, res in self._linear:
             table[i] = math.floor(table[i] / res + 0.5) * res
-        c, o, m = self._counts, self._offset, self._mask
-        counters = [(c[0] - o[0]) & m, (c[1] - o[1]) & m, (c[2] - o[2]) & m]
+        c, o, m, counters = self._counts, self._offset, self._mask, out.counters
+        counters[0], counters[1], counters[2] = (c[0] - o[0]) & m, (c[1] - o[1]) & m, (c[2] - o[2]) & m
         if self._status.estop_input != self._estop:
-            self._status = CardStatus(ok=True, estop_input=self._estop)
-        return CardReading(counters, list(self._index_latched), list(self._index_raw), home, lmin, lmax, table,
-                           self._status)
+            self._status = out.status = CardStatus(ok=True, estop_input=self._estop)
+        self._read_once = True
+        return out
 
     def _switch_table(self):
         """Per axis (home position, has switch, search is -, limit min, limit max); linear encoders."""

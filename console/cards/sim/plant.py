@@ -46,7 +46,7 @@ class AxisPlant:
     """State: motor speed and position (motor side), table position. step() advances one period."""
 
     __slots__ = ("p", "period_s", "_a", "_c", "_km", "_tau", "_amax", "_backlash", "_pe_amp", "_pe_k", "_friction",
-                 "motor_vel", "motor_pos", "table_pos", "at_stop")
+                 "_amax_tau", "_travel_min", "_travel_max", "motor_vel", "motor_pos", "table_pos", "at_stop")
 
     def __init__(self, params: PlantParams, period_s: float, start_pos: float):
         self.p = params
@@ -56,9 +56,11 @@ class AxisPlant:
         self._c = params.tau_s * (1.0 - self._a)     # ZOH: position gain of the speed transient
         self._km = params.km_units_per_s_per_v
         self._amax = params.accel_limit_per_s2 if params.accel_limit_per_s2 > 0 else math.inf
+        self._amax_tau = self._amax * self._tau     # the largest speed gap the linear response covers
         self._backlash = params.backlash
         self._friction = params.friction_v
         self._pe_amp = params.pitch_error_amplitude
+        self._travel_min, self._travel_max = params.travel_min, params.travel_max
         self._pe_k = 2.0 * math.pi / params.pitch_error_period if params.pitch_error_period > 0 else 0.0
         self.motor_vel = 0.0
         # The motor starts at the nominal position (the encoder reads it exactly); the table is
@@ -76,22 +78,41 @@ class AxisPlant:
         return m + self._pitch_error(m) if self._pe_amp else m
 
     def step(self, volts: float) -> None:
-        """Advance one period with the drive input held at `volts` (zero-order hold)."""
+        """Advance one period with the drive input held at `volts` (zero-order hold).
+
+        One function with the friction deadband and the table's move written in (it runs
+        three times a sample): the same float operations, in the same order, as the helpers.
+        """
         T = self.period_s
         v0 = self.motor_vel
-        if self._friction:
-            volts = _deadband(volts, self._friction)
+        width = self._friction
+        if width:                                   # static friction: a deadband on the drive input
+            volts = volts - width if volts > width else (volts + width if volts < -width else 0.0)
         u = self._km * volts                        # the speed the drive is heading for
         gap = u - v0
         if self._tau <= 0.0:
             self.motor_pos += u * T
             self.motor_vel = u
-        elif abs(gap) <= self._amax * self._tau:    # linear: exact ZOH of Km/(1+tau s)
+        elif abs(gap) <= self._amax_tau:            # linear: exact ZOH of Km/(1+tau s)
             self.motor_pos += u * T - gap * self._c
             self.motor_vel = u - gap * self._a
         else:
             self._step_current_limited(u, v0, gap, T)
-        self._move_table()
+        # the table follows the screw through the backlash gap
+        s = self.motor_pos
+        amp = self._pe_amp
+        if amp:
+            s = s + amp * math.sin(self._pe_k * s)
+        t = self.table_pos
+        if t < s:                                   # screw pushes the table up
+            t = s
+        elif t > s + self._backlash:                # screw pulls the table down
+            t = s + self._backlash
+        self.at_stop = False
+        if t > self._travel_max or t < self._travel_min:
+            self._hit_stop(t)
+            return
+        self.table_pos = t
 
     def _step_current_limited(self, u: float, v0: float, gap: float, T: float) -> None:
         """Constant acceleration at the limit until the linear response needs less, then exponential."""
@@ -108,22 +129,9 @@ class AxisPlant:
         self.motor_pos += u * rest - (u - v1) * self._tau * (1.0 - a_rest)
         self.motor_vel = u - (u - v1) * a_rest
 
-    def _move_table(self) -> None:
-        s = self.screw_pos()
-        t = self.table_pos
-        if t < s:                                   # screw pushes the table up
-            t = s
-        elif t > s + self._backlash:                # screw pulls the table down
-            t = s + self._backlash
-        self.at_stop = False
-        if t > self.p.travel_max or t < self.p.travel_min:
-            self._hit_stop(t)
-            return
-        self.table_pos = t
-
     def _hit_stop(self, t: float) -> None:
         """A hard stop: table held at the stop, screw and motor held against it, speed zero."""
-        stop = self.p.travel_max if t > self.p.travel_max else self.p.travel_min
+        stop = self._travel_max if t > self._travel_max else self._travel_min
         self.motor_pos -= t - stop                  # back the screw off by the overtravel (pitch error ~ flat)
         self.motor_vel = 0.0
         self.table_pos = stop
@@ -132,12 +140,3 @@ class AxisPlant:
     def stall(self) -> None:
         """A stalled (locked) axis: nothing moves this period."""
         self.motor_vel = 0.0
-
-
-def _deadband(volts: float, width: float) -> float:
-    """The drive input left once static friction is overcome (0 inside the deadband)."""
-    if volts > width:
-        return volts - width
-    if volts < -width:
-        return volts + width
-    return 0.0

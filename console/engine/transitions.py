@@ -35,6 +35,7 @@ class Transitions:
         self.vel[:] = ZERO3
         self.acc[:] = ZERO3
         self.dac[:] = ZERO_DAC
+        self.spindle_rpm, self.spindle_dir = 0.0, 0   # the spindle's relay drops with the amps: show it off
 
     def enter_fault(self, reason: str) -> None:
         if self.state in (TaskState.FAULT, TaskState.ESTOP):

@@ -120,6 +120,18 @@ def test_spindle_and_overrides(on):
     assert on.spindle(0, 0).ok and on.status().spindle_rpm == 0
 
 
+@pytest.mark.parametrize("stop", ["estop", "machine_off", "fault"])
+def test_the_spindle_stops_when_the_amps_drop(on, stop):
+    assert on.spindle(1200, 1).ok
+    if stop == "fault":
+        on.card.inject("link_lost")
+    else:
+        assert getattr(on, stop)().ok
+    on.sleep(0.05)
+    st = on.status()
+    assert st.state in (S.ESTOP, S.OFF, S.FAULT) and (st.spindle_rpm, st.spindle_dir) == (0, 0)   # off, as the relay is
+
+
 def test_set_axis_changes_gains_only_when_not_moving(on):
     assert on.set_axis("x", kp=1.2, backlash=0.02).ok
     assert on.engine.profile.axes["x"].backlash == 0.02

@@ -22,16 +22,22 @@ def closed_loop_move(card, profile, *, ramp_periods: int = 300, settle_periods: 
     for k in range(total):
         reading = first if k == 0 else card.read()
         if readings is not None:
-            readings.append(reading)
+            readings.append(_copy(reading))
         frac = min(1.0, k / ramp_periods)
         ref = [m * frac for m in MOVE_COUNTS]
         dac = clu.update_list(reading.counters, ref)
         card.write(dac, True)
     last = card.read()
     if readings is not None:
-        readings.append(last)
+        readings.append(_copy(last))
     clu.update_list(last.counters, MOVE_COUNTS)
     return [float(v) for v in clu.actual_counts]
+
+
+def _copy(reading):
+    """The SimCard refills one reading in place (issue 17): keep what it said then."""
+    import copy
+    return copy.deepcopy(reading)
 
 
 def fast_homing(profile):

@@ -9,10 +9,9 @@ from console.cards.serial import frames as fr
 from console.cards.serial.decoder import StreamDecoder
 from console.cards.serial.errors import ErrorCounter
 from console.cards.serial.port import DEFAULT_BAUD, LinkLost, Port
+from console.cards.serial.session import Stepper, ask, clear_card_fault, handshake, reconnect
 
 LOST_AFTER_MISSES = 3          # consecutive periods without a good reply = link lost
-REQUEST_TRIES = 5
-REQUEST_TIMEOUT_S = 0.05
 
 
 class SerialCardError(ConnectionError):
@@ -55,24 +54,29 @@ class SerialCard:
         self.missing_frames = 0
         self.stale_frames = 0               # discarded: not the answer to the tick awaited (docs/decisions.md)
         self._last_card_seq: int | None = None
+        self._clearing: Stepper | None = None   # a reset or reconnect the engine steps once per sample
+        self._reconnecting = False
 
     # --- Card interface -------------------------------------------------
     def open(self) -> None:
+        """Open the port and run the handshake to its end (blocking: before the loop, or in a tool)."""
         self._lost, self._misses, self._awaiting, self._replies = "", 0, None, {}
         self.errors.reset()
         try:
             self.port.open()
-            self._handshake()
         except LinkLost as exc:
-            self.port.close()
             raise SerialCardError(str(exc)) from None
-        except SerialCardError:
+        ok, reason = Stepper(handshake(self)).run(self)
+        if not ok:
             self.port.close()
-            raise
+            raise SerialCardError(reason)
 
     def read(self) -> CardReading:
         if not self._lost and self._awaiting is not None:
             self._await_reply()
+        clearing = self._clearing
+        if clearing is not None and clearing.result is None:
+            self._step_clearing()
         return self._reading()
 
     def write(self, dac_counts: list[int], enable: bool) -> None:
@@ -106,30 +110,59 @@ class SerialCard:
         """Clear the card's latched fault (RESET) and the host's error counter; True if the card agreed.
 
         After a lost link this reconnects (close, open, handshake); False if the card is still gone.
+        Blocking (tests, tools): the engine uses start_clear_faults(), which never waits.
         """
-        if self._lost:
-            self.port.close()
-            try:
-                self.open()
-            except SerialCardError as exc:
-                self._lost = f"card link lost: {exc}"
-                return False
-            return True
-        try:
-            reply = self._request(fr.RESET, b"")
-        except LinkLost as exc:
-            self._lose(str(exc))
-            return False
-        ok = reply is not None and reply.payload[0] == fr.OK
-        if ok:
+        self._begin_clearing()
+        self._clearing.run(self)
+        self._cleared()
+        return self._clearing.result[0]
+
+    def start_clear_faults(self) -> None:
+        """Begin a reset (RESET on a live link) or a reconnect (after a lost one); each read() steps it.
+
+        While the link is up the cyclic frames go on every period meanwhile; a reconnect sends only
+        its requests (the RESET it sends disarms the card's watchdog until the next cyclic frame).
+        """
+        self._begin_clearing()
+        self._step_clearing()           # the first request goes out now
+
+    @property
+    def clearing(self) -> bool:
+        """A reset or reconnect is in progress."""
+        return self._clearing is not None and self._clearing.result is None
+
+    def clear_faults_result(self) -> tuple[bool, str] | None:
+        """None while clearing; then (ok, reason) of the last start_clear_faults() (None if none ran)."""
+        return None if self._clearing is None else self._clearing.result
+
+    def _begin_clearing(self) -> None:
+        self._reconnecting = bool(self._lost)
+        self._clearing = Stepper(reconnect(self) if self._reconnecting else clear_card_fault(self))
+
+    def _step_clearing(self) -> None:
+        if self._clearing.result is None:
+            self._clearing.step(self)
+            self._cleared()
+
+    def _cleared(self) -> None:
+        """What a finished exchange means for the link."""
+        clearing, reconnecting = self._clearing, self._reconnecting
+        if clearing.result is None:
+            return
+        ok, reason = clearing.result
+        if reconnecting and ok:         # a new session: the link is up again
+            self._lost, self._misses, self._awaiting = "", 0, None
             self.errors.reset()
-            self._latest.fault = fr.FAULT_NONE   # the card acknowledged: frames still queued predate it
-        return ok
+        elif reconnecting:
+            self.port.close()
+            self._lost = f"card link lost: {reason}"
+        elif clearing.broken:
+            self._lose(reason)
 
     def card_stats(self) -> dict | None:
         """The card's own counters (STATS request), or None when it does not answer."""
         try:
-            reply = None if self._lost else self._request(fr.STATS, b"")
+            reply = None if self._lost else self._ask_blocking(fr.STATS, b"")
         except LinkLost as exc:
             self._lose(str(exc))
             return None
@@ -156,56 +189,13 @@ class SerialCard:
     def _clock_us(self) -> int:
         return int((time.monotonic() - self._t0) * 1e6)
 
-    def _handshake(self) -> None:
-        p = self.profile
-        reply = self._request(fr.HELLO, fr.HELLO_REQ.pack(fr.PROTOCOL_VERSION))
-        if reply is None:
-            raise SerialCardError(f"no card answers on {self.path}")
-        result, version, axes, cbits, dbits, caps, max_hz, name = fr.HELLO_REPLY.unpack(reply.payload)
-        self.hello = {"version": version, "axes": axes, "counter_bits": cbits, "dac_bits": dbits,
-                      "caps": caps, "max_rate_hz": max_hz, "name": name.rstrip(b"\0").decode("ascii", "replace")}
-        wrong = [f"{k} {got} (profile {want})" for k, got, want in
-                 (("protocol version", version, fr.PROTOCOL_VERSION), ("axes", axes, AXIS_COUNT),
-                  ("counter bits", cbits, p.counter_bits), ("DAC bits", dbits, p.dac_bits)) if got != want]
-        if p.dac_bits > 16:
-            wrong.append(f"profile DAC bits {p.dac_bits} (protocol {fr.PROTOCOL_VERSION} carries at most 16)")
-        if result != fr.OK or wrong:
-            raise SerialCardError(f"card on {self.path} does not match: {', '.join(wrong) or f'result {result}'}")
-        self._codec = fr.CardCyclicCodec(cbits, bool(caps & fr.CAP_TABLE_POS))
-        self.decoder.sizes = fr.card_frame_sizes(self._codec)
-        period_us, watchdog_us = round(self.period_s * 1e6), round(self.watchdog_s * 1e6)
-        reply = self._request(fr.CONFIG, fr.CONFIG_REQ.pack(period_us, watchdog_us))
-        if reply is None or reply.payload[0] != fr.OK:
-            why = "no answer" if reply is None else f"refused (result {reply.payload[0]})"
-            raise SerialCardError(f"card config (period {period_us} us, watchdog {watchdog_us} us): {why}")
-        # A new session clears what an earlier one left latched (its watchdog trip): the engine
-        # starts in ESTOP with the amps off, so nothing moves until the operator says so.
-        reply = self._request(fr.RESET, b"")
-        if reply is None or reply.payload[0] != fr.OK:
-            raise SerialCardError(f"card on {self.path} did not accept a reset")
-        self._latest_seen = False
-        self._last_card_seq = None          # a new session: the card's frame numbering starts again
-        reply = self._request(fr.START, b"")
-        deadline = time.monotonic() + REQUEST_TIMEOUT_S * REQUEST_TRIES
-        while not self._latest_seen and time.monotonic() < deadline:
-            self._pump(deadline)
-        if reply is None or not self._latest_seen:
-            raise SerialCardError(f"card on {self.path} did not start its cyclic data")
-        self._bad_seen = self.decoder.counts.bad    # noise before the start is not a link error
-
-    def _request(self, frame_type: int, payload: bytes) -> fr.Frame | None:
-        self._req_id = (self._req_id + 1) & fr.SEQ_MASK
-        req = self._req_id
-        data = fr.pack(frame_type, req, self._clock_us(), payload)
-        for _ in range(REQUEST_TRIES):
-            self.port.write(data)
-            deadline = time.monotonic() + REQUEST_TIMEOUT_S
-            while time.monotonic() < deadline:
-                self._pump(deadline)
-                reply = self._replies.pop(req, None)
-                if reply is not None and reply.type == frame_type | fr.REPLY:
-                    return reply
-        return None
+    def _ask_blocking(self, frame_type: int, payload: bytes) -> fr.Frame | None:
+        exchange = ask(self, frame_type, payload)
+        try:
+            while True:
+                self._pump(next(exchange))
+        except StopIteration as done:
+            return done.value
 
     def _pump(self, deadline: float) -> None:
         """Read what has arrived (waiting until the deadline for something) and handle its frames."""

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import errno
 import select
+import socket
 import time
 
 import serial
@@ -24,6 +25,17 @@ class PortBusy(LinkLost):
 
 def _lock_refused(exc) -> bool:
     return "exclusively lock" in str(exc) or getattr(exc, "errno", None) in (errno.EAGAIN, errno.EWOULDBLOCK)
+
+
+def _no_delay(serial_port) -> None:
+    """socket:// sends each frame at once: with Nagle on, a frame written while the previous one is
+    not yet acknowledged waits for that ack, which the receiver may delay up to 40 ms."""
+    sock = getattr(serial_port, "_socket", None)
+    if sock is not None:
+        try:
+            sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+        except OSError:
+            pass
 
 
 class Port:
@@ -51,10 +63,15 @@ class Port:
             if device and _lock_refused(exc):
                 raise PortBusy(f"cannot open {self.path}: port busy ({holder_text(self.path)})") from None
             raise LinkLost(f"cannot open {self.path}: {exc}") from None
+        _no_delay(self._serial)
         try:
             self._fd = self._serial.fileno()
         except (AttributeError, NotImplementedError, serial.SerialException, OSError):
             self._fd = None                             # loop:// has no descriptor: poll instead
+
+    @property
+    def is_open(self) -> bool:
+        return self._serial is not None
 
     def close(self) -> None:
         if self._serial is not None:

@@ -3,7 +3,12 @@
 from __future__ import annotations
 
 import contextlib
+import os
 import sys
+
+# before numpy's first import: OpenBLAS would start a worker thread per CPU at import, 0.05 s of CPU
+# on a 2-CPU PC for a command that does no linear algebra (it showed as CPU time above wall time)
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 from console.commands.common import (EXIT_OK, EXIT_REFUSED, add_dialect_option, add_json_option,
                                      add_profile_option, add_work_offset_option, emit_json, guarded,

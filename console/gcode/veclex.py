@@ -2,14 +2,13 @@
 
 A plain line holds only the words N G X Y Z I J K R F (each at most once, N first), each letter directly
 followed by its number ([+-]digits[.digits]), spaces between words. Character classes, word starts and
-the runs of number characters are whole-array operations; the numbers are then read in one C call
-(bytes.translate, then numpy's text parser, which rounds exactly as float() does: the tests compare
-both), run by run only when some run is not a number. Every other line is marked for the full interpreter.
+the runs of number characters are whole-array operations, and so is reading the numbers (digits as an
+exact integer over an exact power of ten: float()'s double, the tests compare both); only a run that is
+not such a number goes to float() on its own. Every other line is marked for the full interpreter.
 """
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -27,9 +26,6 @@ _COLUMN = np.full(256, -1, dtype=np.int8)   # byte -> word column (upper and low
 for _k, _ch in enumerate(LETTERS):
     _CLASS[ord(_ch)] = _CLASS[ord(_ch.lower())] = 5
     _COLUMN[ord(_ch)] = _COLUMN[ord(_ch.lower())] = _k
-_IS_NUMBER = np.zeros(256, dtype=bool)
-_IS_NUMBER[[ord(c) for c in "0123456789.+-"]] = True
-_ONLY_NUMBERS = bytes(b if _IS_NUMBER[b] else 32 for b in range(256))    # translate table: rest -> space
 
 
 @dataclass
@@ -49,28 +45,27 @@ def lex_columns(data: bytes, n_lines: int) -> Columns:
     """Per-line word values for the plain lines of `data` (lines split on \\n, n_lines of them)."""
     raw = np.frombuffer(data, dtype=np.uint8)
     n = len(raw)
-    cls = _CLASS[raw]
+    cls = _CLASS.take(raw)          # take: a few times faster than fancy indexing on a big array
     is_newline = cls == 6
     newlines = np.flatnonzero(is_newline)
     line_of = np.cumsum(is_newline, dtype=np.int32 if n < 2**31 else np.int64)   # the line of each byte but \n
     plain = np.ones(n_lines + 1, dtype=bool)
     plain[line_of[cls == 0]] = False
     starts = np.flatnonzero(cls == 5)
-    tok_line = line_of[starts]
-    is_num = _IS_NUMBER[raw]
-    run_starts = np.flatnonzero(is_num & ~np.concatenate(([False], is_num[:-1])))
+    tok_line = line_of.take(starts)
+    is_num = (cls >= 2) & (cls <= 4)
+    run_starts, run_values, run_parsed = _run_values(data, raw, is_num)
     # a run of number characters that does not follow a letter ("X 1", "1 G1") is for the interpreter
-    stray = run_starts[(run_starts == 0) | (cls[np.maximum(run_starts - 1, 0)] != 5)]
-    plain[line_of[stray]] = False
+    stray = run_starts[(run_starts == 0) | (cls.take(np.maximum(run_starts - 1, 0)) != 5)]
+    plain[line_of.take(stray)] = False
     a = starts + 1
-    has_run = is_num[np.minimum(a, n - 1)] & (a < n) if n else np.zeros(0, dtype=bool)
+    has_run = is_num.take(np.minimum(a, n - 1)) & (a < n) if n else np.zeros(0, dtype=bool)
     plain[tok_line[~has_run]] = False                # a letter with no number right after it
-    tok_col = _COLUMN[raw[starts]].astype(np.int64)
+    tok_col = _COLUMN.take(raw.take(starts)).astype(np.int64)
     _check_words(plain, tok_line, tok_col, n_lines)
     good = np.flatnonzero(has_run)
     run_of = np.searchsorted(run_starts, a[good]) if len(stray) else np.arange(len(good))
-    numbers = data.translate(_ONLY_NUMBERS)
-    values, parsed = _parse_all(numbers, len(run_starts), run_of)
+    values, parsed = run_values.take(run_of), run_parsed.take(run_of)
     plain[tok_line[good[~parsed]]] = False
     keep = good[parsed]
     return Columns(plain[:n_lines], _scatter(values[parsed], tok_line[keep], tok_col[keep], n_lines), newlines)
@@ -90,36 +85,61 @@ def _check_words(plain, tok_line, tok_col, n_lines) -> None:
     plain[tok_line[heads[twice]]] = False
 
 
-def _parse_all(numbers: bytes, n_runs: int, run_of: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """All runs in one numpy text parse when every run is a good number; else run by run."""
-    if n_runs:
+_POW10 = (10 ** np.arange(19)).astype(np.int64)     # exact integers: the mantissa of up to 15 digits
+_SCALE = 10.0 ** np.arange(16)                      # exact doubles: the divisor of up to 15 fraction digits
+MAX_DIGITS = 15                                     # a mantissa below 10**15 < 2**53 is an exact double
+
+
+def _run_values(data: bytes, raw: np.ndarray, is_num: np.ndarray):
+    """(start offset, value, parsed) of every run of number characters, as float() reads it.
+
+    A run of [+-]digits[.digits] with at most 15 digits is its digits as one exact integer divided by
+    an exact power of ten: one correctly rounded IEEE division, so the same double as float(), computed
+    on whole arrays. Other runs (a stray sign, two dots, more digits) go to float() one by one.
+    """
+    at = np.flatnonzero(is_num)
+    if not len(at):
+        return at, np.zeros(0), np.zeros(0, dtype=bool)
+    nb = raw.take(at)
+    first = np.empty(len(at), dtype=bool)              # the first character of a run
+    first[0] = True
+    np.not_equal(at[1:], at[:-1] + 1, out=first[1:])
+    head = np.flatnonzero(first)
+    tail = np.empty_like(head)                          # the last character of each run
+    tail[:-1] = head[1:] - 1
+    tail[-1] = len(at) - 1
+    run_of = np.cumsum(first, dtype=np.int32)
+    run_of -= 1
+    digit = nb - np.uint8(48)
+    is_digit = digit < 10
+    digit *= is_digit
+    done = np.cumsum(is_digit, dtype=np.int32)          # digits up to and including each character
+    done_at_tail = done.take(tail)
+    n_digits = done_at_tail - done.take(head) + is_digit.take(head)
+    after = done_at_tail.take(run_of) - done           # digits after each character in its run
+    np.minimum(after, len(_POW10) - 1, out=after)
+    # the mantissa: a running sum of digit * 10**after, differenced at the runs' ends (wraps exactly)
+    total = np.cumsum(_POW10.take(after) * digit)
+    mantissa = total.take(tail)
+    mantissa[1:] -= total.take(tail[:-1])
+    dots = np.flatnonzero(nb == 46)
+    dot_run = run_of.take(dots)
+    n_dots = np.bincount(dot_run, minlength=len(head))
+    fraction = np.zeros(len(head), dtype=np.int64)
+    fraction[dot_run] = done_at_tail.take(dot_run) - done.take(dots)
+    signs = np.flatnonzero((nb == 43) | (nb == 45))
+    simple = (n_digits >= 1) & (n_digits <= MAX_DIGITS) & (n_dots <= 1)
+    simple[run_of.take(signs[~first.take(signs)])] = False     # a sign inside a run
+    values = mantissa / _SCALE.take(np.minimum(fraction, len(_SCALE) - 1))
+    np.negative(values, out=values, where=nb.take(head) == 45)
+    parsed = simple.copy()
+    starts = at.take(head)
+    for k in np.flatnonzero(~simple).tolist():
         try:
-            with warnings.catch_warnings():
-                warnings.simplefilter("error")
-                every = np.fromstring(numbers, dtype=np.float64, sep=" ")
-            if len(every) == n_runs:
-                return every[run_of], np.ones(len(run_of), dtype=bool)
-        except (ValueError, DeprecationWarning):
+            values[k], parsed[k] = float(data[starts[k]:at[tail[k]] + 1]), True
+        except ValueError:
             pass
-    return _parse(numbers.split(), run_of)
-
-
-def _parse(runs: list[bytes], run_of: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(values, parsed mask) of the selected runs; malformed ones ("1.2.3", "-") are not parsed."""
-    if not len(run_of):
-        return np.zeros(0), np.zeros(0, dtype=bool)
-    texts = np.array(runs, dtype=np.bytes_)[run_of]
-    try:
-        return texts.astype(np.float64), np.ones(len(texts), dtype=bool)
-    except ValueError:
-        values = np.full(len(texts), np.nan)
-        parsed = np.zeros(len(texts), dtype=bool)
-        for k, text in enumerate(texts.tolist()):
-            try:
-                values[k], parsed[k] = float(text), True
-            except ValueError:
-                pass
-        return values, parsed
+    return starts, values, parsed
 
 
 def _scatter(values, tok_line, tok_col, n_lines) -> dict[str, np.ndarray]:

@@ -77,6 +77,37 @@ def test_vector_lexer_reads_numbers_exactly_as_float(number):
         assert value == float(number) and np.signbit(value) == np.signbit(float(number))
 
 
+@pytest.mark.parametrize("number", ["12345678901234567", "-0.0000000000000001", "+123456789.123456789",
+                                    "9007199254740993", "000000000000000012.5"])
+def test_vector_lexer_reads_long_numbers_as_float(number):
+    """More than 15 digits: not an exact integer in a double, so float() reads that run on its own."""
+    cols = lex_columns(f"N1 G1 X{number} Y2.5\n".encode(), 1)
+    assert cols.plain[0]
+    assert cols.values["X"][0] == float(number) and cols.values["Y"][0] == 2.5
+
+
+@pytest.mark.parametrize("word", ["X1.2.3", "X+-1", "X1-", "X.", "X-", "X+", "X1+2", "X--0.5"])
+def test_vector_lexer_leaves_malformed_numbers_to_the_interpreter(word):
+    cols = lex_columns(f"G1 X0.5 Y1\nG1 {word} Y1\nG1 Y-.5\n".encode(), 3)
+    assert cols.plain.tolist() == [True, False, True]
+    assert cols.values["Y"][2] == -0.5 and cols.values["X"][0] == 0.5
+
+
+def test_vector_lexer_many_numbers_of_every_form_as_float():
+    """Every number form in one text (the whole-array reading is per run: neighbours must not leak)."""
+    rnd = np.random.default_rng(5)
+    forms = ["{i}", "-{i}", "+{i}", "{i}.{f}", "-{i}.{f}", ".{f}", "-.{f}", "{i}.", "0{i}.{f}0"]
+    numbers = [forms[rnd.integers(len(forms))].format(i=rnd.integers(0, 10**rnd.integers(1, 8)),
+                                                     f=rnd.integers(0, 10**7)) for _ in range(3000)]
+    text = "".join(f"N{k} X{a} Y{b}\n" for k, (a, b) in enumerate(zip(numbers[::2], numbers[1::2])))
+    cols = lex_columns(text.encode(), len(numbers) // 2)
+    assert cols.plain.all()
+    for letter, column in (("X", numbers[::2]), ("Y", numbers[1::2])):
+        want = np.array([float(v) for v in column])
+        assert np.array_equal(cols.values[letter], want)
+        assert np.array_equal(np.signbit(cols.values[letter]), np.signbit(want))
+
+
 def test_start_point_and_work_offsets_agree(lc30a):
     text = random_program(1500, 11)
     kwargs = dict(start=(1.0, 2.0, -0.5), work_offsets=[(0.5, -1.0, 0.25), (3.0, 3.0, 0.0)], max_errors=10**6)

@@ -47,6 +47,8 @@ class Engine(Transitions):
         self._cpu = self.cpu.tolist()
         self.unwrap = [CounterUnwrapper(profile.counter_bits) for _ in AXES]
         self.faults = FaultMonitor(profile)
+        self._min_ferror = self.faults.min_ferror  # below it check_ferror passes every axis (faults.py)
+        self._switch_made_before = False          # a limit switch was made in the last sample
         self.pitch = PitchComp(profile)      # refuses a bad pitch_map in the profile (ValueError)
         self.seated = False
         # state
@@ -268,28 +270,41 @@ class Engine(Transitions):
         self.seated = True
 
     def _check_faults(self, rd, error: str, overrun: bool, late_s: float = 0.0) -> None:
-        monitor = self.faults
-        reason = monitor.check_card(rd, error)
-        if reason:
-            self.homed = [False, False, False]   # counts may have been missed: homing is no longer valid
-        estop_now = bool(rd.status.estop_input)
+        """The FaultMonitor's checks, each asked only when it could find something (the usual sample: none)."""
+        monitor, status = self.faults, rd.status
+        reason = ""
+        if error or not status.ok:
+            reason = monitor.check_card(rd, error)
+            if reason:
+                self.homed = [False, False, False]   # counts may have been missed: homing is no longer valid
+        estop_now = bool(status.estop_input)
         if estop_now != self.estop_input:
             self.estop_input = estop_now
             self.touch_text()
         if estop_now and self.state != TaskState.ESTOP:
             self.enter_estop("E-stop input opened")
-        self._note_limits(rd)
+        lo, hi = rd.limit_min, rd.limit_max
+        made = lo[0] or lo[1] or lo[2] or hi[0] or hi[1] or hi[2]
+        # with no switch made, now or the sample before, check_limits has nothing to find or to forget
+        limits = made or self._switch_made_before
+        self._switch_made_before = made
+        if limits or self.limits_active:
+            self._note_limits(rd)
         if self.enabled and not reason:
             vel = self.vel
-            reason = monitor.check_limits(rd, vel)
+            if limits:
+                reason = monitor.check_limits(rd, vel)
             if not reason:
-                src = self.source
-                skip = src.axis if src is not None and src.name == "open_loop" else -1
                 # LinuxCNC: the previous sample's command against this sample's feedback
                 r, act, e = self.servo_ref, self.actual, self._scratch
-                e[0], e[1], e[2] = r[0] - act[0], r[1] - act[1], r[2] - act[2]
-                reason = monitor.check_ferror(e, vel, skip)
-        else:
+                e0, e1, e2 = r[0] - act[0], r[1] - act[1], r[2] - act[2]
+                e[0], e[1], e[2] = e0, e1, e2
+                m = self._min_ferror            # under MIN_FERROR an axis is fine at any speed
+                if not (-m <= e0 <= m and -m <= e1 <= m and -m <= e2 <= m):
+                    src = self.source
+                    skip = src.axis if src is not None and src.name == "open_loop" else -1
+                    reason = monitor.check_ferror(e, vel, skip)
+        elif limits:
             monitor.check_limits(rd, ZERO3)   # keep the edge memory current
         reason = monitor.check_overrun(overrun, late_s) or reason
         if reason:
@@ -319,14 +334,19 @@ class Engine(Transitions):
         except Exception as exc:             # a broken source must fault, never kill the loop
             self.enter_fault(f"{src.name} failed: {type(exc).__name__}: {exc}")
             return
-        if src.name in ("program", "mdi"):
+        name = src.name
+        on_path = name == "program" or name == "mdi"     # the planner writes path_ref itself
+        if on_path:
             if not still:                    # the takeup stays in the mechanics after the program
                 self.keep_takeup()
         else:
-            vel, mech = self.vel, self.mech_dir
-            for i in range(3):
-                if vel[i] != 0.0:
-                    mech[i] = 1 if vel[i] > 0.0 else -1
+            (v0, v1, v2), mech = self.vel, self.mech_dir
+            if v0 != 0.0:
+                mech[0] = 1 if v0 > 0.0 else -1
+            if v1 != 0.0:
+                mech[1] = 1 if v1 > 0.0 else -1
+            if v2 != 0.0:
+                mech[2] = 1 if v2 > 0.0 else -1
         if not still:
             self.source = None
             self.vel[:] = ZERO3
@@ -334,7 +354,10 @@ class Engine(Transitions):
             src.finished(self)
             if self.state in (TaskState.JOG, TaskState.HOMING, TaskState.AUTO, TaskState.MDI):
                 self.set_state(TaskState.IDLE)
-        if self.source is None or self.source.name not in ("program", "mdi"):
+        now = self.source
+        if now is not src:                   # finished (or replaced): what follows the path now
+            on_path = now is not None and now.name in ("program", "mdi")
+        if not on_path:
             self._path_from_ref()
         if self.client_lost and self.source is None and self.enabled:
             self.drop_amps()

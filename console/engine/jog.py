@@ -62,13 +62,16 @@ class JogSource:
 
     def tick(self, eng) -> bool:
         """Advance one sample into the engine's ref/vel/acc; False once every axis is at rest."""
-        now_s = eng.time_s
-        for i, deadline in enumerate(self.deadline_s):
-            if deadline is not None and now_s > deadline:
-                self.deadline_s[i] = None    # renewals stopped: the engine stops the axis
-                self.movers[i].stop()
-        moving = tick_into(self.movers, eng)
-        return moving or any(d is not None for d in self.deadline_s)
+        deadlines = self.deadline_s
+        renewing = deadlines[0] is not None or deadlines[1] is not None or deadlines[2] is not None
+        if renewing:
+            now_s = eng.time_s
+            for i, deadline in enumerate(deadlines):
+                if deadline is not None and now_s > deadline:
+                    deadlines[i] = None      # renewals stopped: the engine stops the axis
+                    self.movers[i].stop()
+            renewing = deadlines[0] is not None or deadlines[1] is not None or deadlines[2] is not None
+        return tick_into(self.movers, eng) or renewing
 
     def finished(self, eng) -> None:
         pass

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import time
 
 from console.engine.api import AutoState, TaskState
 from console.engine.faults import axis_max_feed
@@ -20,8 +21,30 @@ AMPS_ON = (S.IDLE, S.JOG, S.HOMING, S.AUTO, S.MDI)
 CLU_PARAMS = {"kp", "ki", "kd", "ff1", "ff2", "gain_factor", "i_limit", "deadband"}
 
 
+LATER_LIMIT_S = 5.0       # a Later not finished by then is refused (the card's exchange is bounded well below)
+
+
 class Refused(Exception):
     """A command that does not fit: the message is the reason in the Ack."""
+
+
+class Later:
+    """A command that finishes in a later sample: poll() gives None while it runs, then (ok, reason).
+
+    The engine keeps cycling meanwhile (issue 20: a blocking reconnect inside the loop sent no frame
+    for 322 ms). Wall-clock limit: the card's exchange runs on real time on both engine clocks.
+    """
+
+    def __init__(self, name: str, poll, limit_s: float = LATER_LIMIT_S, clock=time.monotonic):
+        self.name = name
+        self._poll, self._clock = poll, clock
+        self._until = clock() + limit_s
+
+    def poll(self) -> tuple[bool, str] | None:
+        out = self._poll()
+        if out is None and self._clock() > self._until:
+            return False, f"{self.name} did not finish within {LATER_LIMIT_S:g} s"
+        return out
 
 
 def why_not(eng, allowed) -> str:
@@ -100,22 +123,44 @@ def machine_off(eng):
 
 
 def reset(eng):
+    """FAULT -> OFF. A card that reports a latched fault (a serial card's watchdog trip or lost link) is
+    reset with the engine: at once (the SimCard), or across samples (a serial card's RESET or
+    reconnect: the ack comes when the card has answered, the loop cycling meanwhile)."""
     if eng.state != S.FAULT:
         raise Refused("no fault to reset")
-    _reset_card(eng)
+    reading = eng.reading
+    if reading is not None and not reading.status.ok:
+        why = reading.status.reason or "no reply"
+        start = getattr(eng.card, "start_clear_faults", None)
+        if start is not None:
+            if eng.card.clearing:
+                raise Refused("a reset of the card is already in progress")
+            start()
+            return Later("reset", lambda: _card_cleared(eng, why))
+        clear = getattr(eng.card, "clear_faults", None)
+        if clear is not None and clear() is False:
+            raise Refused(f"the card is still faulted: {why}")
+    _leave_fault(eng)
+
+
+def _card_cleared(eng, why: str) -> tuple[bool, str] | None:
+    """The card's side of a reset, polled once per sample."""
+    result = eng.card.clear_faults_result()
+    if result is None:
+        return None
+    ok, reason = result
+    if not ok:
+        return False, f"the card is still faulted: {reason or why}"
+    if eng.state != S.FAULT:                 # an E-stop came meanwhile: it is the latch now
+        return False, f"reset overtaken: {why_not(eng, ())}"
+    _leave_fault(eng)
+    return True, ""
+
+
+def _leave_fault(eng) -> None:
     eng.fault = ""
     eng.faults.overruns_in_row = 0
     eng.set_state(S.OFF)
-
-
-def _reset_card(eng):
-    """A card that reports a latched fault (a serial card's watchdog or lost link) is reset with the engine."""
-    reading = eng.reading
-    clear = getattr(eng.card, "clear_faults", None)
-    if reading is None or reading.status.ok or clear is None:
-        return
-    if clear() is False:
-        raise Refused(f"the card is still faulted: {reading.status.reason or 'no reply'}")
 
 
 def abort(eng):

@@ -1,8 +1,9 @@
-"""Command dispatch: name + arguments -> (ok, reason); bad arguments are refused, never raised."""
+"""Command dispatch: name + arguments -> (ok, reason), or a Later; bad arguments are refused, never raised."""
 
 from __future__ import annotations
 
 from console.engine import commands as c
+from console.engine.commands import Later
 from console.engine import program_commands as p
 
 HANDLERS = {
@@ -19,12 +20,16 @@ HANDLERS = {
 INTERNAL = {"program_begin", "program_chunk", "program_end"}
 
 
-def handle(eng, name: str, args: dict) -> tuple[bool, str]:
+def handle(eng, name: str, args: dict) -> tuple[bool, str] | Later:
+    """(ok, reason), or a Later for a command that finishes in a later sample (a serial card's reset):
+    the clock polls it once per sample, after the cycle, and acks it when poll() has the outcome."""
     fn = HANDLERS.get(name)
     if fn is None:
         return False, f"unknown command {name!r}"
     try:
-        fn(eng, **args)
+        later = fn(eng, **args)
+        if isinstance(later, Later):
+            return later
     except c.Refused as exc:
         return False, str(exc)
     except TypeError as exc:                 # wrong or missing arguments
@@ -32,3 +37,11 @@ def handle(eng, name: str, args: dict) -> tuple[bool, str]:
     except Exception as exc:                 # never let a command take the loop down
         return False, f"{name} failed: {type(exc).__name__}: {exc}"
     return True, ""
+
+
+def poll(later: Later) -> tuple[bool, str] | None:
+    """A Later's outcome, None while it runs; a poll that raises is refused like a command that does."""
+    try:
+        return later.poll()
+    except Exception as exc:
+        return False, f"{later.name} failed: {type(exc).__name__}: {exc}"

@@ -9,7 +9,7 @@ import time
 from console.cards.factory import open_card
 from console.engine.client_base import CLIENT_TIMEOUT_S, HeartbeatWatch
 from console.engine.cycle import Engine
-from console.engine.dispatch import handle
+from console.engine.dispatch import Later, handle, poll
 from console.engine.ipc import ENGINE_PID, GC_COLLECTIONS, OVERRUNS, READY, EngineShm
 from console.engine.phases import PUBLISH
 from console.engine.rt import IdleCollector, freeze_collector, leave_realtime, lock_memory, setup_realtime, \
@@ -55,12 +55,14 @@ def engine_main(profile, card_spec: str, shm_name: str, conn, options: dict) -> 
             shm.close()
 
 
-def _handle_commands(eng, conn, acks: list, pending: int, until_s: float, clock) -> bool:
-    """Up to COMMANDS_PER_SAMPLE of the `pending` commands (seq, name, args); acks wait in `acks`.
+def _handle_commands(eng, conn, acks: list, later: list, pending: int, until_s: float, clock) -> tuple[bool, int]:
+    """Up to COMMANDS_PER_SAMPLE of the `pending` commands (seq, name, args); acks wait in `acks`, a
+    command that finishes in a later sample (a card's reset) in `later`.
 
     One at least; no further one once clock() passes until_s: the rest wait in the pipe for the next
-    sample, so that this one's frame goes out on time. Returns False to shut down.
+    sample, so that this one's frame goes out on time. Returns (False to shut down, commands taken).
     """
+    taken = 0
     for k in range(min(pending, COMMANDS_PER_SAMPLE)):
         if k and clock() > until_s:
             break
@@ -68,15 +70,34 @@ def _handle_commands(eng, conn, acks: list, pending: int, until_s: float, clock)
             seq, name, args = conn.recv()
         except (EOFError, OSError):
             eng.lose_client()
-            return True
+            return True, taken
+        taken += 1
         if name == "shutdown":
             acks.append((seq, True, ""))
-            return False
-        ok, reason = handle(eng, name, args)
-        if not ok:
-            eng.emit("ack", f"{name} refused: {reason}", seq=seq, command=name, reason=reason)
-        acks.append((seq, ok, reason))
-    return True
+            return False, taken
+        result = handle(eng, name, args)
+        if isinstance(result, Later):
+            later.append((seq, name, result))
+        else:
+            _ack(eng, acks, seq, name, result)
+    return True, taken
+
+
+def _poll_later(eng, acks: list, later: list) -> None:
+    """Commands that finish across samples: ack the ones that have their outcome now."""
+    for item in list(later):
+        seq, name, cmd = item
+        result = poll(cmd)
+        if result is not None:
+            later.remove(item)
+            _ack(eng, acks, seq, name, result)
+
+
+def _ack(eng, acks: list, seq: int, name: str, result: tuple[bool, str]) -> None:
+    ok, reason = result
+    if not ok:
+        eng.emit("ack", f"{name} refused: {reason}", seq=seq, command=name, reason=reason)
+    acks.append((seq, ok, reason))
 
 
 def _send_acks(eng, conn, acks: list) -> None:
@@ -130,6 +151,7 @@ def _loop(eng, shm, conn) -> None:
     overrun = False
     lost_since_s = None
     acks: list = []
+    later: list = []                                     # (seq, name, Later): commands finishing across samples
     received = 0
     text_gen = _publish(eng, shm, text_gen)
     freeze_collector()
@@ -140,11 +162,13 @@ def _loop(eng, shm, conn) -> None:
         start = wait_until(deadline, clock)
         cpu0 = cpu_clock()
         eng.cycle(start - t0, overrun, start - deadline)  # steps 1-6
+        if later:
+            _poll_later(eng, acks, later)
         pending = shm.commands_sent() - received
         running = True
         if pending:                                      # step 7: a few commands, then publish
-            running = _handle_commands(eng, conn, acks, pending, deadline + command_s, clock)
-            received += len(acks)
+            running, taken = _handle_commands(eng, conn, acks, later, pending, deadline + command_s, clock)
+            received += taken
         p0 = clock_ns()
         text_gen = _publish(eng, shm, text_gen)
         phases[PUBLISH] = clock_ns() - p0

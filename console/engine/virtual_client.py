@@ -7,7 +7,7 @@ import numpy as np
 from console.engine.api import Ack, Event, LoopStats, Status
 from console.engine.client_base import CLIENT_TIMEOUT_S, ClientBase, HeartbeatWatch, event_of
 from console.engine.cycle import Engine
-from console.engine.dispatch import handle
+from console.engine.dispatch import Later, handle, poll
 from console.engine.status_layout import VECTOR_LEN, pack, texts, unpack
 from console.engine.trace import TraceRing, trace_rows
 
@@ -120,7 +120,11 @@ class VirtualClient(ClientBase):
         if routed is not None:
             return routed
         self._seq += 1
-        ok, reason = handle(self.engine, name, args)
+        result = handle(self.engine, name, args)
+        while isinstance(result, Later):     # a card's reset: the engine cycles until it has the answer
+            self._cycle()
+            result = poll(result) or result
+        ok, reason = result
         if not ok:
             self.engine.emit("ack", f"{name} refused: {reason}", seq=self._seq, command=name, reason=reason)
         return Ack(self._seq, ok, reason)

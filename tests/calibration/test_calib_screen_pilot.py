@@ -242,3 +242,21 @@ async def test_ballbar_and_commission_start_from_the_screen(setup, name):
         assert "Will move:" in moves and ("circle" in moves if name == "ballbar" else "open loop" in moves)
         await pilot.press("escape")
         assert w.state == "cancelled"
+
+
+async def test_results_and_their_values_fit_on_an_80x24_screen(setup):
+    path, profile, client = setup
+    app = Host(client, profile, WatchedScreen)
+    async with app.run_test(size=(80, 24)) as pilot:
+        screen = app.screen
+        await pilot.press("z", "enter", "enter")        # backlash on Z, confirm the measuring step
+        w = screen.wizard
+        await _until(pilot, lambda: w.state == "waiting" and w.index == 1)
+        await pilot.pause()
+        table = screen.query_one("#cal-results")
+        assert table.row_count
+        # both columns inside the table's visible width: the value is on screen, not scrolled off to the right
+        used = sum(column.get_render_width(table) for column in table.columns.values())
+        assert used <= table.scrollable_content_region.width, (used, table.scrollable_content_region.width)
+        await pilot.press("escape")
+        await _until(pilot, lambda: w.state == "cancelled")

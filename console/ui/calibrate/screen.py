@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 
 from textual.app import ComposeResult
@@ -15,6 +16,9 @@ from textual.widgets.option_list import Option
 from console.calibration.catalog import WIZARDS, make_wizard
 from console.calibration.driver import Driver
 from console.ui.calibrate.results import plots, rows
+
+MIN_VALUE_COLUMNS = 12
+CELL_PADDING_COLUMNS = 4      # a DataTable cell pads one column each side
 
 TICK_S = 1.0 / 30.0
 AXIS_CHOICES = ("all", "x", "y", "z")
@@ -259,12 +263,19 @@ class CalibrateScreen(Screen):
         moves.update(f"{what}\n{hint}")
 
     def _show_proposal(self, changes) -> None:
+        pairs = [(key, f"{_short(before)} -> {_short(after)}") for key, before, after in changes]
+        self._fill_results(pairs or [("(no change proposed)", "")])
+
+    def _fill_results(self, pairs: list[tuple[str, str]]) -> None:
+        """Name and value side by side; a long value wraps onto more lines instead of leaving the screen."""
         table = self.query_one("#cal-results", DataTable)
         table.clear()
-        for key, before, after in changes:
-            table.add_row(key, f"{_short(before)} -> {_short(after)}")
-        if not changes:
-            table.add_row("(no change proposed)", "")
+        room = self.query_one("#cal-right").scrollable_content_region.width
+        name_columns = max((len(name) for name, _ in pairs), default=0)
+        value_columns = max(MIN_VALUE_COLUMNS, room - name_columns - CELL_PADDING_COLUMNS)
+        for name, value in pairs:
+            lines = textwrap.wrap(value, value_columns) or [""]
+            table.add_row(name, "\n".join(lines), height=len(lines))
 
     def _show_results(self) -> None:
         w = self.wizard
@@ -272,15 +283,12 @@ class CalibrateScreen(Screen):
             self._show_proposal(w.proposal())
             self.query_one("#cal-log", Static).update("\n".join(w.log[-12:]))
             return
-        table = self.query_one("#cal-results", DataTable)
-        table.clear()
         extra = w.details() if hasattr(w, "details") else {}
         unit = self.profile.unit_name
-        seen = set()
+        pairs: dict[str, str] = {}
         for key, value in rows(w.result(), unit) + rows(extra, unit):
-            if key not in seen:                 # details repeat none of the result's rows
-                seen.add(key)
-                table.add_row(key, value)
+            pairs.setdefault(key, value)        # details repeat none of the result's rows
+        self._fill_results(list(pairs.items()))
         self.query_one("#cal-plot", Static).update("\n".join(plots(w)))
         self.query_one("#cal-log", Static).update("\n".join(w.log[-12:]))
 

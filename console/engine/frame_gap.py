@@ -5,8 +5,12 @@ from __future__ import annotations
 import time
 
 from console.engine.api import AutoState, TaskState
+from console.engine.phases import READ
 
 WARN_EVERY_S = 1.0        # at most one gap warning per second (a loaded machine would flood the events)
+# What the real-clock loop does between two frames, in order (process_main marks the end of each):
+LOOP_STEPS = ("commands", "publish", "acks", "collector", "sleep")
+COMMANDS, PUBLISH, ACKS, COLLECTOR, SLEEP = range(len(LOOP_STEPS))
 
 
 def state_label(state, auto_state) -> str:
@@ -34,8 +38,16 @@ class FrameGaps:
     The clock is the wall clock on both engine clocks: a card's watchdog runs on real time.
     """
 
-    def __init__(self, warn_above_s: float | None, clock=time.perf_counter):
+    def __init__(self, warn_above_s: float | None, clock=time.perf_counter, cpu_clock=time.thread_time):
         self.clock = clock
+        self.cpu_clock = cpu_clock
+        # Where a warned gap went (the real-clock loop marks its steps; the virtual client does not):
+        self.marks = [0.0] * len(LOOP_STEPS)   # clock() at the end of each loop step, its last time
+        self.late_s = 0.0                 # how late the loop woke for the sample that sent this frame
+        self.command = ""                 # the last command handled
+        self.read_ns = None               # the engine's phase list (read phase: waiting for the card)
+        self.where = ""                   # the breakdown of the last warned gap
+        self._cpu_s = 0.0
         self.warn_above_s = warn_above_s
         self.max_s = 0.0                  # since the engine started
         self.run_max_s = 0.0              # since the last program start (new_run)
@@ -49,6 +61,10 @@ class FrameGaps:
         self._key = (None, None, 0)           # (state, auto_state, slot) of the last sent(): no hashing per frame
         self._status_ms: tuple | None = None  # status_ms(), until a figure changes
 
+    def mark(self, step: int) -> None:
+        """The loop finished `step` (LOOP_STEPS) now."""
+        self.marks[step] = self.clock()
+
     def pause(self) -> None:
         """The clock stops on purpose (the virtual client between two sleep() calls): no gap across it."""
         self._last_s = None
@@ -60,6 +76,8 @@ class FrameGaps:
     def sent(self, state, auto_state) -> float:
         """A frame went out now. Returns the gap (s) when it is to be warned about, else 0.0."""
         now = self.clock()
+        cpu_s, cpu_before = self.cpu_clock(), self._cpu_s
+        self._cpu_s = cpu_s
         last, began = self._last_s, self._slot
         key = self._key
         if state is key[0] and auto_state is key[1]:
@@ -87,14 +105,31 @@ class FrameGaps:
             return 0.0
         self._warned_at_s = now
         self.began_in = GAP_LABELS[began]
+        self.where = self._where(last, now, cpu_s - cpu_before)
         return gap
+
+    def _where(self, last: float, now: float, cpu_s: float) -> str:
+        """ms per loop step between the two frames, how late the loop woke, and the CPU time of it all:
+        a gap of sleep/late with little CPU is the OS not running the engine; one in a step is its work."""
+        if not any(last <= m <= now for m in self.marks):
+            return f"CPU {cpu_s * 1e3:.1f} ms"
+        parts, t = [], last
+        for name, m in zip(LOOP_STEPS, self.marks):
+            if last <= m <= now:
+                named = f" ({self.command})" if name == "commands" and self.command else ""
+                parts.append(f"{name}{named} {(m - t) * 1e3:.1f}")
+                t = m
+        read = f", of it read {self.read_ns[READ] / 1e6:.1f}" if self.read_ns is not None else ""
+        parts.append(f"cycle {(now - t) * 1e3:.1f}{read}")
+        return f"{', '.join(parts)} ms; woke {self.late_s * 1e3:.1f} ms late; CPU {cpu_s * 1e3:.1f} ms"
 
     def warning_text(self, gap_s: float) -> str:
         """The warning for the gap sent() just returned (and how many were held back before it)."""
         more = f"; {self.held_back} more since the last warning" if self.held_back else ""
         self.held_back = 0
+        where = f" [{self.where}]" if self.where else ""
         return (f"frame gap {gap_s * 1e3:.1f} ms in {self.began_in}: above half the card's watchdog "
-                f"({self.warn_above_s * 2e3:.0f} ms){more}")
+                f"({self.warn_above_s * 2e3:.0f} ms){more}{where}")
 
     def status_ms(self) -> tuple:
         """(longest ms, longest this run ms, *by_state_ms()): the status vector's part, rebuilt on a change."""

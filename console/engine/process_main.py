@@ -10,6 +10,7 @@ from console.cards.factory import open_card
 from console.engine.client_base import CLIENT_TIMEOUT_S, HeartbeatWatch
 from console.engine.cycle import Engine
 from console.engine.dispatch import Later, handle, poll
+from console.engine.frame_gap import ACKS, COLLECTOR, COMMANDS, PUBLISH as PUBLISHED, SLEEP
 from console.engine.ipc import ENGINE_PID, GC_COLLECTIONS, OVERRUNS, READY, EngineShm
 from console.engine.phases import PUBLISH
 from console.engine.rt import IdleCollector, freeze_collector, leave_realtime, lock_memory, setup_realtime, \
@@ -72,6 +73,7 @@ def _handle_commands(eng, conn, acks: list, later: list, pending: int, until_s: 
             eng.lose_client()
             return True, taken
         taken += 1
+        eng.frame_gaps.command = name
         if name == "shutdown":
             acks.append((seq, True, ""))
             return False, taken
@@ -144,6 +146,8 @@ def _loop(eng, shm, conn) -> None:
     clock, clock_ns = time.perf_counter, time.perf_counter_ns
     cpu_clock = time.thread_time
     phases = eng.phase_ns
+    gaps = eng.frame_gaps                  # a warned gap says where in the loop its time went
+    gaps.read_ns = phases
     collector = IdleCollector(period_s)
     client = HeartbeatWatch(CLIENT_TIMEOUT_S)
     parent = os.getppid()
@@ -160,20 +164,26 @@ def _loop(eng, shm, conn) -> None:
     deadline = t0 + period_s
     while not shm.stop_requested():
         start = wait_until(deadline, clock)
+        gaps.marks[SLEEP], gaps.late_s = start, start - deadline
         cpu0 = cpu_clock()
         eng.cycle(start - t0, overrun, start - deadline)  # steps 1-6
-        if later:
-            _poll_later(eng, acks, later)
         pending = shm.commands_sent() - received
         running = True
-        if pending:                                      # step 7: a few commands, then publish
-            running, taken = _handle_commands(eng, conn, acks, later, pending, deadline + command_s, clock)
-            received += taken
+        if later or pending:                             # step 7: a few commands, then publish
+            if later:
+                _poll_later(eng, acks, later)
+            if pending:
+                running, taken = _handle_commands(eng, conn, acks, later, pending, deadline + command_s, clock)
+                received += taken
+            gaps.mark(COMMANDS)
         p0 = clock_ns()
         text_gen = _publish(eng, shm, text_gen)
-        phases[PUBLISH] = clock_ns() - p0
+        p1 = clock_ns()
+        phases[PUBLISH] = p1 - p0
+        gaps.marks[PUBLISHED] = p1 * 1e-9
         if acks:
             _send_acks(eng, conn, acks)
+            gaps.mark(ACKS)
         if not running:
             break
         now_s = start - t0
@@ -189,6 +199,7 @@ def _loop(eng, shm, conn) -> None:
         if collector.maybe_collect(end, deadline, clock):  # garbage, if any, where the sample has slack
             ctrl[GC_COLLECTIONS] = collector.collections
             end = clock()
+        gaps.marks[COLLECTOR] = end
         overrun = end > deadline                         # this sample ran into the next one's slot
         if overrun:
             ctrl[OVERRUNS] += 1

@@ -129,3 +129,32 @@ def test_the_status_figures_follow_every_new_longest_gap():
     _sent(gaps, clock, 0.009, S.JOG)
     assert gaps.status_ms()[:2] == (pytest.approx(9.0), pytest.approx(9.0))
     assert len(gaps.status_ms()) == 2 + len(GAP_LABELS)
+
+
+def test_a_warned_gap_says_where_in_the_loop_its_time_went():
+    """The real-clock loop marks its steps: a gap's warning splits it by step, with the CPU time of it."""
+    from console.engine.frame_gap import COLLECTOR, COMMANDS, PUBLISH, SLEEP
+    clock, cpu = FakeClock(), FakeClock()
+    gaps = FrameGaps(0.010, clock, cpu_clock=cpu)
+    _sent(gaps, clock, 0.0, S.IDLE)
+    gaps.command = "program_end"
+    for step, dt in ((COMMANDS, 0.030), (PUBLISH, 0.001), (COLLECTOR, 0.0), (SLEEP, 0.004)):
+        clock.t += dt
+        gaps.mark(step)
+    gaps.late_s = 0.0
+    cpu.t += 0.031
+    assert _sent(gaps, clock, 0.002, S.IDLE) == pytest.approx(0.037)
+    text = gaps.warning_text(0.037)
+    assert "[commands (program_end) 30.0, publish 1.0, collector 0.0, sleep 4.0, cycle 2.0 ms" in text
+    assert "woke 0.0 ms late; CPU 31.0 ms]" in text
+    # the OS did not run the engine: the time is in the sleep, woken late, with almost no CPU
+    gaps.command = ""
+    gaps._warned_at_s = None
+    clock.t += 0.001
+    gaps.mark(PUBLISH)
+    clock.t += 0.045
+    gaps.mark(SLEEP)
+    gaps.late_s = 0.040
+    cpu.t += 0.0005
+    assert _sent(gaps, clock, 0.001, S.HOMING) == pytest.approx(0.047)
+    assert "[publish 1.0, sleep 45.0, cycle 1.0 ms; woke 40.0 ms late; CPU 0.5 ms]" in gaps.warning_text(0.047)

@@ -43,6 +43,7 @@ class Soak:
     profile: object
     timeout_s: float = 900.0
     results: list[LegResult] = field(default_factory=list)
+    gap_warnings: list[str] = field(default_factory=list)    # the engine's "frame gap" warnings, by leg
 
     # --- the legs -----------------------------------------------------------
     def machine_on(self):
@@ -138,7 +139,9 @@ class Soak:
             target, notes = None, f"failed: {exc}"
         c.sleep(0.3)                                  # settle before the end position is read
         st = c.status()
-        faults = [e.text for e in c.events() if e.kind == "fault" and e.text not in expect_faults]
+        events = c.events()
+        self.gap_warnings += [f"{name}: {e.text}" for e in events if e.kind == "warning" and "frame gap" in e.text]
+        faults = [e.text for e in events if e.kind == "fault" and e.text not in expect_faults]
         if st.fault and st.fault not in expect_faults:
             faults.append(st.fault)
         err = 0.0 if target is None else max(abs(a - b) for a, b in zip(st.machine_pos, target))
@@ -191,6 +194,7 @@ class Soak:
                          f"{r.max_gap_ms:10.1f}  {r.notes}{'; ' if r.faults else ''}{'; '.join(r.faults)}")
         lines.append("largest frame gap per task state (ms): "
                      + ", ".join(f"{k} {v:.1f}" for k, v in st.frame_gaps_ms))
+        lines += [f"  {w}" for w in self.gap_warnings]
         return "\n".join(lines)
 
 

@@ -38,16 +38,19 @@ class FrameGaps:
     The clock is the wall clock on both engine clocks: a card's watchdog runs on real time.
     """
 
-    def __init__(self, warn_above_s: float | None, clock=time.perf_counter, cpu_clock=time.thread_time):
+    def __init__(self, warn_above_s: float | None, clock=time.perf_counter, cpu_clock=None):
         self.clock = clock
+        # The CPU clock: None, the loop sets cpu_s at each sample's start (it reads thread_time there anyway;
+        # one more thread_time per frame is a ~1 us syscall, a fifth of the write phase). None and unset: no CPU.
         self.cpu_clock = cpu_clock
+        self.cpu_s: float | None = None
         # Where a warned gap went (the real-clock loop marks its steps; the virtual client does not):
         self.marks = [0.0] * len(LOOP_STEPS)   # clock() at the end of each loop step, its last time
         self.late_s = 0.0                 # how late the loop woke for the sample that sent this frame
         self.command = ""                 # the last command handled
         self.read_ns = None               # the engine's phase list (read phase: waiting for the card)
         self.where = ""                   # the breakdown of the last warned gap
-        self._cpu_s = 0.0
+        self._cpu_s: float | None = None
         self.warn_above_s = warn_above_s
         self.max_s = 0.0                  # since the engine started
         self.run_max_s = 0.0              # since the last program start (new_run)
@@ -76,7 +79,7 @@ class FrameGaps:
     def sent(self, state, auto_state) -> float:
         """A frame went out now. Returns the gap (s) when it is to be warned about, else 0.0."""
         now = self.clock()
-        cpu_s, cpu_before = self.cpu_clock(), self._cpu_s
+        cpu_s, cpu_before = self.cpu_clock() if self.cpu_clock is not None else self.cpu_s, self._cpu_s
         self._cpu_s = cpu_s
         last, began = self._last_s, self._slot
         key = self._key
@@ -105,14 +108,15 @@ class FrameGaps:
             return 0.0
         self._warned_at_s = now
         self.began_in = GAP_LABELS[began]
-        self.where = self._where(last, now, cpu_s - cpu_before)
+        self.where = self._where(last, now, None if cpu_s is None or cpu_before is None else cpu_s - cpu_before)
         return gap
 
-    def _where(self, last: float, now: float, cpu_s: float) -> str:
+    def _where(self, last: float, now: float, cpu_s: float | None) -> str:
         """ms per loop step between the two frames, how late the loop woke, and the CPU time of it all:
         a gap of sleep/late with little CPU is the OS not running the engine; one in a step is its work."""
+        cpu = "" if cpu_s is None else f"CPU {cpu_s * 1e3:.1f} ms"
         if not any(last <= m <= now for m in self.marks):
-            return f"CPU {cpu_s * 1e3:.1f} ms"
+            return cpu
         parts, t = [], last
         for name, m in zip(LOOP_STEPS, self.marks):
             if last <= m <= now:
@@ -121,7 +125,7 @@ class FrameGaps:
                 t = m
         read = f", of it read {self.read_ns[READ] / 1e6:.1f}" if self.read_ns is not None else ""
         parts.append(f"cycle {(now - t) * 1e3:.1f}{read}")
-        return f"{', '.join(parts)} ms; woke {self.late_s * 1e3:.1f} ms late; CPU {cpu_s * 1e3:.1f} ms"
+        return f"{', '.join(parts)} ms; woke {self.late_s * 1e3:.1f} ms late" + (f"; {cpu}" if cpu else "")
 
     def warning_text(self, gap_s: float) -> str:
         """The warning for the gap sent() just returned (and how many were held back before it)."""

@@ -165,7 +165,7 @@ def _loop(eng, shm, conn) -> None:
     while not shm.stop_requested():
         start = wait_until(deadline, clock)
         gaps.marks[SLEEP], gaps.late_s = start, start - deadline
-        cpu0 = cpu_clock()
+        cpu0 = gaps.cpu_s = cpu_clock()                  # the frame gaps' CPU clock too (one syscall)
         eng.cycle(start - t0, overrun, start - deadline)  # steps 1-6
         pending = shm.commands_sent() - received
         running = True

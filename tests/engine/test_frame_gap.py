@@ -158,3 +158,19 @@ def test_a_warned_gap_says_where_in_the_loop_its_time_went():
     cpu.t += 0.0005
     assert _sent(gaps, clock, 0.001, S.HOMING) == pytest.approx(0.047)
     assert "[publish 1.0, sleep 45.0, cycle 1.0 ms; woke 40.0 ms late; CPU 0.5 ms]" in gaps.warning_text(0.047)
+
+
+def test_the_cpu_time_of_a_gap_comes_from_the_loop_reading_no_clock_per_frame():
+    """The real-clock loop reads thread_time at each sample's start and hands it over (cpu_s): sent() makes
+    no syscall of its own; with neither a CPU clock nor a reading the warning says nothing of the CPU."""
+    clock = FakeClock()
+    gaps = FrameGaps(0.010, clock)
+    gaps.cpu_s = 7.0
+    _sent(gaps, clock, 0.0, S.IDLE)
+    gaps.cpu_s = 7.004
+    assert _sent(gaps, clock, 0.030, S.IDLE) == pytest.approx(0.030)
+    assert "CPU 4.0 ms" in gaps.warning_text(0.030)
+    silent = FrameGaps(0.010, clock)
+    _sent(silent, clock, 0.0, S.IDLE)
+    assert _sent(silent, clock, 0.030, S.IDLE) == pytest.approx(0.030)
+    assert "CPU" not in silent.warning_text(0.030)

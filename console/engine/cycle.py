@@ -81,9 +81,6 @@ class Engine(Transitions):
         self.counts = [0, 0, 0]              # unwrapped encoder counts
         self.dac = [0, 0, 0]                 # the DAC counts written this sample (the same list every sample)
         self._scratch = [0.0, 0.0, 0.0]
-        self._ref_counts = [0.0, 0.0, 0.0]
-        self._vel_counts = [0.0, 0.0, 0.0]
-        self._acc_counts = [0.0, 0.0, 0.0]
         self.clock_ns = clock_ns
         self.phase_ns = [0] * len(PHASES)    # the last sample's phases (ns)
         self.raw = [0, 0, 0]
@@ -239,12 +236,7 @@ class Engine(Transitions):
 
     def _servo(self, counts, sref) -> None:
         """The CLU on this sample's counts; the DAC counts into self.dac (zero with the amps off)."""
-        c0, c1, c2 = self._cpu
-        v, a, rc, vc, ac = self.vel, self.acc, self._ref_counts, self._vel_counts, self._acc_counts
-        rc[0], rc[1], rc[2] = sref[0] * c0, sref[1] * c1, sref[2] * c2
-        vc[0], vc[1], vc[2] = v[0] * c0, v[1] * c1, v[2] * c2
-        ac[0], ac[1], ac[2] = a[0] * c0, a[1] * c1, a[2] * c2
-        out = self.clu.update_counts(counts, rc, vc, ac)
+        out = self.clu.update_units(counts, sref, self.vel, self.acc, self._cpu)
         dac = self.dac
         if self.enabled:
             dac[:] = out

@@ -10,6 +10,8 @@ from console.profile import AXES
 from console.servo.counter import CounterUnwrapper
 from console.servo.pid import Pid, PidGains
 
+ONES = (1.0, 1.0, 1.0)       # counts per count: update_counts is update_units on counts
+
 
 class Clu:
     """Per sample: unwrap counters, error = reference - actual, PID, quantise and clip for the DAC.
@@ -60,20 +62,28 @@ class Clu:
         return list(self.update_counts(counts, [float(r) for r in ref_counts], vel, acc))
 
     def update_counts(self, actual_counts, ref_counts, vel_counts_per_s, acc_counts_per_s2) -> list[int]:
-        """One sample from counts already unwrapped (the engine's); the DAC list, reused every sample.
+        """One sample from counts already unwrapped; the DAC list, reused every sample."""
+        return self.update_units(actual_counts, ref_counts, vel_counts_per_s, acc_counts_per_s2, ONES)
+
+    def update_units(self, actual_counts, ref, vel_per_s, acc_per_s2, counts_per_unit) -> list[int]:
+        """One sample from the engine's numbers: counts unwrapped, the reference, speed and acceleration in
+        units, each times counts_per_unit here (the engine's factors; ONES when they are counts already,
+        x * 1.0 being x exactly). The DAC list, reused every sample.
 
         Plain floats and ints in, nothing allocated that outlives the call (the 1 kHz loop's form).
         """
         dac, dmax, lead, residual, pids = self._dac, self.dac_max_counts, self._lead_s, self._residual, self._pids
+        act_out, ferr_out = self._actual, self._ferror
         carry = self.dac_error_feedback
         floor = math.floor
         for i in range(3):
+            c = counts_per_unit[i]
             actual = actual_counts[i]
-            err = ref_counts[i] - actual
-            self._actual[i] = actual
-            self._ferror[i] = err
-            acc = acc_counts_per_s2[i]
-            q = pids[i].update(err, vel_counts_per_s[i] + acc * lead, acc)
+            err = ref[i] * c - actual
+            act_out[i] = actual
+            ferr_out[i] = err
+            acc = acc_per_s2[i] * c
+            q = pids[i].update(err, vel_per_s[i] * c + acc * lead, acc)
             if carry:
                 q += residual[i]
             # quantise: nearest count, halves away from zero, clipped (servo.dac.quantise_dac inlined)

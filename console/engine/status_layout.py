@@ -37,17 +37,20 @@ NAN = math.nan
 
 
 def values(eng) -> tuple:
-    """The engine's numbers in FIELDS order (VECTOR_LEN of them), from plain floats."""
+    """The engine's numbers in FIELDS order (VECTOR_LEN of them), from plain floats.
+
+    One tuple display, the 3-vectors spliced in whole (one list extend each, cheaper than three
+    subscripts): the status publish builds it every sample.
+    """
     line, block, total, feed_cmd, to_go = eng.program_numbers()
     # DRO: actual motor position less the pitch trim and the backlash correction the planner is adding
-    trim, act, ref, path, ferr, dac, homed, wo = (eng.pitch.trim, eng.actual, eng.ref, eng.path_ref, eng.ferr,
-                                                  eng.dac, eng.homed, eng.work_offset)
+    trim, act, ref, path = eng.pitch.trim, eng.actual, eng.ref, eng.path_ref
     t0, t1, t2 = eng.table_pos
     return (eng.sample, eng.time_s, STATE_INDEX[eng.state], AUTO_INDEX[eng.auto_state], eng.enabled,
-            homed[0], homed[1], homed[2],
+            *eng.homed,
             act[0] - (ref[0] - path[0]) - trim[0], act[1] - (ref[1] - path[1]) - trim[1],
             act[2] - (ref[2] - path[2]) - trim[2],
-            path[0], path[1], path[2], wo[0], wo[1], wo[2], ferr[0], ferr[1], ferr[2], dac[0], dac[1], dac[2],
+            *path, *eng.work_offset, *eng.ferr, *eng.dac,
             NAN if t0 is None else t0, NAN if t1 is None else t1, NAN if t2 is None else t2,
             eng.feed_override, eng.rapid_override, eng.single_block, line, block, total, feed_cmd,
             eng.feed_actual, to_go, eng.spindle_rpm, eng.spindle_dir, eng.text_gen, eng.estop_input,
@@ -63,7 +66,8 @@ class StatusPacker:
     """values() straight into a float64 buffer (shared memory): one struct.pack_into, a memcpy's cost."""
 
     def __init__(self):
-        self._pack_into = struct.Struct(f"={VECTOR_LEN}d").pack_into
+        # native order and size: the same bytes as "=" on this layout (all float64), packed by memcpy per item
+        self._pack_into = struct.Struct(f"@{VECTOR_LEN}d").pack_into
 
     def pack_into(self, eng, buf, offset: int) -> tuple:
         """Returns the values it packed (the caller may want one: the trace's line)."""

@@ -20,7 +20,8 @@ def trace_nbytes(rows: int) -> int:
     return HEADER.itemsize + rows * TRACE_DTYPE.itemsize
 
 
-ROW = struct.Struct("=d3d3d3d3ii")                 # one TRACE_DTYPE row, packed as numpy lays it out
+ROW = struct.Struct("@d3d3d3d3ii")                 # one TRACE_DTYPE row, packed as numpy lays it out (native: no
+#                                                    padding here, and each item a memcpy instead of a byte-order pack)
 assert ROW.size == TRACE_DTYPE.itemsize and HEADER.itemsize == 8
 ROW_BYTES, FIRST_ROW = ROW.size, HEADER.itemsize
 

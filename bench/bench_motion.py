@@ -13,7 +13,7 @@ from console.gcode.canon import Block, Kind, Plane, blocks_to_array
 from console.motion import Planner, estimate_time_s
 from console.motion.chord import profile_chord_bound
 from console.motion.estimate import count_samples
-from console.motion.lower_bound import lower_bound_s
+from console.motion.lower_bound import corner_bound_s, lower_bound_s
 from console.offline.reference import path_deviation, planner_figures
 from console.profile import load_profile
 
@@ -121,19 +121,26 @@ def stellabee(quick: bool) -> None:
     t_blend = estimate_time_s(prof, blocks, start)          # the program's G64 (no P): the profile's tolerance
     c_blend = time.process_time() - t0
     bound = lower_bound_s(prof, blocks, start)
+    corner = corner_bound_s(prof, blocks, start)
     print(f"stellabee1.ngc on bench-mill-mm ({len(blocks)} blocks{', first 3000' if quick else ''}): "
           f"lower bound sum(length / min(F, limits)) {bound:.1f} s")
+    print(f"  corner-aware bound {corner:7.1f} s = {corner / bound:5.2f}x the bound: no path within "
+          f"P{prof.path_tolerance:g} at the axes' accelerations is faster (physics; the rest of a planner's "
+          f"time above it is the planner's, or the bound's looseness)")
     print(f"  G61.1 estimate {t_exact:9.1f} s = {t_exact / bound:5.2f}x the bound   ({c_exact:.1f} s CPU)")
-    print(f"  G64 P{prof.path_tolerance:g} estimate {t_blend:7.1f} s = {t_blend / bound:5.2f}x the bound   "
-          f"({c_blend:.1f} s CPU, junction speeds; goal 1.3x)")
+    print(f"  G64 P{prof.path_tolerance:g} estimate {t_blend:7.1f} s = {t_blend / bound:5.2f}x the bound, "
+          f"{t_blend / corner:5.2f}x the corner-aware bound   ({c_blend:.1f} s CPU, junction speeds; goal 1.3x)")
     t0 = time.process_time()
     t_run = count_samples(prof, blocks, start) * prof.period_s     # the planner itself, sample by sample
     c_run = time.process_time() - t0
     print(f"  G64 P{prof.path_tolerance:g} planner  {t_run:7.1f} s: the estimate is {100 * (t_blend / t_run - 1):+.2f}% "
           f"off ({c_run:.1f} s CPU)")
     for q in (0.02, 0.05, 0.1):             # G64 Q: LinuxCNC's naive-CAM merge (the profile's Q is 0)
-        t_q = estimate_time_s(dataclasses.replace(prof, naive_cam_tolerance=q), blocks, start)
-        print(f"  G64 P{prof.path_tolerance:g} Q{q:g} estimate {t_q:7.1f} s = {t_q / bound:5.2f}x the bound")
+        qprof = dataclasses.replace(prof, naive_cam_tolerance=q)
+        t_q = estimate_time_s(qprof, blocks, start)
+        c_q = corner_bound_s(qprof, blocks, start)
+        print(f"  G64 P{prof.path_tolerance:g} Q{q:g} estimate {t_q:7.1f} s = {t_q / bound:5.2f}x the bound "
+              f"(corner-aware bound within P + Q {c_q:.1f} s)")
 
 
 def polygon(n_sides: int = 360, radius: float = 50.0, feed: float = 1000.0):
@@ -159,36 +166,41 @@ def polygon(n_sides: int = 360, radius: float = 50.0, feed: float = 1000.0):
 
 
 def corpus(quick: bool) -> None:
-    """LinuxCNC's trajectory-planner programs the decoder accepts: deviation within their P, path accel in limits."""
+    """LinuxCNC's trajectory-planner programs the decoder accepts, one line each: deviation vs P + Q, axis limits."""
     from console.gcode import decode_file
     prof = load_profile("bench-mill-mm")
     start = tuple(prof.sim.axes[a].start for a in "xyz")
     root = STELLABEE.parents[1]
     files = sorted(root.rglob("*.ngc"))
-    files = [f for f in files if f.stat().st_size < (5_000 if quick else 60_000)]
-    ran = refused = 0
-    bad = []
-    worst = (0.0, "")
+    files = [f for f in files if f.stat().st_size < (5_000 if quick else 1_000_000)]   # stellabee1: above
+    vel = {a: prof.axes[a].max_feed or max(prof.max_feed, prof.rapid_feed) for a in "xyz"}   # 0: no axis limit
+    acc = {a: prof.axes[a].max_accel for a in "xyz"}
+    ran, refused, bad = 0, [], 0
     t0 = time.process_time()
+    print(f"  {'program':52s} {'P + Q':>6s} {'deviation':>9s} {'dev/tol':>7s} {'vel/lim':>7s} {'acc/lim':>7s} "
+          f"{'time s':>8s}  verdict")
     for f in files:
+        name = str(f.relative_to(root))
         prog = decode_file(f, prof, start=start)
         if prog.errors:
-            refused += 1
+            refused.append(f"{name} (line {prog.errors[0].line}: {prog.errors[0].message})")
             continue
         got = planner_figures(prof, prog.blocks, start, limit_samples=2_000_000)
         ran += 1
-        tol = got["tolerance"]
-        acc_ok = all(got["path_acceleration"][a] <= prof.axes[a].max_accel * (1 + 1e-6) for a in "xyz")
-        if got["max_path_deviation"] > tol + 1e-9 or not acc_ok:
-            bad.append(f"{f.relative_to(root)} dev {got['max_path_deviation']:.5f} P {tol:g} "
-                       f"acc {got['path_acceleration']}")
-        if tol > 0 and got["max_path_deviation"] / tol > worst[0]:
-            worst = (got["max_path_deviation"] / tol, str(f.relative_to(root)))
-    print(f"trajectory-planner corpus ({len(files)} files under {'5' if quick else '60'} kB): {ran} ran, "
-          f"{refused} refused by the decoder, {len(bad)} outside P + Q or an axis limit, "
-          f"largest deviation/(P + Q) {worst[0]:.3f} ({worst[1]}), {time.process_time() - t0:.0f} s CPU")
-    for line in bad:
-        print(f"  OUTSIDE: {line}")
+        tol, dev = got["tolerance"], got["max_path_deviation"]
+        v_ratio = max(got["path_velocity"][a] / vel[a] for a in "xyz")
+        a_ratio = max(got["path_acceleration"][a] / acc[a] for a in "xyz")
+        ok = dev <= tol + 1e-9 and v_ratio <= 1 + 1e-6 and a_ratio <= 1 + 1e-6
+        bad += not ok
+        ratio = f"{dev / tol:7.3f}" if tol > 0 else f"{'G61.1':>7s}"
+        print(f"  {name:52s} {tol:6.3f} {dev:9.5f} {ratio} {v_ratio:7.3f} {a_ratio:7.3f} "
+              f"{got['samples'] * prof.period_s:8.2f}  {'ok' if ok else 'OUTSIDE'}")
+    print(f"trajectory-planner corpus ({len(files)} files under {'5 kB' if quick else '1 MB'}, bench-mill-mm, "
+          f"P + Q the program's own or the profile's): {ran} ran, {len(refused)} refused by the decoder, "
+          f"{bad} outside P + Q or an axis limit (path velocity and acceleration), "
+          f"{time.process_time() - t0:.0f} s CPU")
+    for line in refused:
+        print(f"  refused: {line}")
 
 
 def run(quick: bool = False) -> None:
@@ -203,6 +215,12 @@ def run(quick: bool = False) -> None:
     corpus(quick)
 
 
+PARTS = {"stellabee": stellabee, "polygon": lambda quick: polygon(), "corpus": corpus}
+
 if __name__ == "__main__":
     import sys
-    run(quick="--quick" in sys.argv)
+    parts = [a for a in sys.argv[1:] if a in PARTS]     # e.g. `python bench/bench_motion.py corpus`
+    for part in parts:
+        PARTS[part](quick="--quick" in sys.argv)
+    if not parts:
+        run(quick="--quick" in sys.argv)

@@ -89,6 +89,7 @@ def planner_figures(profile, blocks, start, limit_samples: int = 5_000_000) -> d
     path = np.array(path).reshape(-1, 3)
     out = reference_figures(blocks, start, np.array(idx, dtype=np.int64), np.array(ref).reshape(-1, 3), path,
                             profile.sample_hz)
+    out["path_velocity"] = per_axis(axis_velocity_per_min(path, profile.sample_hz))
     out["path_acceleration"] = per_axis(axis_acceleration(path, profile.sample_hz, start))
     out["tolerance"] = program_tolerance(profile, blocks)
     out["samples"] = planner.samples

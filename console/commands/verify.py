@@ -17,6 +17,7 @@ from console.commands.common import (EXIT_OK, EXIT_REFUSED, add_dialect_option, 
 from console.commands.machine_files import add_tool_table_option, machine_data
 
 PROGRESS_MIN_LINES = 50000      # below this a verify is over before a bar would be worth drawing
+M_TRIM_THRESHOLD, M_MMAP_THRESHOLD = -1, -3     # glibc's mallopt() parameters (malloc.h)
 
 
 def add_arguments(parser) -> None:
@@ -32,6 +33,7 @@ def add_arguments(parser) -> None:
 
 @guarded
 def run(args) -> int:
+    keep_freed_memory()
     profile = profile_or_exit(args.profile)
     machine = machine_data(profile, args.tool_table)
     bar = _ProgressBar()
@@ -62,6 +64,25 @@ def _verify(args, profile, machine, bar):
     bar.close()
     with bar.status("estimating the run time with the motion planner"):
         return report_for(str(args.file), program, profile, estimate=estimate)
+
+
+def keep_freed_memory() -> None:
+    """Let glibc keep freed memory for the next array instead of giving it back to the kernel.
+
+    By default each big numpy temporary of the decoder (a few MB) is mmap'ed, freed to the kernel and the
+    next one faulted in again page by page: 20k page faults, a third of the lexer's CPU time. A verify is
+    a short process whose arrays are bounded by the chunk size, so the memory kept is small. Elsewhere
+    (not glibc) this does nothing.
+    """
+    if not sys.platform.startswith("linux"):
+        return
+    try:
+        import ctypes
+        libc = ctypes.CDLL(None)
+        libc.mallopt(M_TRIM_THRESHOLD, 256 << 20)      # free memory above the heap top kept up to 256 MB
+        libc.mallopt(M_MMAP_THRESHOLD, 64 << 20)       # arrays below 64 MB come from the heap, reused
+    except (OSError, AttributeError):
+        pass
 
 
 class _ProgressBar:

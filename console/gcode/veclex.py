@@ -26,6 +26,7 @@ _COLUMN = np.full(256, -1, dtype=np.int8)   # byte -> word column (upper and low
 for _k, _ch in enumerate(LETTERS):
     _CLASS[ord(_ch)] = _CLASS[ord(_ch.lower())] = 5
     _COLUMN[ord(_ch)] = _COLUMN[ord(_ch.lower())] = _k
+_CLASS_OF = _CLASS.tobytes()                # bytes.translate table: classes without an index array
 
 
 @dataclass
@@ -45,7 +46,7 @@ def lex_columns(data: bytes, n_lines: int) -> Columns:
     """Per-line word values for the plain lines of `data` (lines split on \\n, n_lines of them)."""
     raw = np.frombuffer(data, dtype=np.uint8)
     n = len(raw)
-    cls = _CLASS.take(raw)          # take: a few times faster than fancy indexing on a big array
+    cls = np.frombuffer(data.translate(_CLASS_OF), dtype=np.int8)   # _CLASS[raw] without an 8-byte index each
     is_newline = cls == 6
     newlines = np.flatnonzero(is_newline)
     line_of = np.cumsum(is_newline, dtype=np.int32 if n < 2**31 else np.int64)   # the line of each byte but \n

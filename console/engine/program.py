@@ -21,7 +21,7 @@ class ProgramBuffer:
         self.blocks = np.zeros(total, dtype=BLOCK_DTYPE)
         self.filled = 0
         self.complete = False
-        self.boxes = None          # per-move (lo, hi, line), measured at program_end (validate.program_boxes)
+        self.boxes = None          # engine/program_boxes.ProgramBoxes: per-move boxes, measured chunk by chunk
 
     def add(self, chunk: bytes) -> np.ndarray:
         """Append a chunk; returns the rows it added (for the caller to check)."""

@@ -7,7 +7,8 @@ import numpy as np
 from console.engine.api import AutoState, TaskState
 from console.engine.commands import Refused, need
 from console.engine.program import ProgramBuffer, ProgramSource
-from console.engine.validate import BlockRefused, check_run_limits, check_soft_limits, check_values, program_boxes
+from console.engine.program_boxes import ProgramBoxes
+from console.engine.validate import BlockRefused, check_run_limits, check_soft_limits, check_values
 
 S = TaskState
 MAX_BLOCKS = 20_000_000
@@ -25,6 +26,7 @@ def program_begin(eng, program_name, total, tools=None):
     except (TypeError, ValueError):
         raise Refused("tools must map tool numbers to comments") from None
     eng.program = ProgramBuffer(str(program_name), total, names)
+    eng.program.boxes = ProgramBoxes(total, eng.ref)    # measured chunk by chunk as they come
     eng.touch_text()
 
 
@@ -32,7 +34,9 @@ def program_chunk(eng, data):
     if eng.program is None or eng.program.complete:
         raise Refused("no program load in progress")
     try:
-        check_values(eng.program.add(bytes(data)), eng.profile)
+        rows = eng.program.add(bytes(data))
+        check_values(rows, eng.profile)
+        eng.program.boxes.add(rows)
     except ValueError as exc:            # a bad block (BlockRefused) or a chunk of the wrong size
         eng.program = None
         raise Refused(f"program {exc}" if isinstance(exc, BlockRefused) else str(exc)) from None
@@ -45,8 +49,8 @@ def program_end(eng):
     if prog.filled != len(prog.blocks):
         eng.program = None
         raise Refused(f"program incomplete: {prog.filled} of {len(prog.blocks)} blocks arrived")
-    # measured once here; a run checks them against the soft limits from where the machine stands then
-    prog.boxes = program_boxes(prog.blocks, eng.ref)
+    # the boxes were measured as the chunks came; a run checks them against the soft limits from
+    # where the machine stands then
     prog.complete = True
     eng.emit("message", f"program {prog.name} loaded: {prog.filled} blocks", blocks=prog.filled)
 

@@ -61,41 +61,46 @@ def check_soft_limits(blocks: np.ndarray, profile, start) -> None:
 
 
 def check_run_limits(blocks: np.ndarray, first: int, boxes, profile, start) -> None:
-    """A run from block `first` at `start`: the boxes of a loaded program (measured once, at its load)
-    hold for every move but the first, whose box depends on where the machine stands now."""
-    rows = np.flatnonzero(blocks["kind"] <= Kind.ARC)
-    j = int(np.searchsorted(rows, first))
-    if j >= len(rows):
+    """A run from block `first` at `start`: the boxes of a loaded program (engine/program_boxes.py,
+    measured as it loaded) hold for every move but the first, whose box depends on where the machine
+    stands now."""
+    j = boxes.first_move_at_or_after(first)
+    if j >= boxes.moves:
         return
-    head = geometry(blocks[rows[j]:rows[j] + 1], start)
+    row = int(boxes.rows[j])
+    head = geometry(blocks[row:row + 1], start)
     check_boxes(head.lo, head.hi, head.line, profile, start)
-    lo, hi, line = boxes
-    check_boxes(lo[j + 1:], hi[j + 1:], line[j + 1:], profile, start)
+    boxes.check_from(j + 1, profile, start)
+
+
+def limit_box(profile, start) -> tuple[np.ndarray, np.ndarray]:
+    """(lowest, highest) point a move may reach from `start`, per axis: the soft limits, widened to
+    where the machine stands when it stands beyond one (it may not go further out)."""
+    lo = [min(profile.axes[n].soft_min, float(start[i])) - LIMIT_EPS for i, n in enumerate(AXES)]
+    hi = [max(profile.axes[n].soft_max, float(start[i])) + LIMIT_EPS for i, n in enumerate(AXES)]
+    return np.array(lo), np.array(hi)
 
 
 def check_boxes(lo: np.ndarray, hi: np.ndarray, line: np.ndarray, profile, start) -> None:
-    """Per-move boxes inside the soft limits. A move may start outside (the machine sits beyond a
-    limit, as homing can leave it): it may then not go further out than where it starts."""
+    """Per-move boxes inside the soft limits; the refusal names the first move (in program order)
+    that leaves them. A move may start outside (the machine sits beyond a limit, as homing can leave
+    it): it may then not go further out than where it starts."""
     if len(lo) == 0:
         return
     unit = profile.unit_name
+    lo_lim, hi_lim = limit_box(profile, start)
+    first = None
     for i, name in enumerate(AXES):
         axis = profile.axes[name]
-        lo_lim = min(axis.soft_min, float(start[i])) - LIMIT_EPS
-        hi_lim = max(axis.soft_max, float(start[i])) + LIMIT_EPS
-        for values, beyond, limit, word in ((lo[:, i], lo[:, i] < lo_lim, axis.soft_min, "below"),
-                                            (hi[:, i], hi[:, i] > hi_lim, axis.soft_max, "above")):
+        for values, beyond, limit, word in ((lo[:, i], lo[:, i] < lo_lim[i], axis.soft_min, "below"),
+                                            (hi[:, i], hi[:, i] > hi_lim[i], axis.soft_max, "above")):
             bad = np.flatnonzero(beyond)
-            if len(bad):
+            if len(bad) and (first is None or bad[0] < first[0]):
                 k = int(bad[0])
-                raise BlockRefused(f"line {int(line[k])}: {name.upper()} goes to {values[k]:.4f} {unit}, "
-                                   f"{word} the soft limit {limit:.4f} {unit}")
-
-
-def program_boxes(blocks: np.ndarray, start) -> tuple:
-    """(lo, hi, line) of every move of a loaded program, for check_run_limits."""
-    geo = geometry(blocks, start)
-    return geo.lo, geo.hi, geo.line
+                first = (k, f"line {int(line[k])}: {name.upper()} goes to {values[k]:.4f} {unit}, "
+                            f"{word} the soft limit {limit:.4f} {unit}")
+    if first is not None:
+        raise BlockRefused(first[1])
 
 
 def check_axis_params(params: dict, profile) -> dict:

@@ -14,7 +14,7 @@ from __future__ import annotations
 from console.gcode.tape import strip_bom
 from console.profile.input_files import MB, InputRefused, read_chunks
 
-CHUNK_BYTES = MB // 2     # the lexer's arrays of a chunk stay in the caches: 6% less CPU than 2 MB on the bench
+CHUNK_BYTES = 2 * MB
 MAX_LINE_BYTES = 1 * MB     # a longer line is no part program (a NUL-filled file, a binary): refused
 
 

@@ -8,6 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from console.gcode import decode_text
+from console.gcode import veclex
 from console.gcode.veclex import lex_columns
 from console.profile import load_profile
 from gcode_programs import random_program
@@ -106,6 +107,20 @@ def test_vector_lexer_many_numbers_of_every_form_as_float():
         want = np.array([float(v) for v in column])
         assert np.array_equal(cols.values[letter], want)
         assert np.array_equal(np.signbit(cols.values[letter]), np.signbit(want))
+
+
+@pytest.mark.parametrize("tail", ["", "G1 X1"])
+def test_vector_lexer_in_pieces_equals_one_piece(monkeypatch, tail):
+    """A big text is lexed in pieces of whole lines; the columns are those of one piece."""
+    text = (random_program(3000, 4, messy=True) + tail).encode()
+    n_lines = text.count(b"\n") + (not text.endswith(b"\n"))
+    whole = lex_columns(text, n_lines)
+    monkeypatch.setattr(veclex, "PIECE_BYTES", 500)
+    pieces = lex_columns(text, n_lines)
+    assert len(whole.plain) == n_lines and not whole.plain.all() and whole.plain.any()
+    assert np.array_equal(pieces.plain, whole.plain) and np.array_equal(pieces.newlines, whole.newlines)
+    for letter in veclex.LETTERS:
+        assert np.array_equal(pieces.values[letter], whole.values[letter], equal_nan=True)
 
 
 def test_start_point_and_work_offsets_agree(lc30a):

@@ -161,7 +161,8 @@ class Engine(Transitions):
 
         Plain floats in preallocated lists all the way: no numpy scalar, and no
         object that outlives the sample (docs/decisions.md "a cycle of
-        predictable cost").
+        predictable cost"). Steps 5 and 6 are written out here rather than in
+        helpers: a call costs about 0.1 us, and this runs 1000 times a second.
         """
         clock, ph = self.clock_ns, self.phase_ns
         t0 = clock()
@@ -208,19 +209,32 @@ class Engine(Transitions):
         sref[0], sref[1], sref[2] = ref[0] + trim[0], ref[1] + trim[1], ref[2] + trim[2]
         t4 = clock()
         ph[PLANNER] = t4 - t3
-        # 5. CLU: PID per axis -> DAC counts
-        self._servo(counts, sref)
+        # 5. CLU: PID per axis -> DAC counts (zero with the amps off)
+        out = self.clu.update_units(counts, sref, self.vel, self.acc, self._cpu)
+        dac, enabled = self.dac, self.enabled
+        if enabled:
+            dac[:] = out
+            src = self.source
+            if src is not None and src.name == "open_loop":
+                dac[src.axis] = src.dac_counts
+        else:
+            dac[:] = ZERO_DAC
         ferr = self.ferr
         ferr[0], ferr[1], ferr[2] = sref[0] - act[0], sref[1] - act[1], sref[2] - act[2]
         t5 = clock()
         ph[CLU] = t5 - t4
         # 6. write the card
         try:
-            self.card.write(self.dac, self.enabled)
+            self.card.write(dac, enabled)
         except Exception as exc:
             self._lost_card(f"{type(exc).__name__}: {exc}")
-        self._note_frame_gap()
-        self._measure_feed()
+        gap_s = self.frame_gaps.sent(self.state, self.auto_state)
+        if gap_s:
+            self._warn_frame_gap(gap_s)
+        # the measured feed, ~5-sample smoothing
+        (x, y, z), (px, py, pz) = act, self.actual_prev
+        speed_per_min = math.sqrt((x - px) ** 2 + (y - py) ** 2 + (z - pz) ** 2) / self.period_s * 60.0
+        self.feed_actual += 0.2 * (speed_per_min - self.feed_actual)
         ph[WRITE] = clock() - t5
 
     def _follow_axis(self, act, ref) -> None:
@@ -234,24 +248,10 @@ class Engine(Transitions):
         self.vel[:] = ZERO3
         self.acc[:] = ZERO3
 
-    def _servo(self, counts, sref) -> None:
-        """The CLU on this sample's counts; the DAC counts into self.dac (zero with the amps off)."""
-        out = self.clu.update_units(counts, sref, self.vel, self.acc, self._cpu)
-        dac = self.dac
-        if self.enabled:
-            dac[:] = out
-            src = self.source
-            if src is not None and src.name == "open_loop":
-                dac[src.axis] = src.dac_counts
-        else:
-            dac[:] = ZERO_DAC
-
-    def _note_frame_gap(self) -> None:
+    def _warn_frame_gap(self, gap_s: float) -> None:
         """The card's watchdog counts real time between frames: a gap near it is warned about (issue 20)."""
-        gap_s = self.frame_gaps.sent(self.state, self.auto_state)
-        if gap_s:
-            self.emit("warning", self.frame_gaps.warning_text(gap_s), gap_ms=round(gap_s * 1e3, 2),
-                      state=self.frame_gaps.began_in)
+        self.emit("warning", self.frame_gaps.warning_text(gap_s), gap_ms=round(gap_s * 1e3, 2),
+                  state=self.frame_gaps.began_in)
 
     def _seat(self, raw) -> None:
         """First sample: the power-up position reads zero on every axis (nothing homed yet)."""
@@ -350,16 +350,8 @@ class Engine(Transitions):
         if now is not src:                   # finished (or replaced): what follows the path now
             on_path = now is not None and now.name in ("program", "mdi")
         if not on_path:
-            self._path_from_ref()
+            ref, comp, path = self.ref, self.comp, self.path_ref
+            path[0], path[1], path[2] = ref[0] - comp[0], ref[1] - comp[1], ref[2] - comp[2]
         if self.client_lost and self.source is None and self.enabled:
             self.drop_amps()
             self.set_state(TaskState.OFF)
-
-    def _path_from_ref(self) -> None:
-        ref, comp, path = self.ref, self.comp, self.path_ref
-        path[0], path[1], path[2] = ref[0] - comp[0], ref[1] - comp[1], ref[2] - comp[2]
-
-    def _measure_feed(self) -> None:
-        (x, y, z), (px, py, pz) = self.actual, self.actual_prev
-        speed_per_min = math.sqrt((x - px) ** 2 + (y - py) ** 2 + (z - pz) ** 2) / self.period_s * 60.0
-        self.feed_actual += 0.2 * (speed_per_min - self.feed_actual)   # ~5-sample smoothing

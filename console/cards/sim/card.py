@@ -67,7 +67,7 @@ class SimCard:
 
     def read(self) -> CardReading:
         """This sample's inputs. The SimCard refills one reading in place: it holds until the next read()."""
-        if self._faults["link_lost"]:
+        if self._link_lost:
             stale = self._out if self._read_once else self._reading()
             return CardReading(list(stale.counters), list(stale.index_latched), list(stale.index_counts),
                                list(stale.home_switch), list(stale.limit_min), list(stale.limit_max),
@@ -77,26 +77,12 @@ class SimCard:
 
     def write(self, dac_counts, enable: bool) -> None:
         """Hold these DAC counts for one period and advance the mill (amps off: drives coast to rest)."""
-        drive_on = enable and self._drive_ok
-        if self._plain:
-            self._write_plain(dac_counts if drive_on else (0, 0, 0))
+        if not (enable and self._drive_ok):
+            dac_counts = (0, 0, 0)
+        if not self._plain:
+            self._write_modes(dac_counts)
             return
-        stalled, polarity = self._faults["stall"], self._faults["wrong_polarity"]
-        for i in range(AXIS_COUNT):
-            plant = self.plants[i]
-            volts = dac_counts[i] * self._kdac if drive_on else 0.0
-            if i in polarity:
-                volts = -volts
-            if i in stalled:
-                plant.stall()
-            else:
-                plant.step(volts)
-            self._advance_encoder(i)
-        self.samples += 1
-        self._note_modes()
-
-    def _write_plain(self, dac_counts) -> None:
-        """write() with no fault, no noise and no index armed: the common case, kept cheap."""
+        # no fault, no noise and no index armed: the common case, kept cheap
         kdac, (c0, c1, c2), counts, floor = self._kdac, self._cpu, self._counts, math.floor
         p0, p1, p2 = self.plants
         p0.step(dac_counts[0] * kdac)
@@ -107,12 +93,29 @@ class SimCard:
         counts[2] = floor(p2.motor_pos * c2 + 0.5)
         self.samples += 1
 
+    def _write_modes(self, dac_counts) -> None:
+        """write() with a fault injected, encoder noise or an index latch armed."""
+        stalled, polarity = self._faults["stall"], self._faults["wrong_polarity"]
+        for i in range(AXIS_COUNT):
+            plant = self.plants[i]
+            volts = dac_counts[i] * self._kdac
+            if i in polarity:
+                volts = -volts
+            if i in stalled:
+                plant.stall()
+            else:
+                plant.step(volts)
+            self._advance_encoder(i)
+        self.samples += 1
+        self._note_modes()
+
     def _note_modes(self) -> None:
         """After anything that changes a fault, the E-stop input, the noise or an index latch."""
         f = self._faults
         self._plain = not (f["stall"] or f["wrong_polarity"] or f["encoder_loss"] or self._noise
                            or any(self._index_armed))
-        self._drive_ok = not (self._estop or f["link_lost"])
+        self._link_lost = bool(f["link_lost"])
+        self._drive_ok = not (self._estop or self._link_lost)
         out = self._out
         out.index_latched[:] = self._index_latched
         out.index_counts[:] = self._index_raw

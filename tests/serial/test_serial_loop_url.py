@@ -52,3 +52,29 @@ def test_a_closed_port_is_link_lost():
 def test_a_bad_url_is_a_clean_error(profile):
     with pytest.raises(SerialCardError, match="cannot open"):
         SerialCard("nosuchscheme://x", profile).open()
+
+
+def test_a_socket_port_sends_at_once_and_closes_without_sleeping(monkeypatch):
+    """pyserial's socket close() sleeps 0.3 s "in case of quick reconnects": inside the engine loop a
+    reconnect sent no frame for 322 ms (issue 20). And Nagle would hold a frame for the last one's ack."""
+    import socket
+    import types
+
+    import serial.urlhandler.protocol_socket as pyserial_socket
+
+    from console.cards.serial.links import TcpLink
+    slept = []
+    monkeypatch.setattr(pyserial_socket, "time", types.SimpleNamespace(sleep=slept.append))
+    link = TcpLink(0)
+    port = Port(link.path)
+    try:
+        port.open()
+        sock = port._serial._socket
+        assert sock.getsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY) != 0
+        port.close()
+        assert slept == [] and not port.is_open and sock.fileno() == -1
+        port.open()                                  # and it opens again (the reconnect)
+        assert port.is_open
+    finally:
+        port.close()
+        link.close()

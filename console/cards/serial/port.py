@@ -38,6 +38,22 @@ def _no_delay(serial_port) -> None:
             pass
 
 
+def _close_socket(serial_port) -> bool:
+    """socket://: close the socket without pyserial's close(), which then sleeps 0.3 s "in case of quick
+    reconnects" (a reconnect inside the engine loop sent no frame for 322 ms, issue 20). True if done."""
+    sock = getattr(serial_port, "_socket", None)
+    if sock is None:
+        return False
+    try:
+        sock.shutdown(socket.SHUT_RDWR)
+    except OSError:
+        pass                                # not connected any more: closing is all there is to do
+    sock.close()
+    serial_port._socket = None
+    serial_port.is_open = False
+    return True
+
+
 class Port:
     """Wraps pyserial so that nothing but LinkLost ever escapes, and no call blocks past a deadline."""
 
@@ -76,7 +92,8 @@ class Port:
     def close(self) -> None:
         if self._serial is not None:
             try:
-                self._serial.close()
+                if not _close_socket(self._serial):
+                    self._serial.close()
             except (serial.SerialException, OSError):
                 pass
             self._serial = None

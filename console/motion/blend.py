@@ -6,10 +6,13 @@ between two lines is replaced by a circular arc tangent to both, as large as
 the tolerance P and half of each line allow; other junctions (G61, arcs) keep
 the corner and limit the speed so the velocity jump in one sample stays inside
 half of each axis's acceleration (the sample that crosses such a junction
-changes its speed by at most the other half). On curved pieces half of the
-acceleration goes to the centripetal v^2/r, half to the speed change, so no
-axis sees more than its limit (65% + 50%, at right angles, passed the random
-programs but exceeded an axis limit by 3.6% on LinuxCNC's 51MeanderAve.ngc).
+changes its speed by at most the other half). On curved pieces 78% of the
+acceleration goes to the centripetal v^2/r and 60% to the speed change: the two
+are at right angles, so each axis sees at most sqrt(0.78^2 + 0.6^2) = 98.4% of
+its limit (the rest is room for the samples' chords). A corner kept sharp next to
+a curved piece may jump by CURVED_JUMP_SHARE only: the jump comes on top of the
+centripetal part (with 65% + 50% and the half jump, LinuxCNC's 51MeanderAve.ngc
+exceeded the y limit by 3.6% at an arc-to-arc corner).
 """
 
 from __future__ import annotations
@@ -18,9 +21,12 @@ import math
 
 from console.motion.path import ArcPath, LinePath
 
-CURVE_SHARE = 0.5           # of the acceleration: centripetal on curved pieces
-TANGENT_SHARE = 0.5         # of the acceleration: speed change on curved pieces (at right angles to the above)
+CURVE_SHARE = 0.78          # of the acceleration: centripetal on curved pieces
+TANGENT_SHARE = 0.6         # of the acceleration: speed change on curved pieces (at right angles to the above)
 JUMP_SHARE = 0.5            # of each axis's acceleration: the velocity jump at a corner kept sharp
+# ... next to a curved piece: jump + the crossing's speed change (1 - JUMP_SHARE) x TANGENT_SHARE at right
+# angles to the centripetal part: 0.14 + sqrt(0.3^2 + 0.78^2) = 0.976 of the limit
+CURVED_JUMP_SHARE = 0.14
 TANGENT_RAD = 1e-9          # directions closer than this are one straight line
 REVERSAL_RAD = math.pi - 1e-3   # a corner sharper than this is not rounded (it stops, nearly)
 
@@ -134,13 +140,13 @@ class Limits:
     def piece(self, path, op) -> Piece:
         return self.line(path, op) if isinstance(path, LinePath) else self.arc(path, op)
 
-    def jump_limit(self, u1, u2) -> float:
-        """Speed at which the direction change u1 -> u2 in one sample stays within JUMP_SHARE of each axis."""
+    def jump_limit(self, u1, u2, share: float = JUMP_SHARE) -> float:
+        """Speed at which the direction change u1 -> u2 in one sample stays within `share` of each axis."""
         v = math.inf
         for k in range(3):
             du = abs(u2[k] - u1[k])
             if du > 1e-12:
-                v = min(v, JUMP_SHARE * self.axis_acc[k] / du)
+                v = min(v, share * self.axis_acc[k] / du)
         return v
 
 

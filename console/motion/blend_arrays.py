@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 
-from console.motion.blend import CURVE_SHARE, JUMP_SHARE, TANGENT_SHARE
+from console.motion.blend import CURVE_SHARE, CURVED_JUMP_SHARE, JUMP_SHARE, TANGENT_SHARE
 
 
 def line_limits(lim, dcos):
@@ -40,12 +40,13 @@ def blend_distances(theta, tol, len1, len2):
     return np.minimum(np.where(np.isfinite(d_tol), d_tol, 0.0), np.minimum(0.5 * len1, 0.5 * len2))
 
 
-def jump_limits(lim, u1, u2):
-    """Limits.jump_limit for arrays."""
+def jump_limits(lim, u1, u2, curved):
+    """Limits.jump_limit for arrays (CURVED_JUMP_SHARE where `curved`: a junction next to a curved piece)."""
     du = np.abs(u2 - u1)
     acc = np.asarray(lim.axis_acc)
+    share = np.where(curved, CURVED_JUMP_SHARE, JUMP_SHARE)[:, None]
     with np.errstate(divide="ignore"):
-        v = np.where(du > 1e-12, JUMP_SHARE * acc / np.where(du > 1e-12, du, 1.0), np.inf)
+        v = np.where(du > 1e-12, share * acc / np.where(du > 1e-12, du, 1.0), np.inf)
     return v.min(axis=1)
 
 

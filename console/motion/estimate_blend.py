@@ -302,7 +302,7 @@ def _blended_time(params, mv, sel) -> float:
     blend &= d_mu > 0.0
     d_in = np.concatenate(([0.0], d_mu))
     d_out = np.concatenate((d_mu, [0.0]))                     # cut from its end
-    jump = np.where(corner & ~blend, jump_limits(lim, u1, u2), np.inf)
+    jump = np.where(corner & ~blend, jump_limits(lim, u1, u2, ~(line[:-1] & line[1:])), np.inf)
     bl = blend_limits(lim, u1, u2, theta, np.where(blend, d_mu, 0.0), blend)
     # interleave: move piece j at 2j, junction piece after it at 2j+1 (zero length when no blend)
     m = 2 * n

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 
-from console.motion.blend import (JUMP_SHARE, REVERSAL_RAD, TANGENT_RAD, BlendArc, blend_distance,
+from console.motion.blend import (CURVED_JUMP_SHARE, JUMP_SHARE, REVERSAL_RAD, TANGENT_RAD, BlendArc, blend_distance,
                                   end_tangent, start_tangent, turn_angle)
 from console.motion.naive_cam import Chain
 from console.motion.path import LinePath
@@ -128,7 +128,8 @@ class Run:
                     piece = lim.line(rest, op)
                     piece.s0 = d / lim.blu
                     return blend, piece
-        prev.jump = lim.jump_limit(u1, u2)
+        curved = not (isinstance(prev.path, LinePath) and isinstance(op.path, LinePath))
+        prev.jump = lim.jump_limit(u1, u2, CURVED_JUMP_SHARE if curved else JUMP_SHARE)
         return None
 
     def _shorten(self, prev, corner, u1, d: float) -> None:

@@ -98,12 +98,14 @@ def fast_count(params, blocks, start):
     return None if got is None else (got.samples, got.info)
 
 
-def count_window(params, blocks, start, takeup_state: TakeupState = TakeupState(), commit: int | None = None):
+def count_window(params, blocks, start, takeup_state: TakeupState = TakeupState(), commit: int | None = None,
+                 with_info: bool = True):
     """Window of the first `commit` blocks (all by default), or None to use the scalar path.
 
     The blocks after `commit` are read only as the takeup look-ahead of the committed ones, so a
     program fed window by window, each from the state and position the last one ended with and
     holding back LOOKAHEAD_BLOCKS blocks for the next, counts exactly as the whole program does.
+    with_info=False: the window's info is empty (only the offset mode's tail reads it).
     """
     kind = np.asarray(blocks["kind"]).astype(np.int64)
     ends_at = np.nonzero(kind == int(Kind.END))[0]
@@ -127,9 +129,9 @@ def count_window(params, blocks, start, takeup_state: TakeupState = TakeupState(
     arc_rows = np.flatnonzero(is_arc)
     arcs = None
     if len(arc_rows):
-        b = blocks[midx[arc_rows]]
-        arcs = ArcArrays(starts[arc_rows], mend[arc_rows], np.asarray(b["center"], dtype=np.float64), b["plane"],
-                         b["direction"], b["turns"])
+        rows = midx[arc_rows]           # field by field: indexing the whole records copies every field
+        arcs = ArcArrays(starts[arc_rows], mend[arc_rows], np.asarray(blocks["center"][rows], dtype=np.float64),
+                         blocks["plane"][rows], blocks["direction"][rows], blocks["turns"][rows])
         length[arc_rows] = arcs.length
     blu = params.blu
     lblu = length / blu
@@ -147,7 +149,7 @@ def count_window(params, blocks, start, takeup_state: TakeupState = TakeupState(
         return None
     owner, piece_len, d0, d1 = pieces
     per = _sum_by(owner, plan_counts(piece_len / blu, rate[owner], params.acl_blu, params.dcl_blu), len(midx))
-    if arcs is not None and params.mode == "offset":      # only the offset tail needs where arcs end
+    if arcs is not None and params.mode == "offset" and with_info:     # only the offset tail needs where arcs end
         cuts = arcs.quadrant_cuts()
         if cuts is None:
             return None
@@ -163,14 +165,19 @@ def count_window(params, blocks, start, takeup_state: TakeupState = TakeupState(
     if dwell.any():
         p = np.asarray(blocks["p"][:commit], dtype=np.float64)
         dw[dwell] = [dwell_samples(float(v), params.sample_hz) for v in p[dwell]]
-    # samples done when each motion block ends, dwells before it included (offset-mode tail)
-    midx_c = midx[:rows_c]
-    after = np.cumsum(per) + np.cumsum(dw)[midx_c]
     total = int(per.sum()) + int(dw.sum())
-    keep = real[:rows_c]
-    info = (midx_c[keep], starts[:rows_c][keep], after[keep], np.where(keep[:, None], end_dirs[:rows_c], 0)[keep])
+    info = _info(midx, rows_c, real, starts, per, dw, end_dirs) if with_info else ()
     pos = tuple(float(v) for v in mend[rows_c - 1]) if rows_c else tuple(start)
     return Window(total, info, takeup_state, pos, ended)
+
+
+def _info(midx, rows_c, real, starts, per, dw, end_dirs) -> tuple:
+    """Window.info: the committed motion blocks, their starts, samples done when each ends (dwells
+    before it included) and end directions (the offset-mode tail)."""
+    midx_c = midx[:rows_c]
+    after = np.cumsum(per) + np.cumsum(dw)[midx_c]
+    keep = real[:rows_c]
+    return midx_c[keep], starts[:rows_c][keep], after[keep], np.where(keep[:, None], end_dirs[:rows_c], 0)[keep]
 
 
 def _pieces(params, arcs, arc_rows, real, sdir, length, takeup):

@@ -64,7 +64,7 @@ class StreamEstimate:
         if self.ended or not len(window):
             self.pending = window
             return
-        got = count_window(self.p, window, self.pos, self.state, commit)
+        got = count_window(self.p, window, self.pos, self.state, commit, with_info=self.p.offset_ramps)
         if got is None:
             got = self._scalar(window, commit)
         self.total += got.samples

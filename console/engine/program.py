@@ -94,8 +94,8 @@ class ProgramSource:
         more = p.tick()
         eng.ref[:] = p.ref_tuple             # plain floats: the engine's vectors hold no numpy scalars
         eng.path_ref[:] = p.path_ref_tuple
-        eng.vel[:] = p.vel.tolist()
-        eng.acc[:] = p.acc.tolist()
+        eng.vel[:] = p.vel_tuple
+        eng.acc[:] = p.acc_tuple
         for kind, line, value in p.pop_events():
             self._event(eng, kind, line, value)
         if p.block_index != self.last_block:

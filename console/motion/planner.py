@@ -98,6 +98,16 @@ class Planner(RunHookup, PlannerControls):
         return (self._px, self._py, self._pz)
 
     @property
+    def vel_tuple(self) -> tuple[float, float, float]:
+        """vel as plain floats (the engine's per-sample path: no array per sample)."""
+        return (self._vx, self._vy, self._vz)
+
+    @property
+    def acc_tuple(self) -> tuple[float, float, float]:
+        """acc as plain floats."""
+        return (self._ax, self._ay, self._az)
+
+    @property
     def in_takeup(self) -> bool:
         """True while a backlash takeup move runs (the motor moves, the path stands still)."""
         return self._takeup_sample

@@ -195,3 +195,24 @@ def test_the_engine_process_publishes_status_trace_and_events_of_one_sample(home
         assert any(e[0] == "block" for e in events)
     finally:
         shm.close()
+
+
+def test_a_running_program_hands_the_engine_plain_floats_without_an_array_per_sample(homed, monkeypatch):
+    """ProgramSource takes the planner's tuples (ref, path_ref, vel, acc), never its fresh numpy arrays."""
+    from console.gcode.canon import Block, Kind, blocks_to_array
+    from console.motion.planner import Planner
+    program = blocks_to_array([Block(Kind.LINE, 7, end=(0.3, 0.2, -0.05), feed=18.0), Block(Kind.END, 8)])
+    assert homed.load_program(program, "p").ok and homed.run().ok
+    eng = homed.engine
+    assert homed.wait_until(lambda st: st.line == 7, 5.0)
+
+    def no_array(self):
+        raise AssertionError("a numpy array built in the per-sample path")
+
+    for name in ("ref", "path_ref", "vel", "acc"):
+        monkeypatch.setattr(Planner, name, property(no_array))
+    homed.cycles(50)
+    assert eng.fault == "", eng.fault                 # the old path: "program failed: ... numpy array ..."
+    planner = eng.source.planner
+    assert eng.vel == list(planner.vel_tuple) and eng.acc == list(planner.acc_tuple) and eng.vel[0] > 0.0
+    assert all(type(v) is float for v in eng.vel + eng.acc + eng.ref + eng.path_ref)

@@ -7,7 +7,6 @@ import numpy as np
 from console.gcode.canon import Kind
 from console.motion import ops as O
 from console.motion.backlash import offset_for
-from console.motion.estimate_blend import blended_samples
 from console.motion.estimate_fast import dwell_samples, fast_count
 from console.motion.path import end_dirs_of
 from console.motion.stream import MotionParams, OpStream, as_block_array
@@ -23,6 +22,7 @@ def estimate_time_s(profile, blocks, start=(0, 0, 0), dialect=None) -> float:
     p = MotionParams(profile, dialect)
     blocks = as_block_array(blocks)
     if len(blocks) and blends(p, blocks):
+        from console.motion.estimate_blend import blended_samples   # imported when a program blends
         start = tuple(float(v) for v in start)
         return round(blended_samples(p, blocks, start)) * profile.period_s
     return count_samples(profile, blocks, start, dialect) * profile.period_s

@@ -25,7 +25,7 @@ LINGER_AFTER_CLIENT_S = 1.0  # the client is gone and the machine is off: exit a
 def preload() -> None:
     """Import now what the loop would otherwise import on first use (the planner, at the first run or
     MDI): an import inside the loop is tens of ms without a frame to the card (issue 20)."""
-    import console.motion  # noqa: F401
+    from console.motion import Planner  # noqa: F401  (the package imports its modules on first use: PEP 562)
 
 
 def engine_main(profile, card_spec: str, shm_name: str, conn, options: dict) -> None:

@@ -108,7 +108,7 @@ class Stepper:
 
     def __init__(self, exchange):
         self._exchange = exchange
-        self._deadline = 0.0
+        self._deadline = 0.0            # 0.0: not started
         self.result: tuple[bool, str] | None = None
         self.broken = False
 
@@ -116,7 +116,7 @@ class Stepper:
         if self.result is not None:
             return
         try:
-            if card.port.is_open:
+            if self._deadline and card.port.is_open:    # not before the first step: a reconnect's port is dead
                 card._pump(self._deadline if wait else 0.0)
             self._deadline = next(self._exchange)
         except StopIteration:

@@ -15,19 +15,22 @@ from console.gcode.tape import strip_bom
 from console.profile.input_files import MB, InputRefused, read_chunks
 
 CHUNK_BYTES = 2 * MB
+SPLIT_AFTER = 64            # single lines read from a chunk before it is split into all of its lines
+ITER_CHARS = 64 * 1024      # iteration splits this much text at a time (the dialect scan may stop early)
 MAX_LINE_BYTES = 1 * MB     # a longer line is no part program (a NUL-filled file, a binary): refused
 
 
 class Chunk:
     """Whole lines of the file: its bytes (each line ending in \n but perhaps the file's last), text, lines."""
 
-    __slots__ = ("base", "data", "n_lines", "_text", "_lines")
+    __slots__ = ("base", "data", "n_lines", "_text", "_lines", "_ends", "_reads")
 
     def __init__(self, base: int, data: bytes):
         self.base = base                    # index of its first line in the file
         self.data = data
         self.n_lines = data.count(b"\n") + (not data.endswith(b"\n"))
-        self._text = self._lines = None
+        self._text = self._lines = self._ends = None
+        self._reads = 0
 
     @property
     def text(self) -> str:
@@ -42,6 +45,37 @@ class Chunk:
             from console.gcode.program import split_lines
             self._lines = split_lines(self.text)
         return self._lines
+
+    def line(self, k: int) -> str:
+        """Its line k, decoding only that line while few are read (the fast path reads the rest).
+
+        The same text as lines[k]: no UTF-8 sequence holds a \\n byte, so a line decodes alone as in the whole.
+        """
+        if self._lines is not None or self._reads >= SPLIT_AFTER:
+            return self.lines[k]
+        self._reads += 1
+        if self._ends is None:
+            import numpy as np
+            self._ends = np.flatnonzero(np.frombuffer(self.data, dtype=np.uint8) == 10)
+        from console.gcode.program import as_text
+        start = int(self._ends[k - 1]) + 1 if k else 0
+        end = int(self._ends[k]) if k < len(self._ends) else len(self.data)
+        return as_text(self.data[start:end])
+
+    def iter_lines(self):
+        """Its lines in order, split ITER_CHARS of text at a time: a reader that stops early splits little."""
+        if self._lines is not None:
+            yield from self._lines
+            return
+        from console.gcode.program import split_lines
+        text, pos = self.text, 0
+        while pos < len(text):
+            cut = text.find("\n", pos + ITER_CHARS)
+            if cut < 0:
+                yield from split_lines(text[pos:])
+                return
+            yield from text[pos:cut].split("\n")
+            pos = cut + 1
 
 
 class ProgramChunks:
@@ -117,8 +151,8 @@ class FileLines:
         if i >= self.source.n_lines:
             raise IndexError(i)
         c = self.source.chunk_at(i)
-        return c.lines[i - c.base]
+        return c.line(i - c.base)
 
     def __iter__(self):
         for chunk in self.source.chunks():
-            yield from chunk.lines
+            yield from chunk.iter_lines()

@@ -128,8 +128,24 @@ class Soak:
         self._wait(lambda s: s.state == S.IDLE)
         return None, "E-stop while jogging, reset, machine on"
 
+    def card_lost_and_back(self, restart, within_s: float = 20.0):
+        """The card dies and another comes up on the same port: the engine faults; reset reconnects
+        (the handshake proceeds across samples, the loop keeps its period), machine on."""
+        c = self.client
+        restart()
+        self._wait(lambda s: s.state == S.FAULT)
+        refused, until = [], time.monotonic() + within_s
+        while not (ack := c.reset()).ok:
+            refused.append(ack.reason)
+            assert time.monotonic() < until, f"reset still refused after {len(refused)} tries: {ack.reason}"
+            c.sleep(0.2)
+        self.machine_on()
+        self._wait(lambda s: s.state == S.IDLE)
+        return None, "reset reconnected" + (f" after {len(refused)} refusals ({refused[0]})" if refused else "")
+
     # --- running one leg ----------------------------------------------------
     def leg(self, name: str, fn, *args, expect_faults: tuple[str, ...] = ()) -> LegResult:
+        """expect_faults: the beginnings of fault texts the leg causes on purpose."""
         c = self.client
         c.events()                                    # earlier legs' events are theirs
         t0 = time.monotonic()
@@ -141,8 +157,8 @@ class Soak:
         st = c.status()
         events = c.events()
         self.gap_warnings += [f"{name}: {e.text}" for e in events if e.kind == "warning" and "frame gap" in e.text]
-        faults = [e.text for e in events if e.kind == "fault" and e.text not in expect_faults]
-        if st.fault and st.fault not in expect_faults:
+        faults = [e.text for e in events if e.kind == "fault" and not e.text.startswith(expect_faults)]
+        if st.fault and not st.fault.startswith(expect_faults):
             faults.append(st.fault)
         err = 0.0 if target is None else max(abs(a - b) for a, b in zip(st.machine_pos, target))
         ok = not faults and st.state == S.IDLE and st.engine_alive and err <= END_TOL

@@ -63,14 +63,17 @@ class JogSource:
     def tick(self, eng) -> bool:
         """Advance one sample into the engine's ref/vel/acc; False once every axis is at rest."""
         deadlines = self.deadline_s
-        renewing = deadlines[0] is not None or deadlines[1] is not None or deadlines[2] is not None
+        d0, d1, d2 = deadlines
+        renewing = d0 is not None or d1 is not None or d2 is not None
         if renewing:
             now_s = eng.time_s
-            for i, deadline in enumerate(deadlines):
-                if deadline is not None and now_s > deadline:
-                    deadlines[i] = None      # renewals stopped: the engine stops the axis
-                    self.movers[i].stop()
-            renewing = deadlines[0] is not None or deadlines[1] is not None or deadlines[2] is not None
+            if ((d0 is not None and now_s > d0) or (d1 is not None and now_s > d1)
+                    or (d2 is not None and now_s > d2)):
+                for i, deadline in enumerate(deadlines):
+                    if deadline is not None and now_s > deadline:
+                        deadlines[i] = None      # renewals stopped: the engine stops the axis
+                        self.movers[i].stop()
+                renewing = deadlines[0] is not None or deadlines[1] is not None or deadlines[2] is not None
         return tick_into(self.movers, eng) or renewing
 
     def finished(self, eng) -> None:

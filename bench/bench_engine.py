@@ -20,8 +20,9 @@ GOAL_1KHZ = ("goals at 1 kHz: CPU per sample p50 < 30 us and p99 < 60 us; latene
 SEED = "seed (1988, 80286): the cycle used about half of its 6.7 ms period (~3300 us)"
 
 
-def _virtual_cpu_us(profile, samples: int) -> float:
-    """The same cycle on the virtual clock, for comparison: CPU per sample with no clock and no IPC."""
+def _virtual(profile, samples: int) -> tuple[float, dict]:
+    """The same cycle on the virtual clock, for comparison: CPU per sample with no clock and no IPC, then
+    (a second run of as many samples, each phase kept) the phases' p50 in us."""
     client = connect(profile, virtual=True)
     try:
         client.estop_reset()
@@ -29,7 +30,15 @@ def _virtual_cpu_us(profile, samples: int) -> float:
         client.jog_increment("x", 1.0)
         t0 = time.process_time()
         client.cycles(samples)
-        return (time.process_time() - t0) / samples * 1e6
+        cpu_us = (time.process_time() - t0) / samples * 1e6
+        kept: list = []
+
+        def keep(eng):
+            kept.append(list(eng.phase_ns))
+
+        client.on_cycle = keep
+        client.cycles(samples)
+        return cpu_us, dict(zip(PHASES, (np.median(np.array(kept), axis=0) / 1e3).tolist()))
     finally:
         client.close()
 
@@ -38,7 +47,7 @@ def _us(values) -> str:
     return " ".join(f"{v:>8.1f}" for v in values)
 
 
-def _print_rate(hz: float, m: dict, bare: Figures, virtual_us: float) -> None:
+def _print_rate(hz: float, m: dict, bare: Figures, virtual_us: float, virtual_phases: dict) -> None:
     late = Figures.of(m["lateness"])
     cpu = m["cpu"]
     ratio = late.p999_us / bare.p999_us if bare.p999_us > 0 else float("inf")
@@ -49,13 +58,14 @@ def _print_rate(hz: float, m: dict, bare: Figures, virtual_us: float) -> None:
           f"   overruns {m['overruns']}")
     print(f"  {'bare clock (peer)':<22}{_us((bare.p50_us, bare.p99_us, bare.p999_us, bare.max_us))}"
           f"   engine p99.9 / bare p99.9 = {ratio:.2f}")
-    print(f"  {'CPU per sample (us)':<22}{'p50':>8} {'p99':>8} {'p99.9':>8} {'max':>8}")
+    print(f"  {'CPU per sample (us)':<22}{'p50':>8} {'p99':>8} {'p99.9':>8} {'max':>8}   virtual clock p50")
     print(f"  {'whole sample':<22}{_us(np.percentile(cpu, [50, 99, 99.9]).tolist() + [cpu.max()])}"
-          f"   virtual clock: {virtual_us:.1f} us")
+          f"   {virtual_us:8.1f} (mean)")
     rows = m["rows"]
     for name in PHASES:
         ph = rows[f"{name}_ns"].astype(np.float64) / 1e3
-        print(f"  {'  ' + name:<22}{_us(np.percentile(ph, [50, 99, 99.9]).tolist() + [ph.max()])}")
+        print(f"  {'  ' + name:<22}{_us(np.percentile(ph, [50, 99, 99.9]).tolist() + [ph.max()])}"
+              + (f"   {virtual_phases[name]:8.1f}" if name != "publish" else "   (none: no IPC)"))
     own = sum(rows[f"{name}_ns"].astype(np.float64) for name in PHASES if name not in CARD_PHASES) / 1e3
     print(f"  {'  all but the card':<22}{_us(np.percentile(own, [50, 99, 99.9]).tolist() + [own.max()])}"
           f"   (without read and write, which are the simulated card's)")
@@ -72,7 +82,7 @@ def run(quick: bool = False) -> None:
         profile = dataclasses.replace(base, sample_hz=hz)
         m = run_cycle(profile, seconds)
         _policy, bare = run_bare_clock(hz, seconds)
-        _print_rate(hz, m, Figures.of(bare), _virtual_cpu_us(profile, int(hz * min(seconds, 2.0))))
+        _print_rate(hz, m, Figures.of(bare), *_virtual(profile, int(hz * min(seconds, 2.0))))
     print(f"\nload average (1 min) before / after: {load0:.1f} / {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs")
     print(GOAL_1KHZ)
     print(SEED)

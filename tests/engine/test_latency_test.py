@@ -55,3 +55,28 @@ def test_latency_test_json_has_every_field():
     assert set(r["cycle_cpu_us"]) == {"p50", "p99", "max"} and r["cycle_cpu_us"]["p50"] > 0
     assert r["verdict"] in ("fit", "needs a card that closes its own loop", "not fit") and r["reason"]
     assert r["samples"]["cycle"] >= 400 and r["samples"]["bare"] == 500
+
+
+@pytest.mark.skipif(len(__import__("os").sched_getaffinity(0)) < 2, reason="needs two CPUs")
+def test_the_client_keeps_off_the_engine_cpu_while_it_measures_and_gives_it_back():
+    """Every thread of the measuring process leaves the CPU the engine is pinned to, and comes back after."""
+    import os
+    import threading
+
+    from console.engine.latency import off_the_cpu_of
+    mine = os.sched_getaffinity(0)
+    engine_cpu = max(mine)
+    stop = threading.Event()
+    worker = threading.Thread(target=stop.wait, daemon=True)
+    worker.start()
+    engine = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(30)"])
+    try:
+        os.sched_setaffinity(engine.pid, {engine_cpu})
+        with off_the_cpu_of(engine.pid) as others:
+            assert others == mine - {engine_cpu}
+            assert os.sched_getaffinity(0) == others and os.sched_getaffinity(worker.native_id) == others
+        assert os.sched_getaffinity(0) == mine and os.sched_getaffinity(worker.native_id) == mine
+    finally:
+        engine.kill()
+        engine.wait()
+        stop.set()

@@ -32,15 +32,19 @@ def geometry(blocks: np.ndarray, start=(0.0, 0.0, 0.0)) -> Geometry:
     begin[1:] = end[:-1]
     lo = np.minimum(begin, end)
     hi = np.maximum(begin, end)
-    length = np.linalg.norm(end - begin, axis=1) if n else np.zeros(0)
+    d = end - begin
+    dx, dy, dz = d[:, 0], d[:, 1], d[:, 2]
+    length = np.sqrt(dx * dx + dy * dy + dz * dz)   # np.linalg.norm(d, axis=1)'s operations, a third of its time
     arc_rows = np.flatnonzero(move_kind == Kind.ARC)
     if len(arc_rows):
-        arcs = blocks[idx[arc_rows]]
+        rows = idx[arc_rows]            # field by field: indexing the whole records copies every field
+        plane = blocks["plane"][rows]
         for plane10, axes in PLANE_AXES.items():
-            in_plane = arcs["plane"] == plane10 // 10         # records store 17/18/19
+            in_plane = plane == plane10 // 10         # records store 17/18/19
             if in_plane.any():
                 sel = arc_rows[in_plane]
-                _arcs(arcs[in_plane], begin[sel], end[sel], sel, axes, lo, hi, length)
+                arcs = {name: blocks[name][rows[in_plane]] for name in ("center", "direction", "turns")}
+                _arcs(arcs, begin[sel], end[sel], sel, axes, lo, hi, length)
     return Geometry(lo, hi, length, move_kind, blocks["line"][idx])
 
 

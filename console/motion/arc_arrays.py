@@ -94,13 +94,15 @@ class ArcArrays:
             return None
         arc = np.repeat(np.arange(len(sw)), count)
         first = np.cumsum(count) - count
-        k = k0[arc] + (np.arange(len(arc)) - first[arc])
+        rank = np.arange(len(arc)) - first[arc]
+        # sorted by arc, then u: u rises with k on a counter-clockwise arc and falls on a clockwise one,
+        # so a clockwise arc's candidates are taken in reverse (what a lexsort by (arc, u) gives)
+        rank = np.where(sw[arc] > 0, rank, count[arc] - 1 - rank)
+        k = k0[arc] + rank
         angle = k * math.pi / 2
         u = (angle - th0[arc]) / sw[arc]
         keep = (angle < hi[arc] - 1e-12) & (1e-9 < u) & (u < 1 - 1e-9)   # the loop's bound holds for a prefix
-        arc, u = arc[keep], u[keep]
-        order = np.lexsort((u, arc))
-        return arc[order], u[order]
+        return arc[keep], u[keep]
 
     def reversing_axis(self, arc, u) -> np.ndarray:
         """stream._reversing_axis: at angle k*pi/2 the in-plane axis whose tangent vanishes."""

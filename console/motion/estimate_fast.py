@@ -287,7 +287,7 @@ def _takeup_samples(params, kinds, midx, real, sdir, owner, d0, d1, state: Takeu
     rows = np.nonzero(real)[0]                    # real motion blocks (rows of midx)
     raw = midx[rows]
     # look-ahead: the next real motion block within LOOKAHEAD_BLOCKS raw blocks, no M0/M2 in between
-    nxt = np.searchsorted(raw, raw + 1)
+    nxt = np.arange(1, len(raw) + 1)              # searchsorted(raw, raw + 1): raw strictly increases
     has = nxt < len(raw)
     m = np.where(has, raw[np.minimum(nxt, len(raw) - 1)], n)
     stops = np.cumsum((kinds == int(Kind.END)) | (kinds == int(Kind.STOP)))
@@ -330,11 +330,11 @@ def _sum_by(owner: np.ndarray, values: np.ndarray, n: int) -> np.ndarray:
 
 def _ffill_nonzero(seq: np.ndarray) -> np.ndarray:
     """Each row's latest non-zero value per column (rows of zeros keep the one before)."""
-    out = np.empty_like(seq)
+    cols = np.ascontiguousarray(seq.T)              # a column at a time, each contiguous
+    out = np.empty_like(cols)
     rows = np.arange(len(seq), dtype=np.int32)
-    for c in range(seq.shape[1]):
-        col = seq[:, c]
+    for c, col in enumerate(cols):
         idx = np.where(col != 0, rows, 0)
         np.maximum.accumulate(idx, out=idx)
-        out[:, c] = col[idx]
-    return out
+        np.take(col, idx, out=out[c])
+    return out.T

@@ -140,7 +140,8 @@ def stellabee(quick: bool) -> None:
         t_q = estimate_time_s(qprof, blocks, start)
         c_q = corner_bound_s(qprof, blocks, start)
         print(f"  G64 P{prof.path_tolerance:g} Q{q:g} estimate {t_q:7.1f} s = {t_q / bound:5.2f}x the bound "
-              f"(corner-aware bound within P + Q {c_q:.1f} s)")
+              f"(corner-aware bound within P + Q {c_q:.1f} s: below the issue's bound, as a path that may "
+              f"cut each corner by P + Q is shorter than the programmed one)")
 
 
 def polygon(n_sides: int = 360, radius: float = 50.0, feed: float = 1000.0):

@@ -52,6 +52,7 @@ class LatePort:
         self.sample = 0
         self.late = 0                 # samples a configuration reply is held
         self.silent = False           # the card sends nothing (a hung card)
+        self.drop_cyclic = 0          # the card's next N cyclic frames are lost on the way
         self.is_open = False
         self.tx_timeouts = 0
         self.sent: list[tuple[int, int]] = []     # (sample, frame type) of everything the host wrote
@@ -92,5 +93,8 @@ class LatePort:
         if self.silent:
             return
         kind = frame_type(data)
+        if kind == fr.CARD_CYCLIC and self.drop_cyclic:
+            self.drop_cyclic -= 1
+            return
         held = self.late if kind & fr.REPLY and kind != fr.CARD_CYCLIC else 0
         self._queue.append((self.sample + held, data))

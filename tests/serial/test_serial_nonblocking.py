@@ -128,3 +128,16 @@ def test_the_engine_process_acks_a_reset_when_the_card_has_answered_and_cycles_m
         samples += 1
     assert acks == [(7, True, "")] and samples >= LATE
     assert eng.state == S.OFF
+
+
+def test_the_handshake_asks_for_the_first_cyclic_frame_again_when_it_is_lost(profile):
+    """The card answers START with one cyclic frame; on a lossy link that one may not arrive."""
+    port = LatePort(profile)
+    port.drop_cyclic = 1
+    card = SerialCard("late://", profile, watchdog_s=2.0)
+    card.port = port
+    card.open()
+    try:
+        assert [k for _, k in port.sent].count(fr.START) == 2 and card.read().status.ok
+    finally:
+        card.close()

@@ -71,10 +71,13 @@ def handshake(card):
         raise SessionError(f"card on {card.path} did not accept a reset")
     card._latest_seen = False
     card._last_card_seq = None          # a new session: the card's frame numbering starts again
-    reply = yield from ask(card, fr.START, b"")
-    deadline = time.monotonic() + REQUEST_TIMEOUT_S * REQUEST_TRIES
-    while not card._latest_seen and time.monotonic() < deadline:
-        yield deadline
+    for _ in range(REQUEST_TRIES):      # the card answers START with one cyclic frame: asked again if lost
+        reply = yield from ask(card, fr.START, b"")
+        deadline = time.monotonic() + REQUEST_TIMEOUT_S
+        while reply is not None and not card._latest_seen and time.monotonic() < deadline:
+            yield deadline
+        if reply is None or card._latest_seen:
+            break
     if reply is None or not card._latest_seen:
         raise SessionError(f"card on {card.path} did not start its cyclic data")
     card._bad_seen = card.decoder.counts.bad    # noise before the start is not a link error

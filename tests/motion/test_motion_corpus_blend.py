@@ -14,7 +14,9 @@ PROGRAMS = ["quick-tests/tolerance_parabolic_check.ngc", "quick-tests/arc-arc-ne
             "quick-tests/square_spiral.ngc", "quick-tests/naive_cam_corner2.ngc",
             "quick-tests/rapid_3d_corners.ngc", "quick-tests/sam-circle_lines.ngc",
             # G64 Q: merged moves, and the blends into and out of them, show the block they pass
-            "performance/line-contouring-xz.ngc", "performance/Cereal.ngc"]
+            "performance/line-contouring-xz.ngc", "performance/Cereal.ngc",
+            # arc-to-arc kinks: the jump there comes on top of the centripetal share (blend.CURVED_JUMP_SHARE)
+            "XYtests/51MeanderAve.ngc"]
 
 
 @pytest.mark.parametrize("name", PROGRAMS)
@@ -31,4 +33,6 @@ def test_corpus_program_stays_within_its_tolerance_and_limits(name):
     assert got["samples"] > 0
     assert got["max_path_deviation"] <= got["tolerance"] + 1e-9
     limits = {a: prof.axes[a].max_accel for a in "xyz"}
-    assert all(got["path_acceleration"][a] <= limits[a] * (1 + 1e-6) for a in "xyz")
+    assert all(got["path_acceleration"][a] <= limits[a] * (1 + 1e-6) for a in "xyz"), got["path_acceleration"]
+    fastest = {a: prof.axes[a].max_feed or max(prof.max_feed, prof.rapid_feed) for a in "xyz"}   # 0: no axis limit
+    assert all(got["path_velocity"][a] <= fastest[a] * (1 + 1e-6) for a in "xyz"), got["path_velocity"]

@@ -141,3 +141,32 @@ def test_the_handshake_asks_for_the_first_cyclic_frame_again_when_it_is_lost(pro
         assert [k for _, k in port.sent].count(fr.START) == 2 and card.read().status.ok
     finally:
         card.close()
+
+
+def test_every_sample_of_the_soak_list_sends_one_cyclic_frame_a_card_reset_included(tmp_path):
+    """Homing, M0/M1, hold, single block, MDI, jog, homing again, E-stop and recovery, then a watchdog
+    trip and its reset with the card's reply late: one HOST_CYCLIC frame in every sample."""
+    from near_home import write_near_home_profile
+    from serial_helpers import fast_homing
+    from soak_runner import Soak, run_sequence
+
+    from console.cards.sim import SimCard
+    from console.profile import load_profile
+    profile = fast_homing(load_profile(write_near_home_profile(tmp_path)))
+    port = LatePort(profile, SimCard(profile))
+    card = SerialCard("late://", profile, watchdog_s=2.0)
+    card.port = port
+    client = connect(profile, card=card)
+    client.on_cycle = port.tick
+    try:
+        soak = Soak(client, profile, timeout_s=120.0)
+        run_sequence(soak, seed_programs=())
+        assert all(r.ok for r in soak.results), soak.report()
+        _watchdog_trip(port, client)
+        port.late = LATE
+        assert client.reset().ok and client.machine_on().ok
+        client.cycles(3)
+        per_sample = port.cyclic_per_sample(1, port.sample)
+        assert len(per_sample) > 1000 and set(per_sample) == {1}
+    finally:
+        client.close()

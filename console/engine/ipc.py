@@ -106,6 +106,7 @@ class EngineShm:
         n = int(ctrl[HEAD]) + 1
         ctrl[HEAD] = n
         self.vec[:] = vec
+        self._status.forget()                  # the packer's frame gaps are overwritten too
         if text is not None:
             k = min(len(text), TEXT_BYTES)
             self.text[:k] = np.frombuffer(text[:k], np.uint8)

@@ -31,13 +31,20 @@ for _name, _len in (("heartbeat", 1), ("time_s", 1), ("state", 1), ("auto_state"
 VECTOR_LEN = _n
 IDX = {k: v[0] for k, v in FIELDS.items()}
 LINE = IDX["line"]
+GAPS_FIRST = IDX["frame_gap_ms"]          # the frame gaps' figures run from here to the end of the vector
+assert GAPS_FIRST + 2 + len(GAP_LABELS) == VECTOR_LEN
 
 
 NAN = math.nan
 
 
 def values(eng) -> tuple:
-    """The engine's numbers in FIELDS order (VECTOR_LEN of them), from plain floats.
+    """The engine's numbers in FIELDS order (VECTOR_LEN of them), from plain floats."""
+    return (*head_values(eng), *eng.frame_gaps.status_ms())
+
+
+def head_values(eng) -> tuple:
+    """values() up to the frame gaps (the vector's last GAP_FIELDS, a tuple rebuilt only when one changes).
 
     One tuple display, the 3-vectors spliced in whole (one list extend each, cheaper than three
     subscripts): the status publish builds it every sample.
@@ -54,7 +61,7 @@ def values(eng) -> tuple:
             NAN if t0 is None else t0, NAN if t1 is None else t1, NAN if t2 is None else t2,
             eng.feed_override, eng.rapid_override, eng.single_block, line, block, total, feed_cmd,
             eng.feed_actual, to_go, eng.spindle_rpm, eng.spindle_dir, eng.text_gen, eng.estop_input,
-            1.0 / eng.period_s, *eng.frame_gaps.status_ms())
+            1.0 / eng.period_s)
 
 
 def pack(eng, vec: np.ndarray) -> None:
@@ -63,16 +70,30 @@ def pack(eng, vec: np.ndarray) -> None:
 
 
 class StatusPacker:
-    """values() straight into a float64 buffer (shared memory): one struct.pack_into, a memcpy's cost."""
+    """values() straight into a float64 buffer (shared memory): struct.pack_into, a memcpy's cost.
+
+    The frame gaps' figures (the vector's tail) are packed only when FrameGaps.status_ms() hands out
+    another tuple (it rebuilds it when a figure changes; the same tuple is the same numbers). Whoever
+    else writes the vector into the same buffer calls forget(), so the next pack writes them again.
+    """
 
     def __init__(self):
         # native order and size: the same bytes as "=" on this layout (all float64), packed by memcpy per item
-        self._pack_into = struct.Struct(f"@{VECTOR_LEN}d").pack_into
+        self._pack_head = struct.Struct(f"@{GAPS_FIRST}d").pack_into
+        self._pack_gaps = struct.Struct(f"@{VECTOR_LEN - GAPS_FIRST}d").pack_into
+        self._gaps = None                 # the status_ms() tuple packed last
+
+    def forget(self) -> None:
+        self._gaps = None
 
     def pack_into(self, eng, buf, offset: int) -> tuple:
-        """Returns the values it packed (the caller may want one: the trace's line)."""
-        v = values(eng)
-        self._pack_into(buf, offset, *v)
+        """Returns the head values it packed (the caller may want one: the trace's line)."""
+        v = head_values(eng)
+        self._pack_head(buf, offset, *v)
+        gaps = eng.frame_gaps.status_ms()
+        if gaps is not self._gaps:
+            self._pack_gaps(buf, offset + 8 * GAPS_FIRST, *gaps)
+            self._gaps = gaps
         return v
 
 

@@ -90,6 +90,28 @@ def test_status_and_trace_through_shared_memory_equal_the_local_ones(client):
         shm.close()
 
 
+def test_the_frame_gaps_in_shared_memory_follow_each_change_and_a_whole_vector_publish(client):
+    """The packer writes the frame gaps' tail only when their tuple changes: it must still follow every
+    change, and a publish() of a whole vector in between must not leave its tail there."""
+    eng = _jogging(client)
+    shm = EngineShm.create(eng.profile.sample_hz)
+    vec = np.zeros(VECTOR_LEN)
+    try:
+        def published_equals_local():
+            shm.publish_engine(eng, None)
+            pack(eng, vec)
+            return np.array_equal(shm.snapshot()[1], vec, equal_nan=True)
+
+        assert published_equals_local()
+        assert eng.frame_gaps.status_ms()[1] > 0.0            # the jog's longest gap this run
+        eng.frame_gaps.new_run()                              # -> 0: a new tuple
+        assert eng.frame_gaps.status_ms()[1] == 0.0 and published_equals_local()
+        shm.publish(np.full(VECTOR_LEN, 7.0), None)
+        assert published_equals_local()
+    finally:
+        shm.close()
+
+
 def test_the_timing_ring_keeps_each_phase():
     shm = EngineShm.create(150.0)
     try:

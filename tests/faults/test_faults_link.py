@@ -70,13 +70,28 @@ class Rig:
 
     def setpoints_lost(self) -> int:
         """Setpoints the card applied differently from what the host sent, plus ticks neither applied nor
-        counted missing by the card (up to the last applied tick: later ones may still be on the wire)."""
-        sent = {tick: (dac, en) for tick, dac, en in self.card.sent_log}
-        applied = {tick: (dac, en) for tick, dac, en in self.emu.applied_log}
+        counted missing by the card (up to the last applied tick: later ones may still be on the wire).
+
+        The logs' ticks are the frames' 16 bits, unwrapped here (both logs are in order: the card applies
+        no older frame), so a run past 65,536 samples compares each tick with itself, not its namesake."""
+        sent = dict(zip(_unwrapped(t for t, _, _ in self.card.sent_log),
+                        ((dac, en) for _, dac, en in self.card.sent_log)))
+        log = list(self.emu.applied_log)     # the card's thread may still append: one snapshot
+        applied = dict(zip(_unwrapped(t for t, _, _ in log), ((dac, en) for _, dac, en in log)))
         wrong = sum(1 for tick, value in applied.items() if sent.get(tick) != value)
         last = max(applied) if applied else -1
         unseen = sum(1 for tick in sent if tick <= last and tick not in applied)
         return wrong + max(0, unseen - self.emu.rx_missing)
+
+
+def _unwrapped(ticks):
+    """16-bit frame ticks, in order, as a count that keeps rising past 65,535."""
+    base, last = 0, None
+    for tick in ticks:
+        if last is not None and tick < last and last - tick > 0x8000:
+            base += 0x10000
+        last = tick
+        yield base + tick
 
 
 def _home_and_run(client):
@@ -154,3 +169,19 @@ def test_a_link_that_loses_many_frames_latches_a_fault_with_the_dac_at_zero(tall
     assert st.dac == (0, 0, 0) and not st.enabled
     assert card_side == (fr.FAULT_WATCHDOG, [0, 0, 0], False)   # and the card zeroed itself
     assert lost == 0
+
+
+def test_the_accounting_of_a_run_past_65536_samples_compares_each_tick_with_itself():
+    """The frames carry 16 bits of the tick: keyed by those, the second lap's missing frame met the
+    first lap's applied one of the same number and counted a 'lost' setpoint that was not."""
+    from types import SimpleNamespace
+    n, gone = 70_000, 65_536 + 5                      # one frame lost on the way, in the second lap
+    sent = [(t & 0xFFFF, [t % 97, 0, 0], True) for t in range(n)]
+    applied = [row for t, row in enumerate(sent) if t != gone]
+    rig = SimpleNamespace(card=SimpleNamespace(sent_log=sent),
+                          emu=SimpleNamespace(applied_log=applied, rx_missing=1))
+    assert Rig.setpoints_lost(rig) == 0
+    wrong = list(applied)
+    wrong[70] = (wrong[70][0], [1, 2, 3], True)        # and a setpoint applied differently is still one
+    assert Rig.setpoints_lost(SimpleNamespace(card=rig.card, emu=SimpleNamespace(applied_log=wrong,
+                                                                                 rx_missing=1))) == 1

@@ -152,7 +152,7 @@ def _run_values(data: bytes, raw: np.ndarray, is_num: np.ndarray):
     simple = (n_digits >= 1) & (n_digits <= MAX_DIGITS) & (n_dots <= 1)
     simple[run_of.take(signs[~first.take(signs)])] = False     # a sign inside a run
     values = mantissa / _SCALE.take(np.minimum(fraction, len(_SCALE) - 1))
-    np.negative(values, out=values, where=nb.take(head) == 45)
+    values *= np.where(nb.take(head) == 45, -1.0, 1.0)  # exact, and -0 as float("-0"); faster than where=
     parsed = simple.copy()
     starts = at.take(head)
     for k in np.flatnonzero(~simple).tolist():
@@ -165,5 +165,5 @@ def _run_values(data: bytes, raw: np.ndarray, is_num: np.ndarray):
 
 def _scatter(values, tok_line, tok_col, n_lines) -> dict[str, np.ndarray]:
     table = np.full((n_lines + 1, len(LETTERS)), np.nan)
-    table[tok_line, tok_col] = values
+    table.ravel()[tok_line * len(LETTERS) + tok_col] = values      # flat: faster than a 2-D index
     return {letter: table[:n_lines, k] for k, letter in enumerate(LETTERS)}

@@ -71,10 +71,10 @@ class ArcArrays:
         norm = np.sqrt(ta * ta + tb * tb + dn * dn)
         norm[norm == 0.0] = 1.0
         out = np.zeros((len(arc), 3), dtype=np.int8)
-        rows = np.arange(len(arc))
-        out[rows, self.a[arc]] = signs(ta / norm)
-        out[rows, self.b[arc]] = signs(tb / norm)
-        out[rows, self.n[arc]] = signs(dn / norm)
+        flat, at = out.ravel(), np.arange(0, 3 * len(arc), 3)      # flat indices: faster than 2-D ones
+        flat[at + self.a[arc]] = signs(ta / norm)
+        flat[at + self.b[arc]] = signs(tb / norm)
+        flat[at + self.n[arc]] = signs(dn / norm)
         return out
 
     def axis_dirs(self, arc, u0, u1) -> tuple[np.ndarray, np.ndarray]:

@@ -53,24 +53,28 @@ def _env() -> dict:
     return env
 
 
-def _timed(cmd: list[str], repeats: int) -> tuple[float, float, subprocess.CompletedProcess]:
-    """Best wall time and best child CPU time over `repeats` whole-process runs (after one warm-up).
+def _timed(cmds: list[list[str]], repeats: int) -> list[tuple[float, float, subprocess.CompletedProcess]]:
+    """Best wall time and best child CPU time of each command over `repeats` whole-process runs.
 
-    Each minimum on its own: on a loaded PC the run with the least wall time is not always the one
-    with the least CPU time, and the least of each is the closest to the program's own cost.
+    The commands take turns (verify, then each peer, then verify again ...) after one warm-up each,
+    so a change of load on this shared PC falls on all of them alike, not on one command's block of
+    runs. Each minimum on its own: on a loaded PC the run with the least wall time is not always the
+    one with the least CPU time, and the least of each is the closest to the program's own cost.
     """
-    best_wall, best_cpu, result = math.inf, math.inf, None
     env = _env()
-    subprocess.run(cmd, capture_output=True, cwd=ROOT, env=env)
+    best = [[math.inf, math.inf, None] for _ in cmds]
+    for cmd in cmds:
+        subprocess.run(cmd, capture_output=True, cwd=ROOT, env=env)
     for _ in range(repeats):
-        before = resource.getrusage(resource.RUSAGE_CHILDREN)
-        start = time.perf_counter()
-        result = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, env=env)
-        wall = time.perf_counter() - start
-        after = resource.getrusage(resource.RUSAGE_CHILDREN)
-        cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-        best_wall, best_cpu = min(best_wall, wall), min(best_cpu, cpu)
-    return best_wall, best_cpu, result
+        for cmd, row in zip(cmds, best):
+            before = resource.getrusage(resource.RUSAGE_CHILDREN)
+            start = time.perf_counter()
+            row[2] = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, env=env)
+            wall = time.perf_counter() - start
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+            row[0], row[1] = min(row[0], wall), min(row[1], cpu)
+    return [tuple(row) for row in best]
 
 
 def _verify_cmd(path: Path, *extra: str) -> list[str]:
@@ -91,7 +95,7 @@ def run(quick: bool = False) -> None:
         path = Path(tmp) / "bench.ngc"
         path.write_text(generate(n_lines))
         print(f"program: {n_lines} lines of N.. G1/G2/G3 with F changes ({path.stat().st_size / 1e6:.1f} MB), "
-              f"best wall and best cpu of {repeats} whole-process runs (start-up included, bytecode cached), "
+              f"best wall and best cpu of {repeats} whole-process runs each, taking turns (start-up included, bytecode cached), "
               f"load avg {os.getloadavg()[0]:.1f}")
         _compare(path, n_lines, repeats)
         if STELLABEE.exists():
@@ -102,8 +106,11 @@ def run(quick: bool = False) -> None:
 
 
 def _compare(path: Path, n_lines: int, repeats: int, goal_s: float | None = None) -> None:
-    """verify (estimate included) beside gcodeparser's parse-only and rs274 -g, with the ratios."""
-    ours = _timed(_verify_cmd(path), repeats)
+    """verify (estimate included) beside gcodeparser's parse-only and rs274 -g, runs interleaved, with the ratios."""
+    peers = [("gcodeparser parse only", [sys.executable, "-c", GCODEPARSER, str(path)]),
+             ("LinuxCNC rs274 -g (C++ interpreter)", _rs274_cmd(path))]
+    present = [(name, cmd) for name, cmd in peers if cmd is not None]
+    ours, *theirs = _timed([_verify_cmd(path)] + [cmd for _, cmd in present], repeats)
     if ours[2].returncode not in (0, 1):
         print(f"  verify failed (exit {ours[2].returncode}): {ours[2].stderr[-500:]}")
         return
@@ -111,14 +118,12 @@ def _compare(path: Path, n_lines: int, repeats: int, goal_s: float | None = None
     if goal_s is not None:
         print(f"    exit {ours[2].returncode}; goal: under {goal_s:g} s wall -> "
               f"{'met' if ours[0] < goal_s else 'NOT met'}")
-    peers = [("gcodeparser parse only", [sys.executable, "-c", GCODEPARSER, str(path)])]
-    rs274 = _rs274_cmd(path)
-    peers.append(("LinuxCNC rs274 -g (C++ interpreter)", rs274))
+    measured = dict(zip([name for name, _ in present], theirs))
     for name, cmd in peers:
         if cmd is None:
             print(f"  {name}: not installed, skipped")
             continue
-        wall, cpu, res = _timed(cmd, repeats)
+        wall, cpu, res = measured[name]
         _row(name, n_lines, wall, cpu)
         print(f"    ratio (speed of verify / {name.split()[0]}): {wall / ours[0]:.2f}x wall, "
               f"{cpu / ours[1]:.2f}x cpu (goal >= {2 if 'gcodeparser' in name else 1}x)"

@@ -53,6 +53,10 @@ class StreamSink(Sink):
         return np.zeros(0, dtype=BLOCK_DTYPE)
 
 
+def _may_hold_control(data: bytes) -> bool:
+    return any(letter in data for letter in (b"o", b"O", b"m", b"M"))
+
+
 def decode_stream(path, profile, dialect: str | None = None, *, consumer_for, start=(0.0, 0.0, 0.0),
                   max_errors: int = 100, progress=None, work_offsets=None, machine=None,
                   chunk_bytes: int = CHUNK_BYTES) -> Program | None:
@@ -64,7 +68,9 @@ def decode_stream(path, profile, dialect: str | None = None, *, consumer_for, st
     control = []
 
     def scan(chunk) -> None:
-        if not control and uses_control([chunk.text]):     # its lines joined: the text itself
+        # uses_control looks at the lines holding an o, O, m or M: none in the bytes, none in the text
+        # (UTF-8 has those bytes only as those characters), and the chunk need not be decoded
+        if not control and _may_hold_control(chunk.data) and uses_control([chunk.text]):
             control.append(chunk.base)
 
     source = ProgramChunks(path, profile, chunk_bytes, scan)

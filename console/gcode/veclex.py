@@ -55,7 +55,7 @@ def lex_columns(data: bytes, n_lines: int) -> Columns:
     while begin < len(data):
         cut = data.find(b"\n", begin + PIECE_BYTES) + 1 or len(data)
         piece = data[begin:cut]
-        lines = piece.count(b"\n") if cut < len(data) else n_lines - sum(len(c.plain) for c, _ in parts)
+        lines = None if cut < len(data) else n_lines - sum(len(c.plain) for c, _ in parts)
         parts.append((_lex(piece, lines), begin))
         begin = cut
     return Columns(np.concatenate([c.plain for c, _ in parts]),
@@ -63,12 +63,14 @@ def lex_columns(data: bytes, n_lines: int) -> Columns:
                    np.concatenate([c.newlines + at for c, at in parts]))
 
 
-def _lex(data: bytes, n_lines: int) -> Columns:
+def _lex(data: bytes, n_lines: int | None) -> Columns:
+    """lex_columns of one piece; n_lines None: a piece of whole lines each ending in \\n."""
     raw = np.frombuffer(data, dtype=np.uint8)
     n = len(raw)
     cls = np.frombuffer(data.translate(_CLASS_OF), dtype=np.int8)   # _CLASS[raw] without an 8-byte index each
     is_newline = cls == 6
     newlines = np.flatnonzero(is_newline)
+    n_lines = len(newlines) if n_lines is None else n_lines
     line_of = np.cumsum(is_newline, dtype=np.int32 if n < 2**31 else np.int64)   # the line of each byte but \n
     plain = np.ones(n_lines + 1, dtype=bool)
     plain[line_of[cls == 0]] = False

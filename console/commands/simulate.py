@@ -1,4 +1,4 @@
-"""`mill-console simulate FILE [--profile P] [--dialect D] [--json] [--trace OUT.csv] [--ff]`: run on the simulated mill."""
+"""`mill-console simulate FILE [--profile P] [--dialect D] [--work-offset X,Y,Z] [--json] [--trace OUT.csv] [--ff]`: run on the simulated mill."""
 
 from __future__ import annotations
 
@@ -6,13 +6,15 @@ import sys
 
 from console.commands.machine_files import add_tool_table_option, machine_data
 from console.commands.common import (EXIT_OK, EXIT_REFUSED, EXIT_USAGE, CliError, add_dialect_option,
-                                     add_json_option, add_profile_option, emit_json, guarded, profile_or_exit)
+                                     add_json_option, add_profile_option, add_work_offset_option, emit_json, guarded,
+                                     profile_or_exit, work_offsets)
 
 
 def add_arguments(parser) -> None:
     parser.add_argument("file", metavar="FILE", help="part program")
     add_profile_option(parser)
     add_dialect_option(parser)
+    add_work_offset_option(parser)
     add_json_option(parser)
     parser.add_argument("--trace", metavar="OUT.csv", default=None,
                         help="write one row per sample: t, reference and actual x/y/z, DAC x/y/z, contour error")
@@ -29,7 +31,8 @@ def run(args) -> int:
     start = default_start(profile)
     machine = machine_data(profile, args.tool_table)
     try:
-        program = decode_file(args.file, profile, args.dialect, start=start, machine=machine)
+        program = decode_file(args.file, profile, args.dialect, start=start, machine=machine,
+                              work_offsets=work_offsets(args))
     except OSError as exc:
         raise CliError(f"cannot read {args.file}: {exc.strerror or exc}", EXIT_USAGE) from None
     if program.errors:
@@ -68,4 +71,11 @@ def _print(result, profile) -> None:
         v, a = ref["max_axis_velocity"], ref["max_axis_acceleration"]
         out.write(f"reference            path deviation {ref['max_path_deviation']:.5f} {u}; "
                   f"max velocity x {v['x']:.1f} y {v['y']:.1f} z {v['z']:.1f} {u}/min; "
-                  f"max acceleration x {a['x']:.3g} y {a['y']:.3g} z {a['z']:.3g} {u}/s^2\n")
+                  f"max acceleration x {a['x']:.3g} y {a['y']:.3g} z {a['z']:.3g} {u}/s^2 (planned path)\n")
+        t = ref["max_takeup_acceleration"]
+        out.write(f"backlash take-up     max acceleration x {t['x']:.3g} y {t['y']:.3g} z {t['z']:.3g} {u}/s^2 "
+                  f"(the offset ramp, on top of the path)\n")
+        over = ref["limits_exceeded"]
+        out.write("axis limits          " + ("; ".join(
+            f"{e['axis']} {e['quantity']} {e['value']:.4g} over the profile's {e['limit']:.4g}" for e in over)
+            or "none exceeded (planned path)") + "\n")

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from console.offline.axis_limits import limits_exceeded
 from console.offline.contour import MOTION, _block_error, block_starts
 from console.offline.result import per_axis
 
@@ -55,10 +56,20 @@ def axis_acceleration(ref, hz: float, start) -> np.ndarray:
 
 
 def reference_figures(blocks, start, block_index, ref, path_ref, hz: float) -> dict:
-    """The simulate --json fields max_path_deviation, max_axis_velocity, max_axis_acceleration."""
+    """The simulate --json fields of the planned path and, apart, of the backlash take-up ramp.
+
+    max_axis_velocity/acceleration are the planned path's (path_ref): what the
+    planner's limits bound, comparable with the profile's. The motor-side
+    reference adds the backlash offset (ref - path_ref), ramped at the
+    profile's take-up rate after each reversal; its own peaks are
+    max_takeup_velocity/acceleration.
+    """
+    takeup = np.asarray(ref, dtype=float) - np.asarray(path_ref, dtype=float)
     return {"max_path_deviation": path_deviation(blocks, start, block_index, path_ref),
-            "max_axis_velocity": per_axis(axis_velocity_per_min(ref, hz)),
-            "max_axis_acceleration": per_axis(axis_acceleration(ref, hz, start))}
+            "max_axis_velocity": per_axis(axis_velocity_per_min(path_ref, hz)),
+            "max_axis_acceleration": per_axis(axis_acceleration(path_ref, hz, start)),
+            "max_takeup_velocity": per_axis(axis_velocity_per_min(takeup, hz)),
+            "max_takeup_acceleration": per_axis(axis_acceleration(takeup, hz, np.zeros(3)))}
 
 
 def program_tolerance(profile, blocks) -> float:
@@ -89,8 +100,9 @@ def planner_figures(profile, blocks, start, limit_samples: int = 5_000_000) -> d
     path = np.array(path).reshape(-1, 3)
     out = reference_figures(blocks, start, np.array(idx, dtype=np.int64), np.array(ref).reshape(-1, 3), path,
                             profile.sample_hz)
-    out["path_velocity"] = per_axis(axis_velocity_per_min(path, profile.sample_hz))
-    out["path_acceleration"] = per_axis(axis_acceleration(path, profile.sample_hz, start))
+    out["path_velocity"] = out["max_axis_velocity"]          # the planned path's (older name, kept)
+    out["path_acceleration"] = out["max_axis_acceleration"]
+    out["limits_exceeded"] = limits_exceeded(profile, out["max_axis_velocity"], out["max_axis_acceleration"])
     out["tolerance"] = program_tolerance(profile, blocks)
     out["samples"] = planner.samples
     return out

@@ -15,6 +15,7 @@ import time
 import numpy as np
 
 from console.cards.sim import SimCard
+from console.offline.axis_limits import limits_exceeded
 from console.offline.contour import contour_errors
 from console.offline.reference import reference_figures
 from console.offline.result import SimResult, Trace, per_axis
@@ -72,6 +73,8 @@ def simulate(profile, blocks, *, start=None, ff=False, trace=False, dialect=None
     result.reference = reference_figures(blocks, start, np.array([r[12] for r in moving], dtype=np.int64),
                                          np.array([r[0:3] for r in moving]).reshape(-1, 3),
                                          np.array([r[-3:] for r in moving]).reshape(-1, 3), profile.sample_hz)
+    ref = result.reference
+    ref["limits_exceeded"] = limits_exceeded(profile, ref["max_axis_velocity"], ref["max_axis_acceleration"])
     planned_s = (len(rec) if planned is None else planned) * profile.period_s
     result.estimated_time_s = _estimate(profile, blocks, start, planned_s, dialect) if estimate else planned_s
     return result

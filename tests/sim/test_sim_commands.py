@@ -18,7 +18,8 @@ def test_simulate_json_and_trace(tmp_path, capsys):
     js = json.loads(capsys.readouterr().out)
     assert list(js) == ["ok", "samples", "sim_time_s", "wall_time_s", "estimated_time_s", "max_following_error",
                         "max_contour_error", "rms_contour_error", "final_position_error", "units",
-                        "max_path_deviation", "max_axis_velocity", "max_axis_acceleration"]
+                        "max_path_deviation", "max_axis_velocity", "max_axis_acceleration",
+                        "max_takeup_velocity", "max_takeup_acceleration", "limits_exceeded"]
     assert js["ok"] and js["units"] == "inch"
     # the planner compensates the profile's backlash; the table ends off by what the profile has wrong
     lc30a = load_profile("lc30a")

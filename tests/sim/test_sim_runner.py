@@ -63,7 +63,8 @@ def test_json_shape(lc30a):
     assert list(js) == ["ok", "samples", "sim_time_s", "wall_time_s", "estimated_time_s",
                         "max_following_error", "max_contour_error", "rms_contour_error",
                         "final_position_error", "units", "max_path_deviation", "max_axis_velocity",
-                        "max_axis_acceleration"]
+                        "max_axis_acceleration",
+                        "max_takeup_velocity", "max_takeup_acceleration", "limits_exceeded"]
     assert set(js["max_following_error"]) == {"x", "y", "z"} and js["units"] == "inch"
     assert js["max_axis_velocity"]["x"] == js["max_axis_velocity"]["y"] > 0    # a 45-degree move
     assert js["ok"] is True and js["samples"] == res.trace.t_s.size

@@ -26,7 +26,10 @@ from console.profile.loader import resolve_profile_path
 NC = (Path(__file__).resolve().parents[3] / "shared" / "corpus" / "linuxcnc" / "tests" / "trajectory-planner"
       / "circular-arcs" / "nc_files")
 PROFILE = "bench-mill-mm"
-MAX_BYTES = 3_000          # chosen: keeps the whole run near 30 s CPU on this machine (the sample loop is Python)
+MAX_BYTES = 3_000          # chosen: with LARGER, about 35 s CPU on this machine (the sample loop is Python)
+# larger programs the motion corpus check holds (G64 Q merges, arc-to-arc kinks) and a tight tolerance
+LARGER = ("performance/Cereal.ngc", "performance/line-contouring-xz.ngc", "XYtests/51MeanderAve.ngc",
+          "performance/tight-corner-tolerance.ngc")
 
 
 WIDE_MM = 1000.0            # chosen: every accepted program of the corpus fits in +-1 m about machine zero
@@ -69,11 +72,11 @@ def simulate_json(path, profile_path, capsys, extra=()) -> dict:
 
 
 def corpus_programs(profile, start):
-    """(name, path, tolerance) of every small program the decoder accepts, and the refused ones with why."""
+    """(name, path, tolerance) of every small (or LARGER) program the decoder accepts, and the refused ones with why."""
     chosen, refused = [], []
     for path in sorted(NC.rglob("*.ngc")):
         name = str(path.relative_to(NC))
-        if path.stat().st_size > MAX_BYTES:
+        if path.stat().st_size > MAX_BYTES and name not in LARGER:
             continue
         prog = decode_file(path, profile, start=start)
         if prog.errors:
@@ -111,7 +114,7 @@ def test_corpus_simulates_within_its_tolerance_and_the_axis_limits(capsys, tmp_p
               f"{'takeup a':>8s} {'sim s':>8s}  simulate")
         print("\n".join(rows))
         print(f"{len(programs)} simulated (bench-mill-mm with +-{WIDE_MM:g} mm travel, files up to {MAX_BYTES} "
-              f"bytes), {len(bad)} failing, {len(refused)} refused by the decoder, "
+              f"bytes and {len(LARGER)} larger), {len(bad)} failing, {len(refused)} refused by the decoder, "
               f"{time.process_time() - cpu0:.1f} s CPU")
         print("\n".join(f"  refused: {line}" for line in refused))
     assert not bad, "\n".join(bad)

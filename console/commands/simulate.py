@@ -66,16 +66,24 @@ def _print(result, profile) -> None:
     out.write(f"contour error        max {result.max_contour_error:.5f}  rms {result.rms_contour_error:.5f} {u} "
               f"(true table position)\n")
     out.write(f"final position error x {fp['x']:+.5f}  y {fp['y']:+.5f}  z {fp['z']:+.5f} {u} (dial gauge)\n")
-    ref = result.reference
-    if ref:
-        v, a = ref["max_axis_velocity"], ref["max_axis_acceleration"]
-        out.write(f"reference            path deviation {ref['max_path_deviation']:.5f} {u}; "
-                  f"max velocity x {v['x']:.1f} y {v['y']:.1f} z {v['z']:.1f} {u}/min; "
-                  f"max acceleration x {a['x']:.3g} y {a['y']:.3g} z {a['z']:.3g} {u}/s^2 (planned path)\n")
-        t = ref["max_takeup_acceleration"]
-        out.write(f"backlash take-up     max acceleration x {t['x']:.3g} y {t['y']:.3g} z {t['z']:.3g} {u}/s^2 "
-                  f"(the offset ramp, on top of the path)\n")
-        over = ref["limits_exceeded"]
-        out.write("axis limits          " + ("; ".join(
-            f"{e['axis']} {e['quantity']} {e['value']:.4g} over the profile's {e['limit']:.4g}" for e in over)
-            or "none exceeded (planned path)") + "\n")
+    if result.reference:
+        _print_reference(out, result.reference, u)
+
+
+def _print_reference(out, ref: dict, u: str) -> None:
+    """The planned path's figures, the backlash compensation's apart, and the limits it went over."""
+    v, a = ref["max_axis_velocity"], ref["max_axis_acceleration"]
+    out.write(f"reference            path deviation {ref['max_path_deviation']:.5f} {u}; "
+              f"max velocity x {v['x']:.1f} y {v['y']:.1f} z {v['z']:.1f} {u}/min; "
+              f"max acceleration x {a['x']:.3g} y {a['y']:.3g} z {a['z']:.3g} {u}/s^2 (planned path)\n")
+    t = ref["max_takeup_acceleration"]
+    out.write(f"backlash take-up     max acceleration x {t['x']:.3g} y {t['y']:.3g} z {t['z']:.3g} {u}/s^2 "
+              f"(the compensation's own, on top of the path)\n")
+    over = ref["limits_exceeded"]
+    out.write("axis limits          " + ("; ".join(
+        f"{e['axis']} {e['quantity']} {e['value']:.4g} over the profile's {e['limit']:.4g} {_unit(e, u)}"
+        for e in over) or "none exceeded (planned path)") + "\n")
+
+
+def _unit(entry, u: str) -> str:
+    return f"{u}/min" if entry["quantity"] == "velocity" else f"{u}/s^2"

@@ -54,7 +54,7 @@ class SimResult:
     final_position_error: dict[str, float]
     units: str
     problems: list[str] = field(default_factory=list)   # why ok is False (not in the JSON object)
-    reference: dict = field(default_factory=dict)       # max_path_deviation, max_axis_velocity/acceleration
+    reference: dict = field(default_factory=dict)       # max_path_deviation, axis/takeup figures, limits_exceeded
     trace: Trace | None = None
 
     def to_json(self) -> dict:

@@ -54,3 +54,19 @@ def test_limits_exceeded_names_the_axis_over_its_limit():
     assert over[0]["value"] == js["max_axis_acceleration"]["x"] > 400.0
     # the same move blended (G64) keeps the axis limit
     assert _sim(prof, "G21 G90 G64\nG1 X110 F3000\nM2\n").to_json()["limits_exceeded"] == []
+
+
+def test_the_text_output_names_the_limit_exceeded(tmp_path, capsys):
+    from console.cli import build_parser
+    from console.commands import simulate as simulate_command
+    from console.profile.loader import resolve_profile_path
+    text = resolve_profile_path("bench-mill-mm").read_text(encoding="utf-8")
+    text = text.replace('path_mode = "G64"', 'path_mode = "G61.1"')
+    text = text.replace("max_accel_per_s2 = 500.0", "max_accel_per_s2 = 400.0")
+    (tmp_path / "x400.toml").write_text(text, encoding="utf-8")
+    (tmp_path / "x.ngc").write_text("G21 G90\nG1 X110 F3000\nM2\n")
+    args = build_parser(only="simulate").parse_args(["simulate", str(tmp_path / "x.ngc"), "--profile",
+                                                     str(tmp_path / "x400.toml")])
+    simulate_command.run(args)
+    lines = [line for line in capsys.readouterr().out.splitlines() if line.startswith("axis limits")]
+    assert lines == ["axis limits          x acceleration 500 over the profile's 400 mm/s^2"]

@@ -5,9 +5,12 @@ bench-mill-mm widened to +-1 m of travel (a profile written in the test's
 tmp dir; its [sim] plant is bench-mill-mm's, not the nominal one): the mill
 stays clear of its limit switches and trips no following error, the planned
 path exceeds no axis limit of the profile (limits_exceeded is empty), and it
-stays within the program's own G64 P (+ Q). `pytest -s` prints the table.
+stays within the program's own G64 P (+ Q). The quick-tests also run on
+bench-mill-mm itself, placed with --work-offset from verify's extents.
+`pytest -s` prints the tables.
 """
 
+import contextlib
 import json
 import time
 from pathlib import Path
@@ -17,6 +20,7 @@ import pytest
 from console.cli import build_parser
 from console.commands import simulate as simulate_command
 from console.gcode import decode_file
+from console.gcode.verify import verify_program
 from console.offline.axis_limits import axis_acceleration_limits, axis_velocity_limits
 from console.offline.reference import program_tolerance
 from console.offline.runner import default_start
@@ -61,6 +65,11 @@ def wide_profile(tmp_path) -> Path:
     return path
 
 
+def shown(request, capsys):
+    """Print past capsys when pytest runs with -s (the per-program table); otherwise into the captured output."""
+    return capsys.disabled() if request.config.getoption("capture") == "no" else contextlib.nullcontext()
+
+
 def simulate_json(path, profile_path, capsys, extra=()) -> dict:
     """`mill-console simulate PATH --profile PROFILE --json [extra]`, in this process; its stderr as "stderr"."""
     args = build_parser(only="simulate").parse_args(
@@ -86,7 +95,7 @@ def corpus_programs(profile, start):
     return chosen, refused
 
 
-def test_corpus_simulates_within_its_tolerance_and_the_axis_limits(capsys, tmp_path):
+def test_corpus_simulates_within_its_tolerance_and_the_axis_limits(capsys, tmp_path, request):
     if not NC.is_dir():
         pytest.skip(f"corpus not here: {NC}")
     profile_path = wide_profile(tmp_path)
@@ -109,7 +118,7 @@ def test_corpus_simulates_within_its_tolerance_and_the_axis_limits(capsys, tmp_p
         if not fine:
             bad.append(f"{name}: ok={got['ok']} ({got['stderr']}) deviation {dev:.5f} vs P+Q {tol:.5f}, "
                        f"limits_exceeded {got['limits_exceeded']}, acceleration {got['max_axis_acceleration']}")
-    with capsys.disabled():
+    with shown(request, capsys):
         print(f"\n{'program':48s} {'P + Q':>6s} {'deviation':>9s} {'vel/lim':>7s} {'acc/lim':>7s} "
               f"{'takeup a':>8s} {'sim s':>8s}  simulate")
         print("\n".join(rows))
@@ -117,4 +126,47 @@ def test_corpus_simulates_within_its_tolerance_and_the_axis_limits(capsys, tmp_p
               f"bytes and {len(LARGER)} larger), {len(bad)} failing, {len(refused)} refused by the decoder, "
               f"{time.process_time() - cpu0:.1f} s CPU")
         print("\n".join(f"  refused: {line}" for line in refused))
+    assert not bad, "\n".join(bad)
+
+
+def verify_offset(path, profile):
+    """The G54 offset a user reads off `verify`: the soft limits' middle minus the extents' middle; None if no fit."""
+    report = verify_program(path, profile, estimate=False)
+    if report.program.errors:
+        return None
+    offset = tuple(0.5 * (profile.axes[a].soft_min + profile.axes[a].soft_max)
+                   - 0.5 * (report.extents_min[i] + report.extents_max[i]) for i, a in enumerate(AXES))
+    placed = verify_program(path, profile, estimate=False, work_offsets=[offset])
+    return offset if placed.within_soft_limits else None   # G55.., G10 L2, G53 moves: one G54 offset cannot
+
+
+def test_quick_tests_simulate_on_the_bench_mill_placed_by_work_offset(capsys, request):
+    """The user's way on the real profile: `simulate FILE --profile bench-mill-mm --work-offset X,Y,Z`."""
+    if not NC.is_dir():
+        pytest.skip(f"corpus not here: {NC}")
+    profile = load_profile(PROFILE)
+    rows, bad, left = [], [], []
+    cpu0 = time.process_time()
+    for path in sorted((NC / "quick-tests").glob("*.ngc")):
+        if path.stat().st_size > MAX_BYTES:
+            continue
+        offset = verify_offset(path, profile)
+        if offset is None:
+            left.append(path.name)
+            continue
+        tol = program_tolerance(profile, decode_file(path, profile, work_offsets=[offset]).blocks)
+        got = simulate_json(path, PROFILE, capsys, ["--work-offset", ",".join(f"{v:.4f}" for v in offset)])
+        fine = got["ok"] and not got["limits_exceeded"] and got["max_path_deviation"] <= tol + 1e-9
+        rows.append(f"{path.name:40s} {','.join(f'{v:.1f}' for v in offset):>20s} {tol:6.3f} "
+                    f"{got['max_path_deviation']:9.5f} {len(got['limits_exceeded']):4d}  {'fine' if fine else 'FAILS'}")
+        if not fine:
+            bad.append(f"{path.name}: ok={got['ok']} ({got['stderr']}), deviation {got['max_path_deviation']:.5f} "
+                       f"vs {tol:.5f}, limits_exceeded {got['limits_exceeded']}")
+    with shown(request, capsys):
+        print(f"\n{'quick-tests program':40s} {'--work-offset':>20s} {'P + Q':>6s} {'deviation':>9s} {'over':>4s}")
+        print("\n".join(rows))
+        print(f"{len(rows)} simulated on {PROFILE} with --work-offset from verify's extents, {len(bad)} failing, "
+              f"{len(left)} not placeable by one G54 offset ({', '.join(left)}), "
+              f"{time.process_time() - cpu0:.1f} s CPU")
+    assert rows, "no quick-tests program could be placed"
     assert not bad, "\n".join(bad)

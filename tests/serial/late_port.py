@@ -70,7 +70,7 @@ class LatePort:
         return counts
 
     # --- the Port interface ---
-    def open(self) -> None:
+    def open(self, name_holder: bool = True) -> None:
         self.is_open = True
 
     def close(self) -> None:

@@ -170,3 +170,28 @@ def test_every_sample_of_the_soak_list_sends_one_cyclic_frame_a_card_reset_inclu
         assert len(per_sample) > 1000 and set(per_sample) == {1}
     finally:
         client.close()
+
+
+def test_a_reconnect_to_a_busy_port_does_not_scan_proc_for_its_holder(emulator_factory, profile, cards,
+                                                                       monkeypatch):
+    """Naming who holds a device reads /proc (~20 ms): fine for open() before the loop, not in a sample."""
+    import fcntl
+    import os
+
+    from console.cards.serial import port as port_module
+    scans = []
+    monkeypatch.setattr(port_module, "holder_text", lambda path: scans.append(path) or "someone")
+    _, path = emulator_factory()
+    card = SerialCard(path, profile, watchdog_s=2.0)
+    card.open()
+    cards.append(card)
+    card._lose("the test pulled the cable")
+    card.port.close()
+    fd = os.open(path, os.O_RDWR | os.O_NOCTTY | os.O_NONBLOCK)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)     # another console took the device meanwhile
+        card.start_clear_faults()
+        ok, reason = card.clear_faults_result()
+        assert not ok and "port busy" in reason and scans == []
+    finally:
+        os.close(fd)

@@ -65,7 +65,8 @@ class Port:
         self._serial = None
         self._fd: int | None = None
 
-    def open(self) -> None:
+    def open(self, name_holder: bool = True) -> None:
+        """name_holder: a busy device's error names who holds it (reads /proc: ~20 ms, not in the loop)."""
         device = "://" not in self.path
         try:
             # serial_for_url takes plain device paths as well as socket://, loop://, rfc2217://.
@@ -77,7 +78,8 @@ class Port:
             self._serial.reset_input_buffer()          # stale frames from before we opened
         except (serial.SerialException, OSError, ValueError) as exc:
             if device and _lock_refused(exc):
-                raise PortBusy(f"cannot open {self.path}: port busy ({holder_text(self.path)})") from None
+                who = f" ({holder_text(self.path)})" if name_holder else ""
+                raise PortBusy(f"cannot open {self.path}: port busy{who}") from None
             raise LinkLost(f"cannot open {self.path}: {exc}") from None
         _no_delay(self._serial)
         try:

@@ -86,7 +86,7 @@ def handshake(card):
 def reconnect(card):
     """Close and reopen the port, then the whole handshake (after a lost link)."""
     card.port.close()
-    card.port.open()
+    card.port.open(name_holder=False)   # inside the loop: not the /proc scan for who holds a busy port
     card._awaiting, card._replies = None, {}
     yield from handshake(card)
 

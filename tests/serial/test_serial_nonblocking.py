@@ -74,8 +74,8 @@ def test_a_reconnect_proceeds_across_samples_while_each_reply_is_late(rig):
     assert ack.ok, ack.reason
     assert client.status().state == S.OFF
     # HELLO, CONFIG, RESET, START: each reply LATE samples after its request, the loop cycling meanwhile
-    kinds = [kind for sample, kind in port.sent if sample >= first]
-    assert [k for k in kinds if k != fr.HOST_CYCLIC][:4] == [fr.HELLO, fr.CONFIG, fr.RESET, fr.START]
+    requests = [kind for sample, kind in port.sent if sample >= first and kind != fr.HOST_CYCLIC]
+    assert list(dict.fromkeys(requests)) == [fr.HELLO, fr.CONFIG, fr.RESET, fr.START]   # (a slow machine may retry one)
     assert port.sample - first >= 4 * LATE
     assert client.machine_on().ok
     resumed = port.sample

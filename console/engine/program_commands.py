@@ -26,7 +26,7 @@ def program_begin(eng, program_name, total, tools=None):
     except (TypeError, ValueError):
         raise Refused("tools must map tool numbers to comments") from None
     eng.program = ProgramBuffer(str(program_name), total, names)
-    eng.program.boxes = ProgramBoxes(total, eng.ref)    # measured chunk by chunk as they come
+    eng.program.boxes = ProgramBoxes(eng.ref)           # measured chunk by chunk as they come
     eng.touch_text()
 
 

@@ -67,7 +67,7 @@ def check_run_limits(blocks: np.ndarray, first: int, boxes, profile, start) -> N
     j = boxes.first_move_at_or_after(first)
     if j >= boxes.moves:
         return
-    row = int(boxes.rows[j])
+    row = boxes.move_row(j)
     head = geometry(blocks[row:row + 1], start)
     check_boxes(head.lo, head.hi, head.line, profile, start)
     boxes.check_from(j + 1, profile, start)

@@ -32,7 +32,7 @@ def _zigzag(n: int, z: float = -0.1) -> list[Block]:
 
 
 def _measured(blocks, start):
-    boxes = ProgramBoxes(len(blocks), start)
+    boxes = ProgramBoxes(start)
     for a in range(0, len(blocks), CHUNK_BLOCKS):
         boxes.add(blocks[a:a + CHUNK_BLOCKS])
     return boxes
@@ -42,11 +42,14 @@ def test_chunk_by_chunk_boxes_equal_the_whole_programs():
     blocks = blocks_to_array(_zigzag(1000) + [Block(Kind.END, 99999)])
     start = (0.1, 0.2, -0.05)
     boxes, whole = _measured(blocks, start), geometry(blocks, start)
-    n = boxes.moves
-    assert n == len(whole.lo) > 4 * CHUNK_BLOCKS // 2
-    assert np.array_equal(boxes.lo[:n], whole.lo) and np.array_equal(boxes.hi[:n], whole.hi)
-    assert np.array_equal(boxes.line[:n], whole.line)
-    assert np.array_equal(boxes.rows[:n], np.flatnonzero(blocks["kind"] <= Kind.ARC))
+    lo, hi, line, rows = boxes.arrays()
+    assert boxes.moves == len(whole.lo) > 4 * CHUNK_BLOCKS // 2
+    assert np.array_equal(lo, whole.lo) and np.array_equal(hi, whole.hi) and np.array_equal(line, whole.line)
+    assert np.array_equal(rows, np.flatnonzero(blocks["kind"] <= Kind.ARC))
+    for block in (0, 1, 257, 600, len(blocks) - 1, len(blocks)):      # block -> its move and back
+        j = boxes.first_move_at_or_after(block)
+        assert j == int(np.searchsorted(rows, block))
+        assert j == boxes.moves or boxes.move_row(j) == rows[j]
 
 
 @pytest.mark.parametrize("bad_at", [5, 300, 900])

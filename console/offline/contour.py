@@ -75,10 +75,7 @@ def contour_errors(blocks: np.ndarray, start, block_index: np.ndarray, points: n
         return out
     starts = block_starts(blocks, start) if len(blocks) else np.zeros((0, 3))
     prev = _previous_motion(blocks)
-    order = np.argsort(block_index, kind="stable")
-    bounds = np.flatnonzero(np.diff(block_index[order])) + 1
-    for group in np.split(order, bounds):
-        k = int(block_index[group[0]])
+    for k, group in block_groups(block_index):
         pts = points[group]
         err = _block_error(blocks, starts, start, k, pts)
         if 0 <= k < len(blocks) and prev[k] >= 0:
@@ -91,6 +88,14 @@ def contour_errors(blocks: np.ndarray, start, block_index: np.ndarray, points: n
 
 
 FEED = (int(Kind.LINE), int(Kind.ARC))
+
+
+def block_groups(block_index: np.ndarray):
+    """(block, sample indices) for each block the samples visit: one sort, not a mask over every sample per block."""
+    order = np.argsort(block_index, kind="stable")
+    bounds = np.flatnonzero(np.diff(block_index[order])) + 1
+    for group in np.split(order, bounds):
+        yield int(block_index[group[0]]), group
 
 
 def _previous_motion(blocks) -> np.ndarray:

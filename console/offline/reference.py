@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from console.offline.axis_limits import limits_exceeded
-from console.offline.contour import MOTION, _block_error, block_starts
+from console.offline.contour import MOTION, _block_error, block_groups, block_starts
 from console.offline.result import per_axis
 
 
@@ -20,9 +20,9 @@ def path_deviation(blocks, start, block_index, path_ref) -> float:
     starts = block_starts(blocks, start) if len(blocks) else np.zeros((0, 3))
     prev = _previous_real_move(blocks, starts)
     worst = 0.0
-    for k in np.unique(block_index):
-        pts = path_ref[block_index == k]
-        err = np.abs(_block_error(blocks, starts, start, int(k), pts))
+    for k, group in block_groups(block_index):
+        pts = path_ref[group]
+        err = np.abs(_block_error(blocks, starts, start, k, pts))
         if 0 <= k < len(blocks) and prev[k] >= 0:
             err = np.minimum(err, np.abs(_block_error(blocks, starts, start, int(prev[k]), pts)))
         worst = max(worst, float(err.max()))

@@ -116,7 +116,7 @@ class EngineShm:
     def publish_engine(self, eng, text: bytes | None) -> tuple:
         """publish() straight from the engine's numbers: one struct.pack_into under the seqlock.
 
-        Returns the values published (status_layout.values).
+        Returns the values published up to the frame gaps (status_layout.head_values).
         """
         words = self._words
         n = words[HEAD] + 1

@@ -44,7 +44,7 @@ def values(eng) -> tuple:
 
 
 def head_values(eng) -> tuple:
-    """values() up to the frame gaps (the vector's last GAP_FIELDS, a tuple rebuilt only when one changes).
+    """values() up to the frame gaps (the vector from GAPS_FIRST on: a tuple rebuilt only when one changes).
 
     One tuple display, the 3-vectors spliced in whole (one list extend each, cheaper than three
     subscripts): the status publish builds it every sample.

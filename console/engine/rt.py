@@ -84,7 +84,7 @@ def _set_timer_slack_ns(ns: int) -> None:
         pass
 
 
-MCL_CURRENT, MCL_FUTURE = 1, 2
+MCL_CURRENT, MCL_FUTURE, MCL_ONFAULT = 1, 2, 4
 
 
 def lock_memory() -> str:
@@ -98,7 +98,10 @@ def lock_memory() -> str:
         soft, _hard = resource.getrlimit(resource.RLIMIT_MEMLOCK)
         uncapped = os.geteuid() == 0 or soft == resource.RLIM_INFINITY
         libc = ctypes.CDLL(None, use_errno=True)
-        if libc.mlockall(MCL_CURRENT | MCL_FUTURE if uncapped else MCL_CURRENT) != 0:
+        # Future pages locked as they fault in (MCL_ONFAULT), not at allocation: with MCL_FUTURE alone a
+        # program's block array was faulted in whole inside one command (200,000 blocks: 23.5 ms, issue 20).
+        if libc.mlockall(MCL_CURRENT) != 0 or (uncapped and libc.mlockall(MCL_FUTURE | MCL_ONFAULT) != 0
+                                                and libc.mlockall(MCL_CURRENT | MCL_FUTURE) != 0):
             err = ctypes.get_errno()
             limit = "unlimited" if soft == resource.RLIM_INFINITY else f"{soft // 1024} KiB"
             return f"mlockall not permitted ({os.strerror(err)}; RLIMIT_MEMLOCK {limit})"

@@ -159,10 +159,11 @@ def test_the_idle_collector_runs_only_with_slack_and_only_when_there_is_garbage(
 
 class _FakeLibc:
     def __init__(self, result, errno=0):
-        self.result, self.errno, self.flags = result, errno, None
+        self.result, self.errno, self.flags, self.calls = result, errno, None, []
 
     def mlockall(self, flags):
         self.flags = flags
+        self.calls.append(flags)
         return self.result
 
 
@@ -175,7 +176,8 @@ def test_memory_locked_when_permitted_and_the_reason_when_not(monkeypatch):
     libc = _FakeLibc(0)
     monkeypatch.setattr(ctypes, "CDLL", lambda *a, **k: libc)
     monkeypatch.setattr(os, "geteuid", lambda: 0)
-    assert rt.lock_memory() == "" and libc.flags == rt.MCL_CURRENT | rt.MCL_FUTURE
+    # the present pages now, the future ones as they fault in (not a whole allocation at once)
+    assert rt.lock_memory() == "" and libc.calls == [rt.MCL_CURRENT, rt.MCL_FUTURE | rt.MCL_ONFAULT]
     libc.result = -1
     monkeypatch.setattr(ctypes, "get_errno", lambda: errno.EPERM)
     reason = rt.lock_memory()

@@ -56,12 +56,12 @@ def axis_acceleration(ref, hz: float, start) -> np.ndarray:
 
 
 def reference_figures(blocks, start, block_index, ref, path_ref, hz: float) -> dict:
-    """The simulate --json fields of the planned path and, apart, of the backlash take-up ramp.
+    """The simulate --json fields of the planned path and, apart, of the backlash compensation.
 
     max_axis_velocity/acceleration are the planned path's (path_ref): what the
     planner's limits bound, comparable with the profile's. The motor-side
-    reference adds the backlash offset (ref - path_ref), ramped at the
-    profile's take-up rate after each reversal; its own peaks are
+    reference adds the backlash compensation (ref - path_ref: the offset
+    ramp after each reversal, or takeup moves); its own peaks are
     max_takeup_velocity/acceleration.
     """
     takeup = np.asarray(ref, dtype=float) - np.asarray(path_ref, dtype=float)

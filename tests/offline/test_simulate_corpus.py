@@ -70,6 +70,11 @@ def shown(request, capsys):
     return capsys.disabled() if request.config.getoption("capture") == "no" else contextlib.nullcontext()
 
 
+def failure(name, got, tol) -> str:
+    return (f"{name}: ok={got['ok']} ({got['stderr']}), deviation {got['max_path_deviation']:.5f} vs P+Q {tol:.5f}, "
+            f"limits_exceeded {got['limits_exceeded']}, acceleration {got['max_axis_acceleration']}")
+
+
 def simulate_json(path, profile_path, capsys, extra=()) -> dict:
     """`mill-console simulate PATH --profile PROFILE --json [extra]`, in this process; its stderr as "stderr"."""
     args = build_parser(only="simulate").parse_args(
@@ -116,12 +121,11 @@ def test_corpus_simulates_within_its_tolerance_and_the_axis_limits(capsys, tmp_p
         rows.append(f"{name:48s} {tol:6.3f} {dev:9.5f} {v:7.3f} {acc:7.3f} {takeup:8.1f} {got['sim_time_s']:8.2f} "
                     f"{'ok' if got['ok'] else 'NOT OK'}  {'fine' if fine else 'FAILS'}")
         if not fine:
-            bad.append(f"{name}: ok={got['ok']} ({got['stderr']}) deviation {dev:.5f} vs P+Q {tol:.5f}, "
-                       f"limits_exceeded {got['limits_exceeded']}, acceleration {got['max_axis_acceleration']}")
-    with shown(request, capsys):
-        print(f"\n{'program':48s} {'P + Q':>6s} {'deviation':>9s} {'vel/lim':>7s} {'acc/lim':>7s} "
+            bad.append(failure(name, got, tol))
+    header = (f"{'program':48s} {'P + Q':>6s} {'deviation':>9s} {'vel/lim':>7s} {'acc/lim':>7s} "
               f"{'takeup a':>8s} {'sim s':>8s}  simulate")
-        print("\n".join(rows))
+    with shown(request, capsys):
+        print("\n" + header, *rows, sep="\n")
         print(f"{len(programs)} simulated (bench-mill-mm with +-{WIDE_MM:g} mm travel, files up to {MAX_BYTES} "
               f"bytes and {len(LARGER)} larger), {len(bad)} failing, {len(refused)} refused by the decoder, "
               f"{time.process_time() - cpu0:.1f} s CPU")
@@ -160,11 +164,10 @@ def test_quick_tests_simulate_on_the_bench_mill_placed_by_work_offset(capsys, re
         rows.append(f"{path.name:40s} {','.join(f'{v:.1f}' for v in offset):>20s} {tol:6.3f} "
                     f"{got['max_path_deviation']:9.5f} {len(got['limits_exceeded']):4d}  {'fine' if fine else 'FAILS'}")
         if not fine:
-            bad.append(f"{path.name}: ok={got['ok']} ({got['stderr']}), deviation {got['max_path_deviation']:.5f} "
-                       f"vs {tol:.5f}, limits_exceeded {got['limits_exceeded']}")
+            bad.append(failure(path.name, got, tol))
+    header = f"{'quick-tests program':40s} {'--work-offset':>20s} {'P + Q':>6s} {'deviation':>9s} {'over':>4s}"
     with shown(request, capsys):
-        print(f"\n{'quick-tests program':40s} {'--work-offset':>20s} {'P + Q':>6s} {'deviation':>9s} {'over':>4s}")
-        print("\n".join(rows))
+        print("\n" + header, *rows, sep="\n")
         print(f"{len(rows)} simulated on {PROFILE} with --work-offset from verify's extents, {len(bad)} failing, "
               f"{len(left)} not placeable by one G54 offset ({', '.join(left)}), "
               f"{time.process_time() - cpu0:.1f} s CPU")

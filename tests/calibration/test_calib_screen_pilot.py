@@ -51,6 +51,14 @@ async def _until(pilot, predicate, polls=6000):       # up to ~60 s on a loaded 
     raise AssertionError("timed out waiting for the wizard")
 
 
+async def _measure_z_backlash(pilot, screen):
+    """Backlash on Z, its measuring step confirmed and run to the wait before step 2: the wizard."""
+    await pilot.press("z", "enter", "enter")
+    w = screen.wizard
+    await _until(pilot, lambda: w.state == "waiting" and w.index == 1)
+    return w
+
+
 async def test_backlash_wizard_walks_to_a_saved_profile(setup):
     path, profile, client = setup
     original = path.read_bytes()
@@ -205,9 +213,7 @@ async def test_results_named_progress_live_and_cleared_for_the_next_wizard(setup
     app = Host(client, profile, WatchedScreen)
     async with app.run_test(size=(160, 48)) as pilot:
         screen = app.screen
-        await pilot.press("z", "enter", "enter")        # backlash on Z, confirm the measuring step
-        w = screen.wizard
-        await _until(pilot, lambda: w.state == "waiting" and w.index == 1)
+        w = await _measure_z_backlash(pilot, screen)
         running = [text for state, index, text in screen.live_seen if state == "running" and index == 0]
         # every tick of step 1 showed what it was doing; the reversals are the step's longest part
         assert running and all(text.strip() and "engine time" in text for text in running), screen.live_seen
@@ -249,9 +255,7 @@ async def test_results_and_their_values_fit_on_an_80x24_screen(setup):
     app = Host(client, profile, WatchedScreen)
     async with app.run_test(size=(80, 24)) as pilot:
         screen = app.screen
-        await pilot.press("z", "enter", "enter")        # backlash on Z, confirm the measuring step
-        w = screen.wizard
-        await _until(pilot, lambda: w.state == "waiting" and w.index == 1)
+        w = await _measure_z_backlash(pilot, screen)
         await pilot.pause()
         table = screen.query_one("#cal-results")
         assert table.row_count

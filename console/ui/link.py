@@ -18,6 +18,10 @@ import numpy as np
 
 from console.engine.api import TRACE_DTYPE, Ack, Event, Status
 
+# The following-error plot's refresh: 8 Hz, a little under AXIS's 10 Hz display cycle. At 15 Hz the
+# plot was a quarter of the UI's CPU at 160x48 (bench ui: 26-40% of a core; 20-24% at 8 Hz).
+TRACE_HZ = 8.0
+
 
 @dataclass(frozen=True)
 class Snapshot:
@@ -109,7 +113,7 @@ class SyncLink(_BaseLink):
 class ThreadLink(_BaseLink):
     """One engine thread: runs queued commands, drives a virtual clock, reads status at poll_hz."""
 
-    def __init__(self, client, *, virtual: bool, poll_hz: float = 50.0, trace_hz: float = 15.0,
+    def __init__(self, client, *, virtual: bool, poll_hz: float = 50.0, trace_hz: float = TRACE_HZ,
                  trace_s: float = 5.0):
         super().__init__(client, trace_s=trace_s)
         self.virtual = virtual

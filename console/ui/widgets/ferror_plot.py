@@ -29,7 +29,7 @@ def contour_error(trace: np.ndarray, err: np.ndarray | None = None) -> np.ndarra
 
 
 class FerrorPlot(CanvasWidget):
-    """Redrawn from the engine's trace buffer whenever a new trace arrives (>= 10 Hz)."""
+    """Redrawn from the engine's trace buffer whenever a new trace arrives (link.TRACE_HZ, 8 Hz)."""
 
     def __init__(self, ferror_limit: float, window_s: float = 5.0, **kwargs):
         super().__init__(**kwargs)

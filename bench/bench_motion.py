@@ -11,6 +11,7 @@ import numpy as np
 
 from console.gcode.canon import Block, Kind, Plane, blocks_to_array
 from console.motion import Planner, estimate_time_s
+from console.motion.breakdown import breakdown
 from console.motion.chord import profile_chord_bound
 from console.motion.estimate import count_samples
 from console.motion.lower_bound import corner_bound_s, lower_bound_s
@@ -135,6 +136,7 @@ def stellabee(quick: bool) -> None:
     c_run = time.process_time() - t0
     print(f"  G64 P{prof.path_tolerance:g} planner  {t_run:7.1f} s: the estimate is {100 * (t_blend / t_run - 1):+.2f}% "
           f"off ({c_run:.1f} s CPU)")
+    time_breakdown(prof, blocks, start, bound)
     for q in (0.02, 0.05, 0.1):             # G64 Q: LinuxCNC's naive-CAM merge (the profile's Q is 0)
         qprof = dataclasses.replace(prof, naive_cam_tolerance=q)
         t_q = estimate_time_s(qprof, blocks, start)
@@ -142,6 +144,31 @@ def stellabee(quick: bool) -> None:
         print(f"  G64 P{prof.path_tolerance:g} Q{q:g} estimate {t_q:7.1f} s = {t_q / bound:5.2f}x the bound "
               f"(corner-aware bound within P + Q {c_q:.1f} s: below the issue's bound, as a path that may "
               f"cut each corner by P + Q is shorter than the programmed one)")
+
+
+def time_breakdown(prof, blocks, start, bound: float) -> None:
+    """Where the G64 time goes (motion/breakdown.py): the planner, its margins, the optimum of its pieces, the caps."""
+    t0 = time.process_time()
+    b = breakdown(prof, blocks, start)
+    cpu = time.process_time() - t0
+    if b is None:
+        return
+    plan, rest = b["planned_s"], b["other_s"]
+    print(f"  where the G64 time goes (the estimate's pieces: lines, corner blends, programmed arcs; "
+          f"{b['runs']} run(s) from rest to rest, {b['kinks']} sharp junctions, {b['kinks_next_to_arcs']} of them "
+          f"next to an arc; {cpu:.1f} s CPU):")
+    steps = [("as planned (the estimate)", plan),
+             ("without the planner's margins (braking at 100%, not 90%; no staircase term)", b["no_margins_s"]),
+             ("time-optimal on the same pieces at the full limits (v^2/r and speed change on one circle, "
+              "unlimited look-ahead): the best this blending allows", b["optimal_s"]),
+             ("the same optimum if the sharp junctions cost nothing (the corners next to arcs blended)",
+              b["optimal_no_kinks_s"]),
+             ("every piece at its speed cap, unlimited acceleration", b["at_caps_s"])]
+    for name, t in steps:
+        print(f"    {t + rest:9.1f} s = {(t + rest) / bound:5.2f}x the bound, {t / plan:6.3f} of the plan: {name}")
+    for name, t in b["caps_s"].items():
+        print(f"    {'':9s}   caps set by {name}: {t:.1f} s")
+    print(f"    {rest:9.1f} s outside the blended runs (G61.1 moves, takeups, dwells)")
 
 
 def polygon(n_sides: int = 360, radius: float = 50.0, feed: float = 1000.0):
@@ -216,7 +243,21 @@ def run(quick: bool = False) -> None:
     corpus(quick)
 
 
-PARTS = {"stellabee": stellabee, "polygon": lambda quick: polygon(), "corpus": corpus}
+def stellabee_breakdown(quick: bool) -> None:
+    """Only the breakdown of stellabee1's G64 time (no planner run): `python bench/bench_motion.py breakdown`."""
+    from console.gcode import decode_file
+    prof = load_profile("bench-mill-mm")
+    start = tuple(prof.sim.axes[a].start for a in "xyz")
+    blocks = decode_file(STELLABEE, prof, start=start).blocks
+    if quick:
+        blocks = blocks[:3000]
+    bound = lower_bound_s(prof, blocks, start)
+    print(f"stellabee1.ngc on bench-mill-mm: lower bound {bound:.1f} s, corner-aware bound "
+          f"{corner_bound_s(prof, blocks, start):.1f} s")
+    time_breakdown(prof, blocks, start, bound)
+
+
+PARTS = {"stellabee": stellabee, "breakdown": stellabee_breakdown, "polygon": lambda quick: polygon(), "corpus": corpus}
 
 if __name__ == "__main__":
     import sys

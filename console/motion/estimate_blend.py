@@ -32,10 +32,19 @@ _BREAKS = (Kind.DWELL, Kind.SPINDLE, Kind.COOLANT, Kind.TOOL_CHANGE, Kind.STOP, 
 
 def blended_samples(params, blocks, start) -> float:
     """Samples an uninterrupted run of `blocks` takes (float: a sum of continuous piece times)."""
+    other, pieces = program_pieces(params, blocks, start)
+    if pieces is None:
+        return other
+    return other + _passes(pieces["L"], pieces["acl"], pieces["dcl"], pieces["target"], pieces["run_end"],
+                           pieces["last"])
+
+
+def program_pieces(params, blocks, start):
+    """(samples outside the blended runs: dwells, takeups, G61.1 moves; blended_pieces of the rest or None)."""
     mv = _moves(params, blocks, start)
     total = float(mv["dwell"])
     if mv["n"] == 0:
-        return total
+        return total, None
     if params.mode == "takeup" and any(b > 0 for b in params.backlash):
         mv, takeup = _with_takeups(params, blocks, mv)
         total += takeup
@@ -45,9 +54,7 @@ def blended_samples(params, blocks, start) -> float:
         total += float(plan_counts(np.where(exact, mv["lblu"], 0.0), mv["rate"], params.acl_blu,
                                    params.dcl_blu).sum())
     blended = ~exact
-    if blended.any():
-        total += _blended_time(params, mv, blended)
-    return total
+    return total, (blended_pieces(params, mv, blended) if blended.any() else None)
 
 
 # ---- the moves ----
@@ -264,7 +271,13 @@ def _merge(params, mv):
 
 
 # ---- the pieces and the two passes ----
-def _blended_time(params, mv, sel) -> float:
+def blended_pieces(params, mv, sel) -> dict:
+    """The look-ahead's pieces of the blended moves `sel` as arrays, move piece j at 2j, its junction at 2j+1.
+
+    L (BLU), acl/dcl (BLU/sample^2), target (BLU/sample: min(feed, geometry)); run_end marks the
+    junction after a run's last move (a stop), last a run's last move; why (bench breakdown): what
+    sets each piece's target (WHY_* codes), and feed: the feed part of the target alone.
+    """
     lim = Limits(params)
     idx = np.nonzero(sel)[0]
     n = len(idx)
@@ -323,7 +336,26 @@ def _blended_time(params, mv, sel) -> float:
     run_end[2 * starts[1:] - 1] = True
     run_end[-1] = True
     last = np.roll(run_end, -1)                               # a run's last move: it stops at full decel
-    return _passes(PL, PA, PD, PT, run_end, last)    # a run's first sample stands
+    feed = np.full(m, np.inf)
+    feed[0::2] = tgt_op
+    feed[1:-1:2] = np.where(blend, pair, np.inf)
+    why = np.full(m, WHY_FEED)
+    why[0::2] = np.where(vgeo < tgt_op, np.where(line, WHY_AXIS_VEL, WHY_ARC), WHY_FEED)
+    kink = np.where(line[:-1] & line[1:], WHY_JUMP, WHY_KINK)
+    why[1:-1:2] = np.where(blend, np.where(bl["v"] < pair, WHY_BLEND, WHY_FEED), kink)
+    radius = np.full(m, np.inf)                                # BLU, curved pieces only
+    radius[1:-1:2] = np.where(blend, np.where(blend, d_mu, 0.0) / np.tan(0.5 * np.where(blend, theta, 1.0)), np.inf)
+    radius[1:-1:2] /= lim.blu
+    for j, path in arcs.items():
+        arc = getattr(path, "parent", path)
+        radius[2 * j] = min(arc.r0, arc.r1) / lim.blu
+    return {"L": PL, "acl": PA, "dcl": PD, "target": PT, "run_end": run_end, "last": last,
+            "why": why, "feed": feed, "radius": radius}
+
+
+# what sets a piece's target speed: the feed, an axis's velocity, v^2/r on a corner blend or a programmed
+# arc, a sharp corner between lines (G61, reversals) or next to an arc (its one-sample velocity jump)
+WHY_FEED, WHY_AXIS_VEL, WHY_BLEND, WHY_ARC, WHY_JUMP, WHY_KINK = range(6)
 
 
 def _passes(L, acl, dcl, target, run_end, last) -> float:
@@ -357,4 +389,4 @@ def _passes(L, acl, dcl, target, run_end, last) -> float:
     return float(np.where(L > 0.0, time, 0.0).sum())
 
 
-__all__ = ["blended_samples"]
+__all__ = ["blended_samples", "program_pieces"]

@@ -13,7 +13,8 @@ from console.engine.latency import Figures, run_bare_clock, run_cycle
 from console.engine.phases import PHASES
 from console.profile import load_profile
 
-RATES_HZ = (150.0, 1000.0)
+# (rate, keep the CPU awake): the default at each rate, and at 1 kHz the CPU allowed to idle beside it
+RUNS = ((150.0, True), (1000.0, True), (1000.0, False))
 CARD_PHASES = ("read", "write")      # the card's own work (here the simulated plant) and the frame gap
 GOAL_1KHZ = ("goals at 1 kHz: CPU per sample p50 < 30 us and p99 < 60 us; lateness p99.9 <= 1.2x the bare "
              "clock's; 0 overruns")
@@ -47,11 +48,11 @@ def _us(values) -> str:
     return " ".join(f"{v:>8.1f}" for v in values)
 
 
-def _print_rate(hz: float, m: dict, bare: Figures, virtual_us: float, virtual_phases: dict) -> None:
+def _print_rate(label: str, m: dict, bare: Figures, virtual_us: float, virtual_phases: dict) -> None:
     late = Figures.of(m["lateness"])
     cpu = m["cpu"]
     ratio = late.p999_us / bare.p999_us if bare.p999_us > 0 else float("inf")
-    print(f"\n{hz:.0f} Hz, {len(cpu)} samples, {m['policy']}"
+    print(f"\n{label}, {len(cpu)} samples, {m['policy']}"
           + (f"  FAULT: {m['fault']}" if m["fault"] else ""))
     print(f"  {'lateness (us)':<22}{'p50':>8} {'p99':>8} {'p99.9':>8} {'max':>8}")
     print(f"  {'engine':<22}{_us((late.p50_us, late.p99_us, late.p999_us, late.max_us))}"
@@ -78,11 +79,12 @@ def run(quick: bool = False) -> None:
     load0 = os.getloadavg()[0]
     print(f"engine process on the simulated card ({base.name}), {seconds:g} s per rate, x jogging back and forth;"
           f" the peer: the bare clock (same real-time setup, no cycle) right after it")
-    for hz in RATES_HZ:
+    for hz, keep_awake in RUNS:
         profile = dataclasses.replace(base, sample_hz=hz)
-        m = run_cycle(profile, seconds)
-        _policy, bare = run_bare_clock(hz, seconds)
-        _print_rate(hz, m, Figures.of(bare), *_virtual(profile, int(hz * min(seconds, 2.0))))
+        m = run_cycle(profile, seconds, keep_awake=keep_awake)
+        _policy, bare = run_bare_clock(hz, seconds, keep_awake=keep_awake)
+        label = f"{hz:.0f} Hz" + ("" if keep_awake else " beside it: the same with keep_awake off (not the default)")
+        _print_rate(label, m, Figures.of(bare), *_virtual(profile, int(hz * min(seconds, 2.0))))
     print(f"\nload average (1 min) before / after: {load0:.1f} / {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs")
     print(GOAL_1KHZ)
     print(SEED)

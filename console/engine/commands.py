@@ -205,6 +205,20 @@ def jog(eng, axis, direction, rapid=False):
     src.continuous(i, direction, _jog_speed_per_s(eng, i, bool(rapid)), eng.time_s, eng.profile.jog_ttl_s)
 
 
+def renew_jog(eng, axis: int, direction: int, rapid: bool) -> bool:
+    """A held jog key's renewal through shared memory (ipc.JOG_RENEWALS): True if the jog was renewed.
+
+    Renews only what jog() would leave unchanged but for its deadline: the same continuous jog,
+    in the same state, at the same speed. Anything else is refused without a change (the jog
+    then ends at its deadline) and the client sends its next jog through the pipe, where it gets
+    jog()'s own answer.
+    """
+    src = eng.source
+    if eng.state != S.JOG or not isinstance(src, JogSource):
+        return False
+    return src.renew(axis, direction, _jog_speed_per_s(eng, axis, rapid), eng.time_s, eng.profile.jog_ttl_s)
+
+
 def jog_increment(eng, axis, step):
     i = axis_index(axis)
     step = number(step, "step", -1e4, 1e4)

@@ -19,6 +19,10 @@ from console.engine.trace import TraceRing, trace_nbytes, trace_rows
 (HEAD, TAIL, CLIENT_BEAT, ENGINE_PID, READY, EVENTS_WRITTEN, TIMING_WRITTEN, TEXT_LEN, STOP, OVERRUNS,
  CMDS_SENT, OWNER_PID) = range(12)   # CMDS_SENT: the client counts commands it sent, so the engine polls no pipe
 GC_COLLECTIONS = 12     # the engine's idle-point garbage collections so far (rt.IdleCollector)
+# A held jog key's renewals, without the pipe: the client writes the jog's key (jog_key), then counts it in
+# JOG_RENEWALS; the engine renews the jog if it is still the one that key names, else it writes the
+# count it refused into JOG_REFUSED and the client's next jog goes through the pipe (commands.renew_jog).
+JOG_RENEWALS, JOG_KEY, JOG_REFUSED = 13, 14, 15
 CTRL_WORDS = 16
 TEXT_BYTES = 4096
 EVENT_SLOTS = 1024
@@ -138,6 +142,28 @@ class EngineShm:
     def client_beat(self) -> int:
         return self._words[CLIENT_BEAT]
 
+    # --- jog renewals (engine side: read the count each sample, the key only when it moved) ---
+    def jog_renewals(self) -> int:
+        return self._words[JOG_RENEWALS]
+
+    def jog_renewal_key(self) -> int:
+        return self._words[JOG_KEY]
+
+    def refuse_jog_renewal(self, count: int) -> None:
+        self._words[JOG_REFUSED] = count
+
+    # --- jog renewals (client side) ---
+    def renew_jog(self, key: int) -> int:
+        """Post a renewal of the jog `key` names; returns its count (refused once jog_refused() reaches it)."""
+        words = self._words
+        words[JOG_KEY] = key                   # the key first: a count the engine sees has its key in place
+        count = words[JOG_RENEWALS] + 1
+        words[JOG_RENEWALS] = count
+        return count
+
+    def jog_refused(self) -> int:
+        return self._words[JOG_REFUSED]
+
     def snapshot(self, tries: int = 1000) -> tuple[int, np.ndarray, bytes] | None:
         """A consistent copy (seq, vector, text bytes), or None if the writer kept it busy."""
         ctrl = self.ctrl
@@ -188,6 +214,19 @@ class EngineShm:
         if n <= self.rows:
             return self.timing[:n].copy()
         return self.timing.copy()
+
+
+def jog_key(axis: int, direction: int, rapid: bool) -> int:
+    """One int64 for a continuous jog: axis 0-2, direction +1/-1, rapid or not (never 0: 0 is no key)."""
+    return 1 + axis * 4 + (2 if direction > 0 else 0) + (1 if rapid else 0)
+
+
+def jog_of_key(key: int) -> tuple[int, int, bool] | None:
+    """(axis, direction, rapid) of a jog_key, None for anything else."""
+    if not 1 <= key <= 12:
+        return None
+    k = key - 1
+    return k // 4, (1 if k & 2 else -1), bool(k & 1)
 
 
 def _plain(value):

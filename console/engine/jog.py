@@ -18,6 +18,7 @@ class JogSource:
         self.homed = homed                          # the engine's list, read live
         self.movers = [AxisMover(ref[i], profile.accel, profile.decel, period_s) for i in range(3)]
         self.deadline_s = [None, None, None]        # continuous jog: stop after this engine time
+        self.direction = [0, 0, 0]                  # continuous jog: its direction (renew checks it)
         self.limits = [(a.soft_min, a.soft_max) for a in profile.axes.values()]
 
     def _clamp(self, axis: int, target: float) -> tuple[float, bool]:
@@ -35,6 +36,20 @@ class JogSource:
             target = mover.stopping_point()  # already past the limit: never jog further out
         mover.go(target, speed_per_s)
         self.deadline_s[axis] = now_s + ttl_s
+        self.direction[axis] = direction
+
+    def renew(self, axis: int, direction: int, speed_per_s: float, now_s: float, ttl_s: float) -> bool:
+        """Extend the continuous jog of `axis` if it is still running in `direction` at that speed.
+
+        What continuous() with the same arguments would do to a running jog (its target and speed
+        are unchanged); False, changing nothing, when the jog is another one or has ended.
+        """
+        if self.deadline_s[axis] is None or self.direction[axis] != direction:
+            return False
+        if self.movers[axis].vmax != abs(speed_per_s):
+            return False
+        self.deadline_s[axis] = now_s + ttl_s
+        return True
 
     def increment(self, axis: int, step: float, speed_per_s: float) -> bool:
         """Add a step to the axis's target; returns True when a soft limit cut it short."""

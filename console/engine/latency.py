@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from console.engine.ipc import GC_COLLECTIONS, OVERRUNS, TIMING_DTYPE, TIMING_WRITTEN
+from console.engine.keep_awake import keep_cpu_awake
 from console.engine.rt import freeze_collector, setup_realtime, wait_until
 
 HISTOGRAM_EDGES_US = (0, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000, float("inf"))
@@ -35,9 +36,11 @@ class Figures:
         return {"p50_us": self.p50_us, "p99_us": self.p99_us, "p999_us": self.p999_us, "max_us": self.max_us}
 
 
-def bare_clock_samples(rate_hz: float, seconds: float, out=None) -> np.ndarray:
+def bare_clock_samples(rate_hz: float, seconds: float, out=None, keep_awake: bool = True) -> np.ndarray:
     """The clock alone, in its own process with the engine's real-time setup: lateness per wake-up (us)."""
     policy, _warning = setup_realtime()
+    keeper, awake = keep_cpu_awake(keep_awake)
+    policy += awake
     freeze_collector()
     period_s = 1.0 / rate_hz
     late = np.zeros(max(1, int(rate_hz * seconds)))
@@ -45,15 +48,17 @@ def bare_clock_samples(rate_hz: float, seconds: float, out=None) -> np.ndarray:
     for i in range(len(late)):
         late[i] = (wait_until(deadline) - deadline) * 1e6
         deadline += period_s
+    keeper.stop()
     if out is not None:
         out.put((policy, late))
     return late
 
 
-def run_bare_clock(rate_hz: float, seconds: float) -> tuple[str, np.ndarray]:
+def run_bare_clock(rate_hz: float, seconds: float, keep_awake: bool = True) -> tuple[str, np.ndarray]:
     ctx = mp.get_context("spawn")
     out = ctx.Queue()
-    proc = ctx.Process(target=bare_clock_samples, args=(rate_hz, seconds, out), name="latency-bare-clock")
+    proc = ctx.Process(target=bare_clock_samples, args=(rate_hz, seconds, out, keep_awake),
+                       name="latency-bare-clock")
     proc.start()
     policy, late = out.get(timeout=seconds + 60.0)
     proc.join(5.0)
@@ -73,13 +78,13 @@ def jog_back_and_forth(client, seconds: float, each=None) -> None:
             each(time.monotonic() - t0)
 
 
-def run_cycle(profile, seconds: float, progress=None) -> dict:
+def run_cycle(profile, seconds: float, progress=None, keep_awake: bool = True) -> dict:
     """The engine process on the simulated card, x jogging back and forth; every sample's timing row.
 
     "lateness" and "cpu" (us) as arrays; "rows": the whole timing rows (ipc.TIMING_DTYPE, with the phases).
     """
     from console.engine import connect
-    client = connect(profile, "sim", virtual=False)
+    client = connect(profile, "sim", virtual=False, keep_awake=keep_awake)
     rows, got = client.shm.rows, []
     try:
         with off_the_cpu_of(client.proc.pid):   # our threads' wake-ups would interrupt the engine's spin

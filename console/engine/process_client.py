@@ -14,9 +14,10 @@ import time
 
 from console.engine.api import Ack, Event, LoopStats, Status
 from console.engine.client_base import ClientBase, HeartbeatWatch, event_of
-from console.engine.ipc import CLIENT_BEAT, CMDS_SENT, OVERRUNS, READY, STOP, EngineShm
+from console.engine.ipc import CLIENT_BEAT, CMDS_SENT, OVERRUNS, READY, STOP, EngineShm, jog_key
 from console.engine.rt import loop_stats
 from console.engine.status_layout import IDX, unpack
+from console.profile import AXES
 
 BEAT_S = 0.025            # the client's heartbeat and its engine check run this often
 ENGINE_STALL_S = 0.2      # no engine heartbeat for this long: reported lost (within 250 ms with BEAT_S)
@@ -75,10 +76,10 @@ class EngineStartError(RuntimeError):
 
 class ProcessClient(ClientBase):
     def __init__(self, profile, card_spec: str = "sim", *, realtime: bool = True, cpu: int | None = None,
-                 priority: int = 50):
+                 priority: int = 50, keep_awake: bool = True):
         self.profile = profile
         self.card_spec = card_spec
-        self.options = {"realtime": realtime, "cpu": cpu, "priority": priority}
+        self.options = {"realtime": realtime, "cpu": cpu, "priority": priority, "keep_awake": keep_awake}
         self.proc = None
         self.shm = None
         self._conn = None
@@ -93,6 +94,9 @@ class ProcessClient(ClientBase):
         self._last_status = None
         self._stats = LoopStats()
         self._stats_at = 0.0
+        self._held_jog = None                  # (axis, direction, rapid, jog_key) of the last jog acked ok
+        self._held_jog_base = 0                # the renewal count when it was acked
+        self._held_jog_at = 0.0                # monotonic time of its last renewal
 
     # --- lifecycle ---
     def start(self) -> None:
@@ -210,7 +214,31 @@ class ProcessClient(ClientBase):
             self._events.append(event)
 
     # --- the API ---
+    def jog(self, axis, direction, rapid=False):
+        """A held key's jog: the first through the pipe; its renewals through shared memory, unacked.
+
+        A renewal costs the engine's sample a few us instead of a pipe read, a command and an ack
+        (the cycle's p99 at 1 kHz was its command samples, issue 17). Only while nothing else was
+        sent since the jog was acked, the engine refused none of its renewals, and the last one is
+        fresh (half the jog's time-to-live): otherwise the pipe, and jog()'s own answer.
+        """
+        held, now = self._held_jog, time.monotonic()
+        if (held is not None and held[:3] == (axis, direction, bool(rapid)) and not self._lost
+                and now - self._held_jog_at < 0.5 * self.profile.jog_ttl_s):
+            with self._lock:
+                if self._held_jog is held and self.shm.jog_refused() <= self._held_jog_base:
+                    self.shm.renew_jog(held[3])
+                    self._held_jog_at = now
+                    return Ack(0, True, "")
+        ack = self.command("jog", axis=axis, direction=direction, rapid=rapid)
+        if ack.ok and axis in AXES:
+            with self._lock:
+                self._held_jog = (axis, direction, bool(rapid), jog_key(AXES.index(axis), direction, bool(rapid)))
+                self._held_jog_base, self._held_jog_at = self.shm.jog_renewals(), now
+        return ack
+
     def command(self, name: str, /, **args) -> Ack:
+        self._held_jog = None                  # any command may change what a renewal would renew
         routed = self._client_side(name, args)
         if routed is not None:
             return routed

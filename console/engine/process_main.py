@@ -9,9 +9,11 @@ import time
 from console.cards.factory import open_card
 from console.engine.client_base import CLIENT_TIMEOUT_S, HeartbeatWatch
 from console.engine.cycle import Engine
+from console.engine.commands import renew_jog
 from console.engine.dispatch import Later, handle, poll
 from console.engine.frame_gap import ACKS, COLLECTOR, COMMANDS, PUBLISH as PUBLISHED, SLEEP
-from console.engine.ipc import ENGINE_PID, GC_COLLECTIONS, OVERRUNS, READY, EngineShm
+from console.engine.ipc import ENGINE_PID, GC_COLLECTIONS, OVERRUNS, READY, EngineShm, jog_of_key
+from console.engine.keep_awake import KeepAwake, keep_cpu_awake
 from console.engine.phases import PUBLISH
 from console.engine.rt import IdleCollector, freeze_collector, leave_realtime, lock_memory, setup_realtime, \
     wait_until
@@ -40,7 +42,7 @@ def engine_main(profile, card_spec: str, shm_name: str, conn, options: dict) -> 
         except Exception as exc:             # tell the client why, instead of a bare exit code
             conn.send((0, False, f"{type(exc).__name__}: {exc}"))
             return
-        policy, warning = _realtime(options)
+        policy, warning, keeper = _realtime(options)
         eng.policy = policy
         if warning:
             eng.emit("warning", f"engine: {warning}")
@@ -48,7 +50,7 @@ def engine_main(profile, card_spec: str, shm_name: str, conn, options: dict) -> 
         try:
             _loop(eng, shm, conn)
         finally:
-            _shutdown(eng)      # also when the loop dies of an exception: DAC 0, enable off
+            _shutdown(eng, keeper)      # also when the loop dies of an exception: DAC 0, enable off
     finally:
         try:
             conn.close()
@@ -112,6 +114,14 @@ def _send_acks(eng, conn, acks: list) -> None:
     acks.clear()
 
 
+def _take_jog_renewal(eng, shm, count: int) -> None:
+    """The held jog key's renewal `count` (ipc.JOG_RENEWALS): renewed, or refused into JOG_REFUSED."""
+    jog = jog_of_key(shm.jog_renewal_key())
+    eng.frame_gaps.command = "jog renewal"
+    if jog is None or not renew_jog(eng, *jog):
+        shm.refuse_jog_renewal(count)
+
+
 def _publish(eng, shm, text_gen) -> int:
     text = None
     if eng.text_gen != text_gen:
@@ -125,18 +135,19 @@ def _publish(eng, shm, text_gen) -> int:
     return eng.text_gen
 
 
-def _realtime(options: dict) -> tuple[str, str]:
-    """(policy, warning): memory locked, then SCHED_FIFO and the CPU, as far as permitted.
+def _realtime(options: dict) -> tuple[str, str, KeepAwake]:
+    """(policy, warning, keeper): memory locked, SCHED_FIFO and the CPU, that CPU kept awake, as permitted.
 
     Only now: the start-up is a CPU burst (locking the memory faults in every page) that, at
     SCHED_FIFO on the shared CPU, would hold off every other engine there for as long (issue 20).
     """
     if not options.get("realtime", True):
-        return "normal (real time not requested)", ""
+        return "normal (real time not requested)", "", KeepAwake(None, "real time not requested")
     locked = lock_memory()
     policy, warning = setup_realtime(options.get("cpu"), options.get("priority", 50))
     policy += ", memory locked" if not locked else f" ({locked})"
-    return policy, "; ".join(w for w in (warning, locked) if w)
+    keeper, awake = keep_cpu_awake(options.get("keep_awake", True))
+    return policy + awake, "; ".join(w for w in (warning, locked) if w), keeper
 
 
 def _loop(eng, shm, conn) -> None:
@@ -157,6 +168,7 @@ def _loop(eng, shm, conn) -> None:
     acks: list = []
     later: list = []                                     # (seq, name, Later): commands finishing across samples
     received = 0
+    jog_renewals = shm.jog_renewals()
     text_gen = _publish(eng, shm, text_gen)
     freeze_collector()
     ctrl[READY] = 1
@@ -169,7 +181,10 @@ def _loop(eng, shm, conn) -> None:
         eng.cycle(start - t0, overrun, start - deadline)  # steps 1-6
         pending = shm.commands_sent() - received
         running = True
-        if later or pending:                             # step 7: a few commands, then publish
+        if shm.jog_renewals() != jog_renewals:          # step 7: a held jog key's renewal (no pipe, no ack)
+            jog_renewals = shm.jog_renewals()
+            _take_jog_renewal(eng, shm, jog_renewals)
+        if later or pending:                             # then a few commands, then publish
             if later:
                 _poll_later(eng, acks, later)
             if pending:
@@ -207,11 +222,12 @@ def _loop(eng, shm, conn) -> None:
             deadline += missed * period_s               # skip the slots already lost, keep the grid
 
 
-def _shutdown(eng) -> None:
+def _shutdown(eng, keeper: KeepAwake) -> None:
     eng.drop_amps()
     try:
         eng.card.write([0, 0, 0], False)
         eng.card.close()
     except Exception:
         pass
+    keeper.stop()
     leave_realtime()        # the interpreter's teardown must not run at SCHED_FIFO (see engine_main)

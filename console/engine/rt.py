@@ -171,24 +171,3 @@ def loop_stats(timing: np.ndarray, rate_hz: float, policy: str, overruns: int) -
     return LoopStats(rate_hz=rate_hz, policy=policy, lateness_p50_us=float(p50), lateness_p99_us=float(p99),
                      lateness_max_us=float(late.max()), lateness_p999_us=float(p999), overruns=overruns,
                      cpu_p50_us=float(c50), cpu_p99_us=float(c99))
-
-
-def bare_clock_lateness_us(rate_hz: float, seconds: float, out=None) -> list[float]:
-    """The clock alone (same real-time setup, no cycle): lateness p50/p99/p99.9/max in us.
-
-    The benchmark's peer: what the platform gives before the engine does any work.
-    """
-    setup_realtime()
-    freeze_collector()
-    period_s = 1.0 / rate_hz
-    n = max(1, int(rate_hz * seconds))
-    late = np.zeros(n)
-    deadline = time.perf_counter() + period_s
-    for i in range(n):
-        late[i] = (wait_until(deadline) - deadline) * 1e6
-        deadline += period_s
-    gc.enable()
-    figures = np.percentile(late, [50, 99, 99.9]).tolist() + [float(late.max())]
-    if out is not None:
-        out.put(figures)
-    return figures

@@ -6,7 +6,7 @@ import numpy as np
 
 from console.gcode.canon import Kind
 from console.motion import ops as O
-from console.motion.backlash import offset_for
+from console.motion.backlash import offset_for, ramp_span
 from console.motion.estimate_fast import dwell_samples, fast_count
 from console.motion.path import end_dirs_of
 from console.motion.stream import MotionParams, OpStream, as_block_array
@@ -54,7 +54,7 @@ def blends(params, blocks) -> bool:
 def _planner_count(p, blocks, start) -> int:
     """Blended runs: the planner's own samples (the look-ahead's queue depends on the samples run)."""
     from console.motion.planner import Planner, PlannerState
-    need = (max(p.ramp_samples()) if p.offset_ramps else 0) + 2
+    need = (max(ramp_span(n) for n in p.ramp_samples()) if p.offset_ramps else 0) + 2
     blocks, skipped = _short_dwells(blocks, need, p.sample_hz)      # a dwell ends every look-ahead run
     planner = Planner(p.profile, blocks, start, dialect=p.dialect)
     tick = planner.tick
@@ -96,13 +96,13 @@ def _scalar_count(p, blocks, start):
 def _offset_tail(p, blocks, info, total) -> int:
     """Samples the offset ramps still need after the last move: replay the program's tail.
 
-    Every ramp lasts a fixed number of samples from the reversal that starts it, so
+    Every ramp lasts a fixed number of samples from the reversal that starts it (ramp_span), so
     only the last reversal of each axis matters: replay enough of the last blocks
     to contain any ramp still running at the end, from the directions before them.
     """
     from console.motion.planner import Planner, PlannerState
     idx, starts, after, dirs = info
-    need = max(p.ramp_samples()) + 2
+    need = max(ramp_span(n) for n in p.ramp_samples()) + 2
     k = len(idx) - 1
     while k > 0 and total - after[k - 1] < need:
         k -= 1

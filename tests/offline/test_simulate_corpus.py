@@ -4,14 +4,16 @@ Each small program the decoder accepts is simulated in-process on
 bench-mill-mm widened to +-1 m of travel (a profile written in the test's
 tmp dir; its [sim] plant is bench-mill-mm's, not the nominal one): the mill
 stays clear of its limit switches and trips no following error, the planned
-path exceeds no axis limit of the profile (limits_exceeded is empty), and it
-stays within the program's own G64 P (+ Q). The quick-tests also run on
+path exceeds no axis limit of the profile (limits_exceeded is empty), it
+stays within the program's own G64 P (+ Q), and the backlash offset ramp stays
+within its own peak acceleration (reversals mid-ramp included). The quick-tests also run on
 bench-mill-mm itself, placed with --work-offset from verify's extents.
 `pytest -s` prints the tables.
 """
 
 import contextlib
 import json
+import math
 import time
 from pathlib import Path
 
@@ -72,7 +74,8 @@ def shown(request, capsys):
 
 def failure(name, got, tol) -> str:
     return (f"{name}: ok={got['ok']} ({got['stderr']}), deviation {got['max_path_deviation']:.5f} vs P+Q {tol:.5f}, "
-            f"limits_exceeded {got['limits_exceeded']}, acceleration {got['max_axis_acceleration']}")
+            f"limits_exceeded {got['limits_exceeded']}, acceleration {got['max_axis_acceleration']}, "
+            f"take-up acceleration {got['max_takeup_acceleration']}")
 
 
 def simulate_json(path, profile_path, capsys, extra=()) -> dict:
@@ -83,6 +86,14 @@ def simulate_json(path, profile_path, capsys, extra=()) -> dict:
     simulate_command.run(args)
     out = capsys.readouterr()
     return {**json.loads(out.out), "stderr": out.err.strip()}
+
+
+def ramp_peaks(profile) -> dict:
+    """Per axis, the offset ramp's peak acceleration (units/s^2): a full backlash's raised cosine, pi^2/2 b/T^2."""
+    from console.motion.stream import MotionParams
+    p = MotionParams(profile)
+    return {a: 0.5 * math.pi ** 2 * b * (profile.sample_hz / n) ** 2 if n else 0.0
+            for a, b, n in zip(AXES, p.backlash, p.ramp_samples())}
 
 
 def corpus_programs(profile, start):
@@ -108,6 +119,7 @@ def test_corpus_simulates_within_its_tolerance_and_the_axis_limits(capsys, tmp_p
     programs, refused = corpus_programs(profile, default_start(profile))
     assert programs, "no corpus program was accepted"
     vlim, alim = axis_velocity_limits(profile), axis_acceleration_limits(profile)
+    ramp = ramp_peaks(profile)
     rows, bad = [], []
     cpu0 = time.process_time()
     for name, path, tol in programs:
@@ -117,7 +129,9 @@ def test_corpus_simulates_within_its_tolerance_and_the_axis_limits(capsys, tmp_p
         acc = max(got["max_axis_acceleration"][a] / alim[a] for a in AXES)
         takeup = max(got["max_takeup_acceleration"].values())
         within = dev <= tol + 1e-9 if tol > 0 else dev <= 1e-6    # G61.1 throughout: on the path
-        fine = got["ok"] and not got["limits_exceeded"] and v <= 1 + 1e-6 and acc <= 1 + 1e-6 and within
+        # the offset ramp never accelerates beyond a full ramp's peak, reversals mid-ramp included
+        smooth = all(got["max_takeup_acceleration"][a] <= ramp[a] * (1 + 1e-6) for a in AXES)
+        fine = got["ok"] and not got["limits_exceeded"] and v <= 1 + 1e-6 and acc <= 1 + 1e-6 and within and smooth
         rows.append(f"{name:48s} {tol:6.3f} {dev:9.5f} {v:7.3f} {acc:7.3f} {takeup:8.1f} {got['sim_time_s']:8.2f} "
                     f"{'ok' if got['ok'] else 'NOT OK'}  {'fine' if fine else 'FAILS'}")
         if not fine:

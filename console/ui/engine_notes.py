@@ -119,7 +119,8 @@ class EngineNotes:
                 f"{period_ms:.2f} ms)")
         stop = (f"{self.profile.max_overruns} late in a row, or one {self.profile.max_lateness_periods:g} periods "
                 "late, stop the machine")
-        return f"{often}; {late}; {self.within_limit(status)}; {stop}."
+        how = f" The engine runs {lp.policy}." if lp.policy else ""
+        return f"{often}; {late}; {self.within_limit(status)}; {stop}.{how}"
 
 
 def overrun_note(count: int, profile) -> str:

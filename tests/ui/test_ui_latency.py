@@ -106,10 +106,12 @@ def test_the_overrun_counter_explained_with_its_figures(lc30a):
     notes = EngineNotes(lc30a)
     notes.on_trace(np.array([((0.0,) * 3, (0.0,) * 3, (0.0021, -0.0004, 0.0))],
                             dtype=[("ref", float, 3), ("act", float, 3), ("ferr", float, 3)]))
-    loop = LoopStats(rate_hz=150.0, lateness_p99_us=3100.0, lateness_max_us=12000.0, overruns=226)
+    loop = LoopStats(rate_hz=150.0, lateness_p99_us=3100.0, lateness_max_us=12000.0, overruns=226,
+                     policy="SCHED_FIFO 50, cpu 1, memory locked, cpu kept awake")
     status = Status(state=TaskState.AUTO, heartbeat=81000, loop=loop)
     text = notes.meaning(status)
     assert "226 of 81000 samples late (0.28%)" in text
+    assert text.endswith("The engine runs SCHED_FIFO 50, cpu 1, memory locked, cpu kept awake.")
     assert "within 3.10 ms" in text and "12.00 ms (1.80 periods of 6.67 ms)" in text
     assert "within the following-error limit: worst 0.0021 in" in text
     assert f"{lc30a.max_overruns} late in a row" in text

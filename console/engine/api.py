@@ -15,6 +15,10 @@ from typing import Any, Protocol
 
 import numpy as np
 
+# A command that finishes in a later sample (a serial card's reset: RESET or a reconnect) is refused by
+# the engine if not done by then; the client waits this long and a little more for its ack.
+LATER_LIMIT_S = 5.0
+
 
 class TaskState(str, Enum):
     ESTOP = "ESTOP"      # E-stop active: amps off, DAC zero

@@ -6,7 +6,7 @@ import dataclasses
 import math
 import time
 
-from console.engine.api import AutoState, TaskState
+from console.engine.api import LATER_LIMIT_S, AutoState, TaskState
 from console.engine.faults import axis_max_feed
 from console.engine.homing import HomingSource
 from console.engine.jog import JogSource
@@ -21,7 +21,6 @@ AMPS_ON = (S.IDLE, S.JOG, S.HOMING, S.AUTO, S.MDI)
 CLU_PARAMS = {"kp", "ki", "kd", "ff1", "ff2", "gain_factor", "i_limit", "deadband"}
 
 
-LATER_LIMIT_S = 5.0       # a Later not finished by then is refused (the card's exchange is bounded well below)
 
 
 class Refused(Exception):
@@ -38,12 +37,13 @@ class Later:
     def __init__(self, name: str, poll, limit_s: float = LATER_LIMIT_S, clock=time.monotonic):
         self.name = name
         self._poll, self._clock = poll, clock
+        self._limit_s = limit_s
         self._until = clock() + limit_s
 
     def poll(self) -> tuple[bool, str] | None:
         out = self._poll()
         if out is None and self._clock() > self._until:
-            return False, f"{self.name} did not finish within {LATER_LIMIT_S:g} s"
+            return False, f"{self.name} did not finish within {self._limit_s:g} s"
         return out
 
 

@@ -12,7 +12,7 @@ import sys
 import threading
 import time
 
-from console.engine.api import Ack, Event, LoopStats, Status
+from console.engine.api import LATER_LIMIT_S, Ack, Event, LoopStats, Status
 from console.engine.client_base import ClientBase, HeartbeatWatch, event_of
 from console.engine.ipc import CLIENT_BEAT, CMDS_SENT, OVERRUNS, READY, STOP, EngineShm, jog_key
 from console.engine.rt import loop_stats
@@ -22,6 +22,10 @@ from console.profile import AXES
 BEAT_S = 0.025            # the client's heartbeat and its engine check run this often
 ENGINE_STALL_S = 0.2      # no engine heartbeat for this long: reported lost (within 250 ms with BEAT_S)
 ACK_TIMEOUT_S = 2.0
+# commands the engine may finish in a later sample (commands.Later): their ack may take up to the
+# engine's own limit, after which the engine refuses them itself (a reconnect can take ~2.25 s)
+LATER_COMMANDS = frozenset({"reset"})
+LATER_ACK_TIMEOUT_S = LATER_LIMIT_S + 1.0
 START_TIMEOUT_S = 30.0
 STATS_EVERY_S = 0.5
 
@@ -250,7 +254,7 @@ class ProcessClient(ClientBase):
             try:
                 self._conn.send((seq, name, args))
                 self.shm.ctrl[CMDS_SENT] += 1          # after the bytes are in the pipe
-                deadline = time.monotonic() + ACK_TIMEOUT_S
+                deadline = time.monotonic() + (LATER_ACK_TIMEOUT_S if name in LATER_COMMANDS else ACK_TIMEOUT_S)
                 while time.monotonic() < deadline:
                     if self._conn.poll(0.05):
                         got, ok, reason = self._conn.recv()

@@ -298,7 +298,8 @@ class Engine(Transitions):
                     reason = monitor.check_ferror(e, vel, skip)
         elif limits:
             monitor.check_limits(rd, ZERO3)   # keep the edge memory current
-        reason = monitor.check_overrun(overrun, late_s) or reason
+        if overrun or late_s > monitor.max_late_s or monitor.overruns_in_row:   # else check_overrun finds nothing
+            reason = monitor.check_overrun(overrun, late_s) or reason
         if reason:
             self.enter_fault(reason)
 

@@ -71,7 +71,10 @@ class FaultMonitor:
         return ""
 
     def check_overrun(self, overrun: bool, late_s: float = 0.0) -> str:
-        """K overruns in a row, or one sample that started too late (the loop was blind that long)."""
+        """K overruns in a row, or one sample that started too late (the loop was blind that long).
+
+        On time, with none in a row, it changes nothing and finds nothing: the cycle asks only otherwise.
+        """
         self.overruns_in_row = self.overruns_in_row + 1 if overrun else 0
         self.overruns_total += overrun
         if self.overruns_in_row >= self.max_overruns:

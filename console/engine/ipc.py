@@ -133,14 +133,10 @@ class EngineShm:
         words[TAIL] = n
         return published
 
-    def stop_requested(self) -> bool:
-        return self._words[STOP] != 0
-
-    def commands_sent(self) -> int:
-        return self._words[CMDS_SENT]
-
-    def client_beat(self) -> int:
-        return self._words[CLIENT_BEAT]
+    @property
+    def words(self) -> memoryview:
+        """The control words as a memoryview of int64: the engine's loop indexes them directly (no call)."""
+        return self._words
 
     # --- jog renewals (engine side: read the count each sample, the key only when it moved) ---
     def jog_renewals(self) -> int:

@@ -102,6 +102,10 @@ class PitchComp:
     def follow(self, cmd_pos, homed) -> None:
         """One sample with the amps on: the direction from the command, then slew the trim to its target."""
         trim, last, direction = self.trim, self._last, self.direction
+        t0, t1, t2 = self.tables
+        if t0 is None and t1 is None and t2 is None and trim[0] == 0.0 and trim[1] == 0.0 and trim[2] == 0.0:
+            self._follow_direction(cmd_pos)         # no map and nothing to slew: the usual machine, unrolled
+            return
         for i in range(3):
             x = float(cmd_pos[i])
             prev = last[i]
@@ -114,6 +118,19 @@ class PitchComp:
             step = self.step_max[i]
             d = want - trim[i]
             trim[i] = want if -step <= d <= step else trim[i] + (step if d > 0 else -step)
+
+    def _follow_direction(self, cmd_pos) -> None:
+        """follow()'s direction bookkeeping alone, written out for the three axes (it runs every sample)."""
+        last, direction = self._last, self.direction
+        x0, x1, x2 = float(cmd_pos[0]), float(cmd_pos[1]), float(cmd_pos[2])
+        p0, p1, p2 = last
+        if p0 is not None and x0 != p0:
+            direction[0] = 1 if x0 > p0 else -1
+        if p1 is not None and x1 != p1:
+            direction[1] = 1 if x1 > p1 else -1
+        if p2 is not None and x2 != p2:
+            direction[2] = 1 if x2 > p2 else -1
+        last[0], last[1], last[2] = x0, x1, x2
 
     def seat(self, cmd_pos, homed) -> None:
         """Amps off: the trim is what the present position would get, at once (nothing follows a reference)."""

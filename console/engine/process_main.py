@@ -12,7 +12,8 @@ from console.engine.cycle import Engine
 from console.engine.commands import renew_jog
 from console.engine.dispatch import Later, handle, poll
 from console.engine.frame_gap import ACKS, COLLECTOR, COMMANDS, PUBLISH as PUBLISHED, SLEEP
-from console.engine.ipc import ENGINE_PID, GC_COLLECTIONS, OVERRUNS, READY, EngineShm, jog_of_key
+from console.engine.ipc import CLIENT_BEAT, CMDS_SENT, ENGINE_PID, GC_COLLECTIONS, JOG_RENEWALS, OVERRUNS, \
+    READY, STOP, EngineShm, jog_of_key
 from console.engine.keep_awake import KeepAwake, keep_cpu_awake
 from console.engine.phases import PUBLISH
 from console.engine.rt import IdleCollector, freeze_collector, leave_realtime, lock_memory, setup_realtime, \
@@ -153,7 +154,7 @@ def _realtime(options: dict) -> tuple[str, str, KeepAwake]:
 def _loop(eng, shm, conn) -> None:
     period_s = eng.period_s
     command_s = COMMAND_SHARE * period_s
-    ctrl = shm.ctrl
+    ctrl, words = shm.ctrl, shm.words                    # words: the same control words, indexed without numpy
     clock, clock_ns = time.perf_counter, time.perf_counter_ns
     cpu_clock = time.thread_time
     phases = eng.phase_ns
@@ -168,21 +169,21 @@ def _loop(eng, shm, conn) -> None:
     acks: list = []
     later: list = []                                     # (seq, name, Later): commands finishing across samples
     received = 0
-    jog_renewals = shm.jog_renewals()
+    jog_renewals = words[JOG_RENEWALS]
     text_gen = _publish(eng, shm, text_gen)
     freeze_collector()
     ctrl[READY] = 1
     t0 = clock()
     deadline = t0 + period_s
-    while not shm.stop_requested():
+    while not words[STOP]:
         start = wait_until(deadline, clock)
         gaps.marks[SLEEP], gaps.late_s = start, start - deadline
         cpu0 = gaps.cpu_s = cpu_clock()                  # the frame gaps' CPU clock too (one syscall)
         eng.cycle(start - t0, overrun, start - deadline)  # steps 1-6
-        pending = shm.commands_sent() - received
+        pending = words[CMDS_SENT] - received
         running = True
-        if shm.jog_renewals() != jog_renewals:          # step 7: a held jog key's renewal (no pipe, no ack)
-            jog_renewals = shm.jog_renewals()
+        if words[JOG_RENEWALS] != jog_renewals:         # step 7: a held jog key's renewal (no pipe, no ack)
+            jog_renewals = words[JOG_RENEWALS]
             _take_jog_renewal(eng, shm, jog_renewals)
         if later or pending:                             # then a few commands, then publish
             if later:
@@ -202,7 +203,7 @@ def _loop(eng, shm, conn) -> None:
         if not running:
             break
         now_s = start - t0
-        if client.see(shm.client_beat(), now_s) or (eng.sample % 64 == 0 and os.getppid() != parent):
+        if client.see(words[CLIENT_BEAT], now_s) or (eng.sample % 64 == 0 and os.getppid() != parent):
             eng.lose_client()
         if eng.client_lost and not eng.enabled:
             lost_since_s = now_s if lost_since_s is None else lost_since_s

@@ -5,7 +5,6 @@ from __future__ import annotations
 import multiprocessing as mp
 import os
 import time
-from contextlib import contextmanager
 from dataclasses import dataclass
 
 import numpy as np
@@ -81,74 +80,35 @@ def jog_back_and_forth(client, seconds: float, each=None) -> None:
 def run_cycle(profile, seconds: float, progress=None, keep_awake: bool = True) -> dict:
     """The engine process on the simulated card, x jogging back and forth; every sample's timing row.
 
+    The client keeps its threads off the engine's CPU itself (off_cpu.py), as the console's does.
     "lateness" and "cpu" (us) as arrays; "rows": the whole timing rows (ipc.TIMING_DTYPE, with the phases).
     """
     from console.engine import connect
     client = connect(profile, "sim", virtual=False, keep_awake=keep_awake)
     rows, got = client.shm.rows, []
     try:
-        with off_the_cpu_of(client.proc.pid):   # our threads' wake-ups would interrupt the engine's spin
-            client.estop_reset()
-            client.machine_on()
-            read = int(client.shm.ctrl[TIMING_WRITTEN])
-            start_overruns = int(client.shm.ctrl[OVERRUNS])
-            state = {"read": read}
+        client.estop_reset()
+        client.machine_on()
+        read = int(client.shm.ctrl[TIMING_WRITTEN])
+        start_overruns = int(client.shm.ctrl[OVERRUNS])
+        state = {"read": read}
 
-            def each(elapsed_s):
-                state["read"] = _collect(client.shm, state["read"], rows, got)
-                if progress is not None:
-                    progress(elapsed_s)
+        def each(elapsed_s):
+            state["read"] = _collect(client.shm, state["read"], rows, got)
+            if progress is not None:
+                progress(elapsed_s)
 
-            jog_back_and_forth(client, seconds, each)
-            _collect(client.shm, state["read"], rows, got)
-            overruns = int(client.shm.ctrl[OVERRUNS]) - start_overruns
-            collections = int(client.shm.ctrl[GC_COLLECTIONS])
-            status = client.status()
+        jog_back_and_forth(client, seconds, each)
+        _collect(client.shm, state["read"], rows, got)
+        overruns = int(client.shm.ctrl[OVERRUNS]) - start_overruns
+        collections = int(client.shm.ctrl[GC_COLLECTIONS])
+        status = client.status()
     finally:
         client.close()
     timing = np.concatenate(got) if got else np.zeros(1, TIMING_DTYPE)
     return {"lateness": timing["lateness_us"].astype(np.float64), "cpu": timing["cpu_us"].astype(np.float64),
             "rows": timing, "overruns": overruns, "policy": status.loop.policy, "fault": status.fault,
             "gc_collections": collections}
-
-
-@contextmanager
-def off_the_cpu_of(pid: int):
-    """Every thread of this process on the CPUs the process `pid` is not pinned to, for the block.
-
-    A client's thread woken on the engine's CPU costs the engine an interrupt there (the wake-up's
-    reschedule IPI) even when SCHED_FIFO keeps the CPU: a few us of lateness if it lands in the spin
-    before a deadline. LinuxCNC keeps its real-time CPU to itself (isolcpus); this is the part of that
-    a client can do. Nothing changes when the engine may run on every CPU we may (not pinned, or one CPU).
-    """
-    try:
-        others = os.sched_getaffinity(0) - os.sched_getaffinity(pid)
-    except (AttributeError, OSError):
-        others = set()
-    saved = {}
-    if others:
-        for tid in _threads():
-            try:
-                cpus = os.sched_getaffinity(tid)
-                os.sched_setaffinity(tid, others)
-                saved[tid] = cpus
-            except OSError:
-                pass                 # a thread that ended meanwhile
-    try:
-        yield others
-    finally:
-        for tid, cpus in saved.items():
-            try:
-                os.sched_setaffinity(tid, cpus)
-            except OSError:
-                pass
-
-
-def _threads() -> list[int]:
-    try:
-        return [int(t) for t in os.listdir("/proc/self/task")]
-    except OSError:
-        return [0]
 
 
 def _collect(shm, read: int, rows: int, got: list) -> int:

@@ -15,6 +15,7 @@ import time
 from console.engine.api import LATER_LIMIT_S, Ack, Event, LoopStats, Status
 from console.engine.client_base import ClientBase, HeartbeatWatch, event_of
 from console.engine.ipc import CLIENT_BEAT, CMDS_SENT, OVERRUNS, READY, STOP, EngineShm, jog_key
+from console.engine.off_cpu import off_the_cpu_of
 from console.engine.rt import loop_stats
 from console.engine.status_layout import IDX, unpack
 from console.profile import AXES
@@ -101,6 +102,7 @@ class ProcessClient(ClientBase):
         self._held_jog = None                  # (axis, direction, rapid, jog_key) of the last jog acked ok
         self._held_jog_base = 0                # the renewal count when it was acked
         self._held_jog_at = 0.0                # monotonic time of its last renewal
+        self._off_cpu = contextlib.ExitStack()  # our threads kept off the engine's CPU while it runs
 
     # --- lifecycle ---
     def start(self) -> None:
@@ -119,6 +121,8 @@ class ProcessClient(ClientBase):
                     self.proc.start()
             child.close()
             self._wait_ready()
+            # the engine is pinned now: our threads (and those started later, which inherit it) keep off its CPU
+            self._off_cpu.enter_context(off_the_cpu_of(self.proc.pid))
         except BaseException:              # nobody will call close() on a client that did not start
             if child is not None:
                 child.close()
@@ -156,6 +160,7 @@ class ProcessClient(ClientBase):
             self._kill()
         if self._watch_thread is not None:
             self._watch_thread.join(1.0)
+        self._off_cpu.close()
         self._conn.close()
         self.shm.close()
         self.proc = None
@@ -174,6 +179,7 @@ class ProcessClient(ClientBase):
             self.proc.join(1.0)
             if self.proc.is_alive():
                 self._kill()
+        self._off_cpu.close()
         if self._conn is not None:
             self._conn.close()
         if self.shm is not None:

@@ -1,4 +1,4 @@
-"""The CPU keeper (a SCHED_IDLE spinner on the engine's CPU) and a held jog over shared memory, in real processes."""
+"""The engine's CPU in real processes: kept awake (a SCHED_IDLE spinner), the client off it, a held jog over shared memory."""
 
 import multiprocessing as mp
 import os
@@ -124,6 +124,21 @@ def test_the_engine_keeps_its_cpu_awake_unless_told_not_to(profile, keep_awake):
     finally:
         client.close()
     assert not any(p in _spinners() for p in spinners)
+
+
+def test_the_client_keeps_its_threads_off_the_engines_cpu_while_it_runs(profile):
+    if not _fifo_permitted() or len(os.sched_getaffinity(0)) < 2:
+        pytest.skip("the engine is not pinned here, or there is one CPU only")
+    mine = os.sched_getaffinity(0)
+    client = connect(profile, "sim", virtual=False)
+    try:
+        engine_cpus = os.sched_getaffinity(client.proc.pid)
+        assert len(engine_cpus) == 1
+        for tid in map(int, os.listdir("/proc/self/task")):    # the watch thread too, started after
+            assert not os.sched_getaffinity(tid) & engine_cpus
+    finally:
+        client.close()
+    assert os.sched_getaffinity(0) == mine
 
 
 def test_a_held_jog_goes_through_the_pipe_once_then_renews_through_shared_memory(profile):

@@ -63,7 +63,7 @@ def test_the_client_keeps_off_the_engine_cpu_while_it_measures_and_gives_it_back
     import os
     import threading
 
-    from console.engine.latency import off_the_cpu_of
+    from console.engine.off_cpu import off_the_cpu_of
     mine = os.sched_getaffinity(0)
     engine_cpu = max(mine)
     stop = threading.Event()

@@ -35,7 +35,7 @@ class Piece:
     """One piece of a run: a path with u = s / length in [0, 1] and its limits."""
 
     __slots__ = ("path", "L", "op", "ops", "acl", "dcl", "vgeo", "target", "vend",
-                 "jump", "op_end", "full_end", "rest_op", "s0")
+                 "jump", "op_end", "full_end", "full_path", "rest_op", "s0")
 
     def __init__(self, path, length_blu: float, op, ops, acl: float, dcl: float, vgeo: float):
         self.path = path
@@ -49,6 +49,7 @@ class Piece:
         self.jump = 0.0             # junction after this piece: 0 = tangent, else its speed limit
         self.op_end = False         # this piece ends its op (a block end when op.block_end)
         self.full_end = None        # a line shortened by a blend: where its op really ends
+        self.full_path = None       # an arc shortened by a fillet: its path before
         self.rest_op = 0.0          # units of the op's path after this piece
         self.s0 = 0.0               # BLU of the op's path before this piece (a line after a blend)
 
@@ -59,7 +60,7 @@ class Piece:
 class BlendArc:
     """Circular arc from `start` (tangent u1) turning by theta toward u2 with radius r (machine units)."""
 
-    __slots__ = ("start", "end", "u1", "n", "r", "theta", "centre", "length")
+    __slots__ = ("start", "end", "u1", "n", "r", "theta", "centre", "length", "split")
 
     def __init__(self, corner, u1, u2, d: float, theta: float):
         self.u1 = u1
@@ -73,6 +74,21 @@ class BlendArc:
         self.n = tuple(c / nw for c in w)                         # toward the inside of the corner
         self.centre = tuple(p + self.r * c for p, c in zip(self.start, self.n))
         self.length = self.r * theta
+        self.split = 0.5            # before this share of it the arc is within P of the move before the corner
+
+    @classmethod
+    def through(cls, start, u1, centre, r: float, theta: float, end, split: float):
+        """The arc from `start` (tangent u1) about `centre` turning by theta, ending exactly on `end` (a fillet)."""
+        arc = cls.__new__(cls)
+        arc.start, arc.end, arc.u1, arc.centre, arc.r, arc.theta = start, end, u1, centre, r, theta
+        arc.split = split
+        arc.n = tuple((c - p) / r for c, p in zip(centre, start))
+        arc.length = r * theta
+        return arc
+
+    def end_tangent(self):
+        c, s = math.cos(self.theta), math.sin(self.theta)
+        return tuple(a * c + b * s for a, b in zip(self.u1, self.n))
 
     def point(self, u: float):
         if u >= 1.0:

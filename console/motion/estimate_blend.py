@@ -18,11 +18,13 @@ from __future__ import annotations
 import numpy as np
 
 from console.gcode.canon import Kind
-from console.motion.blend import REVERSAL_RAD, TANGENT_RAD, Limits, end_tangent, start_tangent
+from console.motion.blend import (CURVED_JUMP_SHARE, REVERSAL_RAD, TANGENT_RAD, Limits, end_tangent, start_tangent,
+                                  turn_angle)
 from console.motion.blend_arrays import blend_distances, blend_limits, jump_limits, line_limits, turn_angles
 from console.motion.estimate_fast import dwell_samples, plan_counts
+from console.motion.fillet import line_arc, planar
 from console.motion.lookahead import G64, PLAN_SHARE
-from console.motion.path import path_of
+from console.motion.path import ArcPath, path_of
 from console.motion.naive_cam import extends
 from console.motion.stream import LOOKAHEAD_BLOCKS, arc_pieces, path_tolerances, takeup_op
 from console.motion.trapezoid import MIN_DELTA_BLU
@@ -313,10 +315,20 @@ def blended_pieces(params, mv, sel) -> dict:
     # never more than what the blend before left of the line (Run._corner)
     d_mu = np.minimum(d_mu, np.maximum(mv["length"][idx][:-1] - d_in[:-1], 0.0))
     blend &= d_mu > 0.0
-    d_in = np.concatenate(([0.0], d_mu))
-    d_out = np.concatenate((d_mu, [0.0]))                     # cut from its end
-    jump = np.where(corner & ~blend, jump_limits(lim, u1, u2, ~(line[:-1] & line[1:])), np.inf)
+    # G64 line-arc and arc-line corners: fillets (fillet.py), one at a time as the look-ahead builds them
+    cand = (corner & (mv["mode"][idx][1:] == G64) & (tol > 0.0) & (theta < REVERSAL_RAD)
+            & (line[:-1] != line[1:]))
+    fl = _fillets(lim, cand, arcs, dcos, mv["length"][idx], tol)
+    fil = fl["ok"]
+    d_in = np.concatenate(([0.0], np.where(fil, fl["next"], d_mu)))      # cut from the start of each move
+    d_out = np.concatenate((np.where(fil, fl["prev"], d_mu), [0.0]))     # cut from its end
+    jump = np.where(corner & ~blend & ~fil, jump_limits(lim, u1, u2, ~(line[:-1] & line[1:])), np.inf)
     bl = blend_limits(lim, u1, u2, theta, np.where(blend, d_mu, 0.0), blend)
+    bl = {"L": np.where(fil, fl["L"], bl["L"]), "v": np.where(fil, fl["v"], bl["v"]),
+          "at": np.where(fil, fl["at"], bl["at"])}
+    r_blend = np.where(blend, np.where(blend, d_mu, 0.0) / np.tan(0.5 * np.where(blend, theta, 1.0)), np.inf)
+    r_blend = np.where(fil, fl["r"], r_blend)
+    blend = blend | fil
     # interleave: move piece j at 2j, junction piece after it at 2j+1 (zero length when no blend)
     m = 2 * n
     PL = np.zeros(m)
@@ -344,13 +356,52 @@ def blended_pieces(params, mv, sel) -> dict:
     kink = np.where(line[:-1] & line[1:], WHY_JUMP, WHY_KINK)
     why[1:-1:2] = np.where(blend, np.where(bl["v"] < pair, WHY_BLEND, WHY_FEED), kink)
     radius = np.full(m, np.inf)                                # BLU, curved pieces only
-    radius[1:-1:2] = np.where(blend, np.where(blend, d_mu, 0.0) / np.tan(0.5 * np.where(blend, theta, 1.0)), np.inf)
-    radius[1:-1:2] /= lim.blu
+    radius[1:-1:2] = r_blend / lim.blu
     for j, path in arcs.items():
         arc = getattr(path, "parent", path)
         radius[2 * j] = min(arc.r0, arc.r1) / lim.blu
     return {"L": PL, "acl": PA, "dcl": PD, "target": PT, "run_end": run_end, "last": last,
             "why": why, "feed": feed, "radius": radius}
+
+
+def _fillets(lim, cand, arcs, dcos, length, tol) -> dict:
+    """Fillets at the candidate junctions (Run._fillet): cuts of the moves before and after, piece limits.
+
+    Where the fillet meets a spiral its speed is capped by the small kink there (the look-ahead caps
+    only the fillet's end: a little slower here).
+    """
+    n = len(cand)
+    out = {key: np.zeros(n) for key in ("prev", "next", "L", "v", "at", "r")}
+    out["ok"] = np.zeros(n, dtype=bool)
+    for j in np.nonzero(cand)[0].tolist():
+        t = float(tol[j])
+        if j + 1 in arcs:                                           # line -> arc
+            arc, u = arcs[j + 1], tuple(dcos[j].tolist())
+            if not isinstance(arc, ArcPath) or not planar(arc, u, t):
+                continue
+            got = line_arc(u, arc, t, 0.5 * float(length[j]), leaving=True)
+            if got is None:
+                continue
+            d1, cut, _, fillet, rest = got
+            out["prev"][j], out["next"][j] = d1, cut
+            kink = (fillet.end_tangent(), rest.tangent(0.0))
+        else:                                                        # arc -> line
+            arc, u = arcs[j], tuple(dcos[j + 1].tolist())
+            if not isinstance(arc, ArcPath) or not planar(arc, u, t):
+                continue
+            got = line_arc(tuple(-c for c in u), arc, t, 0.5 * float(length[j + 1]), leaving=False)
+            if got is None:
+                continue
+            d1, cut, alpha, fillet, _ = got
+            out["prev"][j], out["next"][j] = cut, d1
+            kink = (arc.tangent(1.0 - alpha / abs(arc.sweep)), fillet.u1)
+        pc = lim.blend(fillet, None, None)
+        v = pc.vgeo
+        if turn_angle(*kink) > TANGENT_RAD:
+            v = min(v, lim.jump_limit(*kink, CURVED_JUMP_SHARE))
+        out["L"][j], out["v"][j], out["at"][j], out["r"][j] = pc.L, v, pc.acl, fillet.r
+        out["ok"][j] = True
+    return out
 
 
 # what sets a piece's target speed: the feed, an axis's velocity, v^2/r on a corner blend or a programmed

@@ -17,8 +17,9 @@ import math
 
 from console.motion.blend import (CURVED_JUMP_SHARE, JUMP_SHARE, REVERSAL_RAD, TANGENT_RAD, BlendArc, blend_distance,
                                   end_tangent, start_tangent, turn_angle)
+from console.motion.fillet import cut_end, line_arc, planar
 from console.motion.naive_cam import Chain
-from console.motion.path import LinePath
+from console.motion.path import ArcPath, LinePath
 from console.motion.speed import stop_speed_blu
 
 PLAN_SHARE = 0.9            # the plan decelerates at 90% of the limit: the sample steps round up to it
@@ -128,9 +129,59 @@ class Run:
                     piece = lim.line(rest, op)
                     piece.s0 = d / lim.blu
                     return blend, piece
+        if self.mode == G64 and self.tol > 0.0 and theta < REVERSAL_RAD:
+            got = self._fillet(prev, op, u1, u2)
+            if got is not None:
+                return got
         curved = not (isinstance(prev.path, LinePath) and isinstance(op.path, LinePath))
         prev.jump = lim.jump_limit(u1, u2, CURVED_JUMP_SHARE if curved else JUMP_SHARE)
         return None
+
+    def _fillet(self, prev, op, u1, u2):
+        """(fillet piece, rest of this op) for a G64 line-arc or arc-line corner (fillet.py), else None."""
+        lim, prev_op, tol = self.lim, prev.op, self.tol
+        current = prev is self.pieces[self.i]
+        if isinstance(prev.path, LinePath) and isinstance(prev_op.path, LinePath) and isinstance(op.path, ArcPath):
+            arc = op.path
+            if not planar(arc, u1, tol):
+                return None
+            got = line_arc(u1, arc, tol, min(0.5 * prev_op.path.length, prev.path.length), leaving=True)
+            if got is None or not self._may_cut(prev, prev.L - got[0] / lim.blu, current):
+                return None
+            d1, cut_len, _, fillet, rest = got
+            self._shorten(prev, prev.path.end, u1, d1)
+            blend = lim.blend(fillet, op, (prev_op, op))
+            blend.jump = self._kink(fillet.end_tangent(), rest.tangent(0.0))
+            rest = lim.arc(rest, op)
+            rest.s0 = cut_len / lim.blu
+            return blend, rest
+        arc = prev_op.path
+        if isinstance(arc, ArcPath) and isinstance(op.path, LinePath) and isinstance(prev.path, ArcPath) \
+                and prev.op is prev_op and planar(arc, u2, tol):
+            got = line_arc(tuple(-c for c in u2), arc, tol, 0.5 * op.path.length, leaving=False)
+            if got is None:
+                return None
+            d1, _, alpha, fillet, _ = got
+            cut = cut_end(prev.path, arc, alpha)
+            if cut.sweep * prev.path.sweep <= 0.0 or not self._may_cut(prev, cut.length / lim.blu, current):
+                return None
+            old = prev.L
+            prev.full_path = prev.full_path or prev.path
+            prev.path, prev.L = cut, cut.length / lim.blu
+            self.queued += prev.L - old
+            prev.jump = self._kink(cut.tangent(1.0), fillet.u1)
+            rest = lim.line(LinePath(fillet.end, op.path.end), op)
+            rest.s0 = d1 / lim.blu
+            return lim.blend(fillet, op, (prev_op, op)), rest
+        return None
+
+    def _kink(self, t1, t2) -> float:
+        """The speed limit where a fillet meets a spiral (their tangents differ a little), 0 if tangent."""
+        return self.lim.jump_limit(t1, t2, CURVED_JUMP_SHARE) if turn_angle(t1, t2) > TANGENT_RAD else 0.0
+
+    def _may_cut(self, prev, keep_blu: float, current: bool) -> bool:
+        """Never cut a piece back behind the position already reached on it."""
+        return keep_blu > self.s + 1e-6 if current else keep_blu >= 0.0
 
     def _shorten(self, prev, corner, u1, d: float) -> None:
         """Cut the end of a line piece back by d (the blend arc takes it); drop it if nothing is left."""
@@ -289,26 +340,30 @@ class Run:
         for j in range(self.i, len(pieces)):
             pc = pieces[j]
             a = min(a, PLAN_SHARE * pc.dcl)
-            full = pc.L + (self._restored(pc) if pc.full_end is not None else 0.0)
+            full = pc.L + self._restored(pc)
             if pc.op_end and pc.op.block_end and dist + full >= v * v / (2.0 * a) + 2.0 * v:
                 return self._cut_after(j)
             dist += pc.L
         return []
 
     def _restored(self, pc) -> float:
-        """BLU a shortened line gets back when its corner is restored."""
-        return math.dist(pc.path.end, pc.full_end) / self.lim.blu
+        """BLU a shortened line or arc gets back when its corner is restored."""
+        if pc.full_end is not None:
+            return math.dist(pc.path.end, pc.full_end) / self.lim.blu
+        if pc.full_path is not None:
+            return (pc.full_path.length - pc.path.length) / self.lim.blu
+        return 0.0
 
     def _cut_after(self, j: int) -> list:
         pieces = self.pieces
         pc = pieces[j]
         if j == len(pieces) - 1 and not self.more:
             return []                                   # it ends there already
-        if pc.full_end is not None:
+        if pc.full_end is not None or pc.full_path is not None:
             old = pc.L
-            pc.path = LinePath(pc.path.start, pc.full_end)
+            pc.path = LinePath(pc.path.start, pc.full_end) if pc.full_end is not None else pc.full_path
             pc.L = pc.path.length / self.lim.blu
-            pc.full_end = None
+            pc.full_end = pc.full_path = None
             self.queued += pc.L - old
         pc.jump = 0.0
         for extra in pieces[j + 1:]:

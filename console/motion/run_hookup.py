@@ -30,7 +30,8 @@ def _shown(pc, s_blu: float, point, blu: float):
 
     A line piece of a merged move is the merged line itself, so its distance
     along it tells. A blend's first half is within P of the line before the
-    corner, its second half of the line after it; each half shows the block
+    corner, its second half of the line after it (a line-arc fillet: split where
+    its distances to the two are equal, BlendArc.split); each half shows the block
     where the point projects on its line (that line is within Q of the block
     found there or the one before it, so the two hold the point within P + Q;
     arc length would run ahead of the projection and show a block too late).
@@ -39,7 +40,7 @@ def _shown(pc, s_blu: float, point, blu: float):
     """
     if len(pc.ops) == 2:                                          # a corner blend: (move before, move after)
         before, op = pc.ops
-        if s_blu < 0.5 * pc.L:
+        if s_blu < pc.path.split * pc.L:                          # half of it; a fillet: where it nears the arc
             if before.marks is not None:
                 return _merged_block(before, _along(before, point, blu))
             return op.marks[1][0]

@@ -1,0 +1,121 @@
+"""G64 fillets between lines and arcs (motion/fillet.py): within P, inside the limits, faster than the sharp corner."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from blend_helpers import axis_acceleration, axis_velocity, limited_profile, limits_of, mode_block, path_deviation, record
+from console.gcode.canon import Block, Kind, Plane, blocks_to_array
+from console.motion import Planner, estimate_time_s
+from console.motion.estimate import count_samples
+from test_motion_blend_random import START
+
+coord = st.floats(-2.0, 2.0, allow_nan=False)
+flat_line = st.tuples(st.just("line"), coord, coord, st.floats(200.0, 4000.0))
+flat_arc = st.tuples(st.just("arc"), st.floats(0.05, 3.0), st.floats(-math.pi, math.pi), st.floats(0.1, 4.0),
+                     st.sampled_from([-1, 1]), st.floats(200.0, 3000.0))
+flat_moves = st.lists(st.one_of(flat_line, flat_arc), min_size=2, max_size=8)
+
+
+def build_flat(moves, tol):
+    """Lines and arcs in the XY plane (Z fixed): every line-arc corner can take a fillet."""
+    blocks = [mode_block(1, 64.0, p=tol)]
+    here = np.array(START)
+    for n, m in enumerate(moves, start=2):
+        if m[0] == "line":
+            _, dx, dy, f = m
+            here = here + (dx, dy, 0.0)
+            blocks.append(Block(Kind.LINE, n, end=tuple(here), feed=f))
+        else:
+            _, r, ang, sweep, direction, f = m
+            centre = here + r * np.array((math.cos(ang), math.sin(ang), 0.0))
+            a0 = math.atan2(here[1] - centre[1], here[0] - centre[0])
+            a1 = a0 + direction * sweep
+            end = (centre[0] + r * math.cos(a1), centre[1] + r * math.sin(a1), here[2])
+            blocks.append(Block(Kind.ARC, n, end=end, center=tuple(centre), feed=f, direction=direction,
+                                plane=Plane.XY, turns=1))
+            here = np.array(end)
+    blocks.append(Block(Kind.END, len(blocks) + 1, end=tuple(here)))
+    return blocks_to_array(blocks), tuple(here)
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(flat_moves, st.floats(0.002, 0.1))
+def test_flat_lines_and_arcs_stay_within_p_and_every_axis_limit(moves, tol):
+    prof = limited_profile(tol=0.05)
+    blocks, end = build_flat(moves, tol)
+    planner = Planner(prof, blocks, START)
+    path, _, idx = record(planner)
+    assert tuple(path[-1] if len(path) else START) == end
+    feed, acc = limits_of(prof)
+    assert path_deviation(blocks, START, idx, path) <= tol * (1 + 1e-9) + 1e-9
+    assert np.all(axis_velocity(path, prof.sample_hz) <= feed * (1 + 1e-9))
+    assert np.all(axis_acceleration(path, prof.sample_hz, START) <= acc * (1 + 1e-6))
+    samples = count_samples(prof, blocks, START)
+    assert planner.samples == samples
+    est = estimate_time_s(prof, blocks, START) * prof.sample_hz
+    assert abs(est - samples) <= 0.025 * samples + 2.0 * len(moves), (est, samples)
+
+
+def _line_then_arc(turn_deg: float, side: int):
+    """A 5 mm line along +x into an arc of r = 4 mm, 90 degrees, that starts turned by turn_deg."""
+    x, y, z = START
+    k = (x + 5.0, y, z)
+    t = math.radians(turn_deg)
+    tangent = (math.cos(t), math.sin(t))
+    normal = (-side * tangent[1], side * tangent[0])                 # toward the arc's centre
+    r = 4.0
+    centre = (k[0] + r * normal[0], k[1] + r * normal[1], z)
+    a0 = math.atan2(k[1] - centre[1], k[0] - centre[0])
+    a1 = a0 + side * math.pi / 2
+    end = (centre[0] + r * math.cos(a1), centre[1] + r * math.sin(a1), z)
+    return blocks_to_array([Block(Kind.LINE, 1, end=k, feed=3000.0),
+                            Block(Kind.ARC, 2, end=end, center=centre, plane=Plane.XY, direction=side, turns=1,
+                                  feed=3000.0)])
+
+
+def test_a_line_arc_corner_is_blended_not_crawled():
+    # 30 degrees of kink into an arc turning either way (inside and outside tangency): G64 rounds it within P,
+    # G61 keeps the corner and crawls through it (the old G64 did the same)
+    for side in (1, -1):
+        for turn in (30.0, -30.0):
+            blocks = _line_then_arc(turn, side)
+            speeds = {}
+            for mode in ("G64", "G61"):
+                planner = Planner(limited_profile(mode=mode, tol=0.02), blocks, START)
+                feeds = []
+                path, _, idx = record(planner, on_sample=lambda k, pl: feeds.append(pl.feed_per_min))
+                assert path_deviation(blocks, START, idx, path) <= 0.02 * (1 + 1e-9)
+                speeds[mode] = min(feeds[len(feeds) // 5: -len(feeds) // 5])     # the corner, not the ends
+            # measured: G64 ~400-1000 mm/min through the corner, G61 (and the old G64) under 10
+            assert speeds["G64"] > 100.0 > 10.0 > speeds["G61"], (side, turn, speeds)
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(flat_moves, st.floats(0.002, 0.1), st.integers(1, 2000), st.booleans())
+def test_single_block_or_hold_mid_run_keeps_the_fillets_within_p(moves, tol, at, single):
+    """Single block pressed mid-run gives a cut arc or line its corner back; a hold brakes along the fillet."""
+    from console.motion import PlannerState
+    prof = limited_profile(tol=0.05)
+    blocks, end = build_flat(moves, tol)
+    planner = Planner(prof, blocks, START)
+    path, idx = [], []
+    for k in range(3_000_000):
+        if k == at:
+            planner.set_single_block(True) if single else planner.hold()
+        if not planner.tick():
+            break
+        path.append(planner.path_ref_tuple), idx.append(planner.block_index)
+        if planner.state in (PlannerState.STEP_WAIT, PlannerState.HELD, PlannerState.STOPPED):
+            if single:
+                assert planner.path_ref_tuple == tuple(blocks[planner.block_index]["end"])   # on a block end
+            planner.set_single_block(False)
+            planner.resume()
+    path, idx = np.array(path).reshape(-1, 3), np.array(idx)
+    assert tuple(path[-1] if len(path) else START) == end
+    assert path_deviation(blocks, START, idx, path) <= tol * (1 + 1e-9) + 1e-9
+    assert np.all(axis_acceleration(path, prof.sample_hz, START) <= limits_of(prof)[1] * (1 + 1e-6))

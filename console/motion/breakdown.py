@@ -42,8 +42,8 @@ def breakdown(profile, blocks, start=(0.0, 0.0, 0.0)) -> dict | None:
     free[kinks] = np.inf
     return {
         "other_s": other * per,
-        "planned_s": _margins(L, A, D, T, stop, last, EB.PLAN_SHARE, True) * per,
-        "no_margins_s": _margins(L, A, D, T, stop, last, 1.0, False) * per,
+        "planned_s": EB.passes(L, A, D, T, stop, last) * per,
+        "no_margins_s": EB.passes(L, A, D, T, stop, last, share=1.0, staircase=False) * per,
         "optimal_s": optimal_samples(pc) * per,
         "optimal_no_kinks_s": optimal_samples(dict(pc, target=free)) * per,
         "at_caps_s": float(at_cap.sum()) * per,
@@ -52,44 +52,6 @@ def breakdown(profile, blocks, start=(0.0, 0.0, 0.0)) -> dict | None:
         "kinks_next_to_arcs": int((np.isfinite(T) & (why == EB.WHY_KINK)).sum()),
         "runs": int(stop.sum()),
     }
-
-
-def _margins(L, A, D, T, stop, last, share: float, log: bool) -> float:
-    """The estimate's two passes with the planned deceleration share (and the staircase term or not)."""
-    old = EB.PLAN_SHARE
-    try:
-        EB.PLAN_SHARE = share
-        t = EB._passes(L, A, D, T, stop, last)
-    finally:
-        EB.PLAN_SHARE = old
-    if not log:
-        return t - _log_term(L, A, D, T, stop, last)
-    return t
-
-
-def _log_term(L, A, D, T, stop, last) -> float:
-    """The staircase term of _passes at PLAN_SHARE 1 (what it adds to the continuous trapezoids)."""
-    u = _pass_speeds(L, A, D, T, stop, 1.0)
-    v1 = np.sqrt(u)
-    v0 = np.concatenate(([0.0], v1[:-1]))
-    t = np.where(np.isfinite(T), T, 1e150)
-    peak2 = (2.0 * A * D * L + D * v0 * v0 + A * v1 * v1) / (A + D)
-    vp = np.sqrt(np.maximum(np.minimum(peak2, t * t), np.maximum(v0, v1) ** 2))
-    slow = np.where(last | (v1 <= 0.0), 0.0, np.log(np.maximum(vp, D) / np.maximum(v1, D)))
-    return float(np.where(L > 0.0, slow, 0.0).sum())
-
-
-def _pass_speeds(L, A, D, T, stop, share: float):
-    """End-of-piece v^2 of the estimate's two passes (as _passes) at the given deceleration share."""
-    c = np.minimum(T, np.concatenate((T[1:], [0.0])))
-    c = np.where(stop, 0.0, c)
-    c2 = np.where(np.isfinite(c), c * c, 1e300)
-    step = 2.0 * np.concatenate((share * D[1:] * L[1:], [0.0]))
-    cum = np.cumsum(step) - step
-    w = np.minimum.accumulate((c2 + cum)[::-1])[::-1] - cum
-    E = np.cumsum(2.0 * A * L)
-    x = E + np.minimum(np.minimum.accumulate(w - E), 0.0)
-    return np.maximum(np.minimum(x, w), 0.0)
 
 
 def optimal_samples(pc) -> float:

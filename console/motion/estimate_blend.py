@@ -37,7 +37,7 @@ def blended_samples(params, blocks, start) -> float:
     other, pieces = program_pieces(params, blocks, start)
     if pieces is None:
         return other
-    return other + _passes(pieces["L"], pieces["acl"], pieces["dcl"], pieces["target"], pieces["run_end"],
+    return other + passes(pieces["L"], pieces["acl"], pieces["dcl"], pieces["target"], pieces["run_end"],
                            pieces["last"])
 
 
@@ -409,15 +409,19 @@ def _fillets(lim, cand, arcs, dcos, length, tol) -> dict:
 WHY_FEED, WHY_AXIS_VEL, WHY_BLEND, WHY_ARC, WHY_JUMP, WHY_KINK = range(6)
 
 
-def _passes(L, acl, dcl, target, run_end, last) -> float:
-    """Backward and forward pass in v^2 (running minima), then the trapezoid time of every piece."""
-    ad = np.where(last, dcl, PLAN_SHARE * dcl)
+def passes(L, acl, dcl, target, run_end, last, share: float = PLAN_SHARE, staircase: bool = True) -> float:
+    """Backward and forward pass in v^2 (running minima), then the trapezoid time of every piece.
+
+    `share` of the deceleration is planned (the look-ahead's PLAN_SHARE); `staircase` adds what
+    the planner's sampled braking takes beyond the continuous curve (breakdown.py turns both off).
+    """
+    ad = np.where(last, dcl, share * dcl)
     # end-of-piece cap: the lower target of the piece and the next (0 at a stop)
     c = np.minimum(target, np.concatenate((target[1:], [0.0])))
     c = np.where(run_end, 0.0, c)
     c2 = np.where(np.isfinite(c), c * c, 1e300)
     # backward: w_j = min over k >= j of c_k + D_k - D_j, D = cumsum of 2 a L of the piece after
-    step = 2.0 * np.concatenate((PLAN_SHARE * dcl[1:] * L[1:], [0.0]))
+    step = 2.0 * np.concatenate((share * dcl[1:] * L[1:], [0.0]))
     D = np.cumsum(step) - step
     w = np.minimum.accumulate((c2 + D)[::-1])[::-1] - D
     # forward: x_j = min(w_j, x_(j-1) + 2 acl_j L_j), x_(-1) = 0; a stop resets through w = 0
@@ -435,9 +439,9 @@ def _passes(L, acl, dcl, target, run_end, last) -> float:
     # The planner brakes under v = sqrt(a^2 + vend^2 + 2 a r) - a, not the continuous curve: its
     # integral of dr / v from vp down to vend is (vp - vend) / a + ln(vp / vend). A run's last piece
     # stops on the exact staircase (no log term).
-    slow = np.where(last | (v1 <= 0.0), 0.0, np.log(np.maximum(vp, ad) / np.maximum(v1, ad)))
+    slow = np.where(last | (v1 <= 0.0) | (not staircase), 0.0, np.log(np.maximum(vp, ad) / np.maximum(v1, ad)))
     time = (vp - v0) / acl + (vp - v1) / ad + cruise + slow
     return float(np.where(L > 0.0, time, 0.0).sum())
 
 
-__all__ = ["blended_samples", "program_pieces"]
+__all__ = ["blended_samples", "program_pieces", "passes"]

@@ -47,6 +47,11 @@ def build(moves, tol):
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(moves, st.floats(0.002, 0.1))
 def test_random_g64_program_stays_within_p_and_every_axis_limit(moves, tol):
+    check_run(moves, tol)
+
+
+def check_run(moves, tol) -> tuple:
+    """Run `moves` in G64 P tol: the end point exactly, within P, inside every axis limit, counted; (prof, blocks, n)."""
     prof = limited_profile(tol=0.05)
     blocks, end = build(moves, tol)
     planner = Planner(prof, blocks, START)
@@ -57,3 +62,4 @@ def test_random_g64_program_stays_within_p_and_every_axis_limit(moves, tol):
     assert np.all(axis_velocity(path, prof.sample_hz) <= feed * (1 + 1e-9))
     assert np.all(axis_acceleration(path, prof.sample_hz, START) <= acc * (1 + 1e-6))
     assert planner.samples == count_samples(prof, blocks, START)
+    return prof, blocks, planner.samples

@@ -8,55 +8,23 @@ import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from blend_helpers import axis_acceleration, axis_velocity, limited_profile, limits_of, mode_block, path_deviation, record
+from blend_helpers import axis_acceleration, limited_profile, limits_of, path_deviation, record
 from console.gcode.canon import Block, Kind, Plane, blocks_to_array
 from console.motion import Planner, estimate_time_s
-from console.motion.estimate import count_samples
-from test_motion_blend_random import START
+from test_motion_blend_random import START, build, check_run
 
 coord = st.floats(-2.0, 2.0, allow_nan=False)
-flat_line = st.tuples(st.just("line"), coord, coord, st.floats(200.0, 4000.0))
+# lines and arcs in the XY plane (no Z step): every line-arc corner can take a fillet
+flat_line = st.tuples(st.just("line"), coord, coord, st.just(0.0), st.floats(200.0, 4000.0))
 flat_arc = st.tuples(st.just("arc"), st.floats(0.05, 3.0), st.floats(-math.pi, math.pi), st.floats(0.1, 4.0),
-                     st.sampled_from([-1, 1]), st.floats(200.0, 3000.0))
+                     st.sampled_from([-1, 1]), st.just(0.0), st.floats(200.0, 3000.0))
 flat_moves = st.lists(st.one_of(flat_line, flat_arc), min_size=2, max_size=8)
-
-
-def build_flat(moves, tol):
-    """Lines and arcs in the XY plane (Z fixed): every line-arc corner can take a fillet."""
-    blocks = [mode_block(1, 64.0, p=tol)]
-    here = np.array(START)
-    for n, m in enumerate(moves, start=2):
-        if m[0] == "line":
-            _, dx, dy, f = m
-            here = here + (dx, dy, 0.0)
-            blocks.append(Block(Kind.LINE, n, end=tuple(here), feed=f))
-        else:
-            _, r, ang, sweep, direction, f = m
-            centre = here + r * np.array((math.cos(ang), math.sin(ang), 0.0))
-            a0 = math.atan2(here[1] - centre[1], here[0] - centre[0])
-            a1 = a0 + direction * sweep
-            end = (centre[0] + r * math.cos(a1), centre[1] + r * math.sin(a1), here[2])
-            blocks.append(Block(Kind.ARC, n, end=end, center=tuple(centre), feed=f, direction=direction,
-                                plane=Plane.XY, turns=1))
-            here = np.array(end)
-    blocks.append(Block(Kind.END, len(blocks) + 1, end=tuple(here)))
-    return blocks_to_array(blocks), tuple(here)
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(flat_moves, st.floats(0.002, 0.1))
 def test_flat_lines_and_arcs_stay_within_p_and_every_axis_limit(moves, tol):
-    prof = limited_profile(tol=0.05)
-    blocks, end = build_flat(moves, tol)
-    planner = Planner(prof, blocks, START)
-    path, _, idx = record(planner)
-    assert tuple(path[-1] if len(path) else START) == end
-    feed, acc = limits_of(prof)
-    assert path_deviation(blocks, START, idx, path) <= tol * (1 + 1e-9) + 1e-9
-    assert np.all(axis_velocity(path, prof.sample_hz) <= feed * (1 + 1e-9))
-    assert np.all(axis_acceleration(path, prof.sample_hz, START) <= acc * (1 + 1e-6))
-    samples = count_samples(prof, blocks, START)
-    assert planner.samples == samples
+    prof, blocks, samples = check_run(moves, tol)
     est = estimate_time_s(prof, blocks, START) * prof.sample_hz
     assert abs(est - samples) <= 0.025 * samples + 2.0 * len(moves), (est, samples)
 
@@ -101,7 +69,7 @@ def test_single_block_or_hold_mid_run_keeps_the_fillets_within_p(moves, tol, at,
     """Single block pressed mid-run gives a cut arc or line its corner back; a hold brakes along the fillet."""
     from console.motion import PlannerState
     prof = limited_profile(tol=0.05)
-    blocks, end = build_flat(moves, tol)
+    blocks, end = build(moves, tol)
     planner = Planner(prof, blocks, START)
     path, idx = [], []
     for k in range(3_000_000):

@@ -15,6 +15,7 @@ from console.engine.frame_gap import ACKS, COLLECTOR, COMMANDS, PUBLISH as PUBLI
 from console.engine.ipc import CLIENT_BEAT, CMDS_SENT, ENGINE_PID, GC_COLLECTIONS, JOG_RENEWALS, OVERRUNS, \
     READY, STOP, EngineShm, jog_of_key
 from console.engine.keep_awake import KeepAwake, keep_cpu_awake
+from console.engine.memory_reserve import reserve_memory
 from console.engine.phases import PUBLISH
 from console.engine.rt import IdleCollector, freeze_collector, leave_realtime, lock_memory, setup_realtime, \
     wait_until
@@ -137,7 +138,7 @@ def _publish(eng, shm, text_gen) -> int:
 
 
 def _realtime(options: dict) -> tuple[str, str, KeepAwake]:
-    """(policy, warning, keeper): memory locked, SCHED_FIFO and the CPU, that CPU kept awake, as permitted.
+    """(policy, warning, keeper): memory locked and reserved, SCHED_FIFO and the CPU, that CPU kept awake.
 
     Only now: the start-up is a CPU burst (locking the memory faults in every page) that, at
     SCHED_FIFO on the shared CPU, would hold off every other engine there for as long (issue 20).
@@ -145,8 +146,10 @@ def _realtime(options: dict) -> tuple[str, str, KeepAwake]:
     if not options.get("realtime", True):
         return "normal (real time not requested)", "", KeepAwake(None, "real time not requested")
     locked = lock_memory()
+    unreserved = reserve_memory()            # after the lock: the reserve's pages are locked as they are touched
     policy, warning = setup_realtime(options.get("cpu"), options.get("priority", 50))
     policy += ", memory locked" if not locked else f" ({locked})"
+    policy += ", memory reserved" if not unreserved else f" ({unreserved})"
     keeper, awake = keep_cpu_awake(options.get("keep_awake", True))
     return policy + awake, "; ".join(w for w in (warning, locked) if w), keeper
 

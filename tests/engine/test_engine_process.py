@@ -175,6 +175,7 @@ def test_real_process_times_every_phase_and_says_whether_its_memory_is_locked(pr
     finally:
         client.close()
     assert "memory locked" in policy or "mlockall" in policy, policy
+    assert "memory reserved" in policy, policy        # the prefaulted reserve (memory_reserve.py)
     assert len(rows) == 20
     for name in PHASES:
         assert (rows[f"{name}_ns"] > 0).all(), name

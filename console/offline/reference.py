@@ -4,9 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from console.gcode.canon import Kind
 from console.offline.axis_limits import limits_exceeded
 from console.offline.contour import MOTION, _block_error, block_groups, block_starts
 from console.offline.result import per_axis
+
+ARC = int(Kind.ARC)
 
 
 def path_deviation(blocks, start, block_index, path_ref) -> float:
@@ -30,12 +33,16 @@ def path_deviation(blocks, start, block_index, path_ref) -> float:
 
 
 def _previous_real_move(blocks, starts) -> np.ndarray:
-    """For each block, the last motion block before it that moves (-1: none)."""
+    """For each block, the last motion block before it that moves (-1: none).
+
+    An arc that ends where it starts is a full circle, which moves; a line or rapid to where it is does not.
+    """
     prev = np.full(len(blocks), -1, dtype=np.int64)
     last = -1
     for i, b in enumerate(blocks):
         prev[i] = last
-        if int(b["kind"]) in MOTION and np.any(np.asarray(b["end"], dtype=float) != starts[i]):
+        kind = int(b["kind"])
+        if kind in MOTION and (kind == ARC or np.any(np.asarray(b["end"], dtype=float) != starts[i])):
             last = i
     return prev
 

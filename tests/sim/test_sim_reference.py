@@ -49,3 +49,17 @@ def test_g61_1_keeps_the_reference_on_the_path_and_stops_at_corners():
     assert exact["max_path_deviation"] < 1e-9
     assert exact["samples"] > 1.1 * blended["samples"]          # a stop at each of the 24 corners
     assert np.isclose(exact["max_axis_velocity"]["y"], 1500.0, rtol=0.01)
+
+
+def test_a_point_after_a_full_circle_is_measured_against_the_circle():
+    """A blend out of a full circle reports its second half in the next block: the move before it is the
+    circle (which ends where it starts), not the move before the circle."""
+    from console.gcode.canon import Block, Kind, blocks_to_array
+    from console.offline.reference import path_deviation
+    blocks = blocks_to_array([
+        Block(Kind.LINE, 1, end=(1.0, 0.0, 0.0), feed=100.0),
+        Block(Kind.ARC, 2, end=(1.0, 0.0, 0.0), center=(0.0, 0.0, 0.0), direction=1, turns=1, feed=100.0),
+        Block(Kind.LINE, 3, end=(1.0, 1.0, 0.0), feed=100.0),
+    ])
+    on_circle = np.array([[math.cos(-0.1), math.sin(-0.1), 0.0]])      # the circle's last stretch
+    assert path_deviation(blocks, (0.0, 0.0, 0.0), np.array([2]), on_circle) < 1e-9

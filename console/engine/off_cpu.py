@@ -6,6 +6,24 @@ import os
 from contextlib import contextmanager
 
 
+_before: set[int] | None = None     # this process's CPUs before the block pinned it (None: not pinned now)
+
+
+def unpin(child_pid: int) -> None:
+    """A child this process just spawned gets the CPUs we had before we kept off the engine's.
+
+    A child inherits the affinity of the thread that spawned it: the UI's verify, prediction and
+    latency-test children would otherwise share the UI's CPUs and leave the engine's CPU, where a
+    SCHED_IDLE keeper and a mostly idle engine leave room, to the keeper. Nothing when not pinned.
+    """
+    if _before is None:
+        return
+    try:
+        os.sched_setaffinity(child_pid, _before)
+    except OSError:
+        pass                         # it ended already
+
+
 @contextmanager
 def off_the_cpu_of(pid: int):
     """Every thread of this process on the CPUs the process `pid` is not pinned to, for the block.
@@ -19,8 +37,11 @@ def off_the_cpu_of(pid: int):
         others = os.sched_getaffinity(0) - os.sched_getaffinity(pid)
     except (AttributeError, OSError):
         others = set()
+    global _before
     saved = {}
+    outer = _before
     if others:
+        _before = os.sched_getaffinity(0) if outer is None else outer
         for tid in _threads():
             try:
                 cpus = os.sched_getaffinity(tid)
@@ -31,6 +52,7 @@ def off_the_cpu_of(pid: int):
     try:
         yield others
     finally:
+        _before = outer
         for tid, cpus in saved.items():
             try:
                 os.sched_setaffinity(tid, cpus)

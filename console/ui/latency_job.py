@@ -14,6 +14,8 @@ import sys
 import threading
 from dataclasses import dataclass, field
 
+from console.engine.off_cpu import unpin
+
 SECONDS = 5.0            # per measurement (bare clock, then the full cycle): 10 s of measuring
 START_S = 6.0            # about what starting the engine process and the spawned clock cost here
 
@@ -54,6 +56,7 @@ class LatencyJob:
         """None when cancelled."""
         try:
             self._child = subprocess.Popen(self.argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            unpin(self._child.pid)        # its own engine chooses its CPU among all of them
         except OSError as exc:
             return LatencyResult(failure=f"cannot start it: {exc}")
         if self._cancelled.is_set():       # cancelled while it was starting

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Callable
 
+from console.engine.off_cpu import unpin
 from console.ui.rules import program_problem
 
 
@@ -103,6 +104,7 @@ def verify_in_subprocess(path: str, profile, dialect, verifier: Callable, progre
     try:
         child = subprocess.Popen([sys.executable, "-m", "console.ui.verify_child"], stdin=subprocess.PIPE,
                                  stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
+        unpin(child.pid)                  # every CPU, not only the UI's (the client keeps off the engine's)
     except OSError:
         return load_and_verify(path, profile, dialect, verifier, progress, context)
     try:

@@ -15,6 +15,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from console.engine.off_cpu import unpin
+
 PREVIEW_POINTS = 4000
 
 
@@ -77,6 +79,7 @@ class PredictionJob:
             self._child = subprocess.Popen(["nice", "-n", "10", sys.executable, "-m", "console.ui.predict_child"],
                                            stdin=subprocess.PIPE, stdout=subprocess.PIPE,
                                            stderr=subprocess.DEVNULL)
+            unpin(self._child.pid)        # every CPU, not only the UI's (the client keeps off the engine's)
         except OSError as exc:
             return Prediction(tolerance_for(self.args[0]), failure=f"cannot start the simulation: {exc}")
         child = self._child

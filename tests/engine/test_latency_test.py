@@ -80,3 +80,30 @@ def test_the_client_keeps_off_the_engine_cpu_while_it_measures_and_gives_it_back
         engine.kill()
         engine.wait()
         stop.set()
+
+
+@pytest.mark.skipif(len(__import__("os").sched_getaffinity(0)) < 2, reason="needs two CPUs")
+def test_a_child_spawned_while_kept_off_gets_every_cpu_back():
+    """The UI's verify/prediction/latency children are unpinned: they may use the engine's CPU's spare time."""
+    import os
+
+    from console.engine.off_cpu import off_the_cpu_of, unpin
+    mine = os.sched_getaffinity(0)
+    engine = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(30)"])
+    children = []
+    try:
+        os.sched_setaffinity(engine.pid, {max(mine)})
+        with off_the_cpu_of(engine.pid) as others:
+            child = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(30)"])
+            children.append(child)
+            assert os.sched_getaffinity(child.pid) == others          # inherited from the spawning thread
+            unpin(child.pid)
+            assert os.sched_getaffinity(child.pid) == mine
+        late = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(30)"])
+        children.append(late)
+        unpin(late.pid)                                                # not pinned now: nothing to do
+        assert os.sched_getaffinity(late.pid) == mine
+    finally:
+        for p in children + [engine]:
+            p.kill()
+            p.wait()

@@ -16,9 +16,9 @@ from console.profile import load_profile
 # (rate, keep the CPU awake): the default at each rate, and at 1 kHz the CPU allowed to idle beside it
 RUNS = ((150.0, True), (1000.0, True), (1000.0, False))
 CARD_PHASES = ("read", "write")      # the card's own work (here the simulated plant) and the frame gap
-GOAL_1KHZ = ("goals at 1 kHz: CPU per sample p50 < 30 us and p99 < 60 us; lateness p99.9 <= 1.2x the bare "
-             "clock's; 0 overruns")
 CPU_P50_GOAL_US, CPU_P99_GOAL_US, LATENESS_RATIO_GOAL = 30.0, 60.0, 1.2
+GOAL_1KHZ = (f"goals at 1 kHz: CPU per sample p50 < {CPU_P50_GOAL_US:g} us and p99 < {CPU_P99_GOAL_US:g} us; "
+             f"lateness p99.9 <= {LATENESS_RATIO_GOAL:g}x the bare clock's; 0 overruns")
 
 
 def clock_step_us(reads: int = 100_000) -> float:

@@ -6,7 +6,7 @@ import dataclasses
 import math
 import time
 
-from console.engine.api import LATER_LIMIT_S, AutoState, TaskState
+from console.engine.api import LATER_LIMIT_S, TaskState
 from console.engine.faults import axis_max_feed
 from console.engine.homing import HomingSource
 from console.engine.jog import JogSource
@@ -19,8 +19,6 @@ from console.profile.schema import axis_index as profile_axis_index
 S = TaskState
 AMPS_ON = (S.IDLE, S.JOG, S.HOMING, S.AUTO, S.MDI)
 CLU_PARAMS = {"kp", "ki", "kd", "ff1", "ff2", "gain_factor", "i_limit", "deadband"}
-
-
 
 
 class Refused(Exception):

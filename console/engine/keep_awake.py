@@ -38,18 +38,6 @@ class KeepAwake:
         self.pid = pid
         self.reason = reason
 
-    @property
-    def running(self) -> bool:
-        if self.pid is None:
-            return False
-        try:
-            done, _status = os.waitpid(self.pid, os.WNOHANG)
-        except ChildProcessError:
-            done = self.pid
-        if done:
-            self.pid, self.reason = None, "spinner exited"
-        return self.pid is not None
-
     def stop(self) -> None:
         if self.pid is None:
             return

@@ -101,26 +101,21 @@ class PitchComp:
 
     def follow(self, cmd_pos, homed) -> None:
         """One sample with the amps on: the direction from the command, then slew the trim to its target."""
-        trim, last, direction = self.trim, self._last, self.direction
-        t0, t1, t2 = self.tables
-        if t0 is None and t1 is None and t2 is None and trim[0] == 0.0 and trim[1] == 0.0 and trim[2] == 0.0:
-            self._follow_direction(cmd_pos)         # no map and nothing to slew: the usual machine, unrolled
-            return
+        self._follow_direction(cmd_pos)
+        trim, tables = self.trim, self.tables
+        if tables[0] is None and tables[1] is None and tables[2] is None and not (trim[0] or trim[1] or trim[2]):
+            return                                  # no map and nothing to slew: the usual machine
+        last, direction = self._last, self.direction
         for i in range(3):
-            x = float(cmd_pos[i])
-            prev = last[i]
-            if prev is not None and x != prev:
-                direction[i] = 1 if x > prev else -1
-            last[i] = x
-            if self.tables[i] is None and trim[i] == 0.0:
+            if tables[i] is None and trim[i] == 0.0:
                 continue
-            want = self.target(i, x, homed[i], direction[i])
+            want = self.target(i, last[i], homed[i], direction[i])
             step = self.step_max[i]
             d = want - trim[i]
             trim[i] = want if -step <= d <= step else trim[i] + (step if d > 0 else -step)
 
     def _follow_direction(self, cmd_pos) -> None:
-        """follow()'s direction bookkeeping alone, written out for the three axes (it runs every sample)."""
+        """The direction of each axis's last commanded change, written out for the three axes (every sample)."""
         last, direction = self._last, self.direction
         x0, x1, x2 = float(cmd_pos[0]), float(cmd_pos[1]), float(cmd_pos[2])
         p0, p1, p2 = last

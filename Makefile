@@ -1,5 +1,6 @@
 # Two commands on a fresh clone: `make run` and `make test`. Each sets up .venv on first use.
-PYTHON ?= python3
+# PYTHON unset: .venv is made with the fastest Python 3.11+ found here (tools/pick_python.py prints why)
+PYTHON ?=
 VENV := .venv
 PY := $(VENV)/bin/python
 STAMP_RUN := $(VENV)/.stamp-run
@@ -10,7 +11,8 @@ ARGS ?=
 .PHONY: run test bench soak clean
 
 $(PY):
-	$(PYTHON) -m venv $(VENV)
+	@py="$(PYTHON)"; [ -n "$$py" ] || py=$$(python3 tools/pick_python.py) || py=python3; \
+	echo "making $(VENV) with $$py"; "$$py" -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
 
 $(STAMP_RUN): pyproject.toml | $(PY)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import os
+import sys
 import time
 
 import numpy as np
@@ -113,6 +114,8 @@ def run(quick: bool = False) -> None:
     step_us = clock_step_us()
     print(f"engine process on the simulated card ({base.name}), {seconds:g} s per rate, x jogging back and forth;"
           f" the peer: the bare clock (same real-time setup, no cycle) right after it")
+    print(f"interpreter: CPython {sys.version.split()[0]} ({os.path.realpath(sys.executable)}; "
+          f"`make bench ARGS=python` compares the ones on this PC)")
     for hz, keep_awake in RUNS:
         profile = dataclasses.replace(base, sample_hz=hz)
         m = run_cycle(profile, seconds, keep_awake=keep_awake)

@@ -15,13 +15,12 @@ import math
 from dataclasses import dataclass, replace
 
 from console.gcode.canon import Kind
+from console.gcode.comp_corners import HALF_PI, LEFT, RIGHT, arc_to_arc, arc_to_line, line_to_arc, turns_inside
 from console.gcode.errors import BlockError
 from console.gcode.records import rec as _rec
 
-LEFT, RIGHT = 1, 2
 SMALL = 0.05                  # LinuxCNC TOLERANCE_CONCAVE_CORNER, radians
 TOLERANCE_EQUAL = 0.0001
-HALF_PI = math.pi / 2
 _END, _KIND, _DIR, _TURNS, _CENTER = 5, 0, 2, 3, 6      # record tuple fields (records.rec)
 
 
@@ -170,10 +169,6 @@ def sweep_angle(x1, y1, cx, cy, turn: int, x2, y2) -> float:
     return a2 - a1 - 2 * math.pi * (-turn - 1)
 
 
-def _inside(side: int, turn: int) -> bool:
-    return (side == LEFT and turn > 0) or (side == RIGHT and turn < 0)
-
-
 def _front_motion(comp):
     for record, _, _ in comp.queue:
         if record[_KIND] in (Kind.LINE, Kind.RAPID, Kind.ARC):
@@ -254,7 +249,7 @@ def _corner_then_line(st, kind, end, feed, line, col, out) -> None:
             retreat = r / math.tan(half)
             mx, my = cx + retreat * math.cos(theta + gamma), cy + retreat * math.sin(theta + gamma)
         else:
-            mx, my = _arc_to_line(front, side, r, opx, opy, px, py, col)
+            mx, my = arc_to_line(front, side, r, opx, opy, px, py, col)
         _move_endpoint_and_flush(st, mx, my, col, out)
     else:                                        # straight on (or tangent arc -> line)
         _dequeue(st, out)
@@ -262,27 +257,6 @@ def _corner_then_line(st, kind, end, feed, line, col, out) -> None:
     tool_end = (ex, ey, pz)
     _enqueue(st, _rec(kind, st, line, end=tool_end, feed=feed), (px - opx, py - opy))
     st.pos = tool_end
-
-
-def _arc_to_line(prev, side, r, opx, opy, px, py, col) -> tuple:
-    """Where the offset arc that waits meets the offset line (LinuxCNC's arc -> line concave case)."""
-    c1, c2 = prev[_CENTER][0], prev[_CENTER][1]
-    e1, e2 = prev[_END][0], prev[_END][1]
-    turn = prev[_DIR]
-    oldrad = math.hypot(c2 - e2, c1 - e1)
-    base_dir = math.atan2(py - opy, px - opx)
-    theta = base_dir + HALF_PI if turn > 0 else base_dir - HALF_PI
-    phi = math.atan2(c2 - opy, c1 - opx)
-    inside = _inside(side, turn)
-    uncomp = oldrad + r if inside else oldrad - r
-    d = uncomp * math.cos(theta - phi)
-    lval = (d - r if inside else d + r) / oldrad
-    if not -1.0 <= lval <= 1.0:
-        raise BlockError("E065", col, "arc to straight motion makes a corner the compensated tool cannot fit "
-                                      "in without gouging")
-    sign = 1.0 if (turn > 0) != inside else -1.0
-    angle = sign * math.acos(lval) + theta + math.pi
-    return c1 + oldrad * math.cos(angle), c2 + oldrad * math.sin(angle)
 
 
 def arc(interp, st, end, centre, cw: bool, turns: int, feed: float, line: int, col: int, out: list) -> None:
@@ -312,7 +286,7 @@ def arc(interp, st, end, centre, cw: bool, turns: int, feed: float, line: int, c
         beta -= 2 * math.pi
     elif beta < -HALF_PI:
         beta += 2 * math.pi
-    inside = _inside(side, turn)
+    inside = turns_inside(side, turn)
     if inside:
         gamma = math.atan2(ccy - ey, ccx - ex)
         if arc_radius <= r:
@@ -328,9 +302,9 @@ def arc(interp, st, end, centre, cw: bool, turns: int, feed: float, line: int, c
     front = _front_motion(comp)
     if beta < -SMALL or beta > math.pi + SMALL or (abs(beta - math.pi) < SMALL and not inside):
         if front is None or front[_KIND] != Kind.ARC:
-            mx, my = _line_to_arc(beta, theta, arc_radius, r, inside, turn, ccx, ccy, col)
+            mx, my = line_to_arc(beta, theta, arc_radius, r, inside, turn, ccx, ccy, col)
         else:
-            mx, my = _arc_to_arc(front, side, r, arc_radius, inside, turn, ccx, ccy, col)
+            mx, my = arc_to_arc(front, side, r, arc_radius, inside, turn, ccx, ccy, col)
         _move_endpoint_and_flush(st, mx, my, col, out)
     elif beta > SMALL:                           # convex: an arc around the corner first
         mx, my = opx + r * math.cos(delta), opy + r * math.sin(delta)
@@ -357,7 +331,7 @@ def _entry_arc(st, end, centre, cw: bool, turns: int, feed: float, line: int, co
                                       f"({r:.4f}) from its start (as LinuxCNC)")
     turn = -turns if cw else turns
     ccx, ccy = centre[0], centre[1]
-    if _inside(side, turn):
+    if turns_inside(side, turn):
         if math.hypot(ccx - cx, ccy - cy) <= r:
             raise BlockError("E065", col, "the tool radius is not less than the arc radius: the tool cannot "
                                           "cut inside this arc")
@@ -378,40 +352,3 @@ def _entry_arc(st, end, centre, cw: bool, turns: int, feed: float, line: int, co
                       direction=-1 if cw else 1, turns=turns), None, sweep_angle(cx, cy, ncx, ncy, turn, ex, ey))
     st.comp = replace(st.comp, first=False, prog=end)
     st.pos = new_end
-
-
-def _line_to_arc(beta, theta, arc_radius, r, inside, turn, ccx, ccy, col) -> tuple:
-    cyv = arc_radius * math.sin(beta - HALF_PI)
-    if inside:
-        dist = arc_radius - r
-        lval = (cyv + r) / dist
-    else:
-        dist = arc_radius + r
-        lval = (cyv - r) / dist
-    if not -1.0 <= lval <= 1.0:
-        raise BlockError("E065", col, "arc move in a concave corner cannot be reached by the tool without gouging")
-    if inside:
-        angle = theta + math.asin(lval) if turn > 0 else theta - math.asin(lval)
-    else:
-        angle = theta + math.pi - math.asin(lval) if turn > 0 else theta + math.pi + math.asin(lval)
-    return ccx + dist * math.cos(angle), ccy + dist * math.sin(angle)
-
-
-def _arc_to_arc(prev, side, r, arc_radius, inside, turn, ccx, ccy, col) -> tuple:
-    p1, p2 = prev[_CENTER][0], prev[_CENTER][1]
-    oldrad = math.hypot(p2 - prev[_END][1], p1 - prev[_END][0])
-    newrad = arc_radius - r if inside else arc_radius + r
-    arc_cc = math.hypot(p2 - ccy, p1 - ccx)
-    if oldrad == 0 or arc_cc == 0:
-        raise BlockError("E065", col, "arc to arc motion is invalid because the arcs have the same centre")
-    a = (oldrad ** 2 + arc_cc ** 2 - newrad ** 2) / (2 * oldrad * arc_cc)
-    if not -1.0 <= a <= 1.0:
-        raise BlockError("E065", col, "arc to arc motion makes a corner the compensated tool cannot fit in "
-                                      "without gouging")
-    pullback = math.acos(a)
-    cc_dir = math.atan2(ccy - p2, ccx - p1)
-    if _inside(side, prev[_DIR]):
-        direction = cc_dir + pullback if turn > 0 else cc_dir - pullback
-    else:
-        direction = cc_dir - pullback if turn > 0 else cc_dir + pullback
-    return p1 + oldrad * math.cos(direction), p2 + oldrad * math.sin(direction)

@@ -22,4 +22,13 @@ G1 X5 Y-2
 G2 X6 Y-1 I0 J1
 G40
 G0 X-1 Y-1
+(an arc then a line turning into the tool's side: the arc is trimmed where the offsets meet)
+G41
+G1 X0 Y0
+G3 X2 Y0 I1 J0
+G1 X1 Y2
+G2 X0 Y3 I-1 J0
+G1 X-1 Y3
+G40
+G0 X-2 Y-2
 M2

@@ -196,13 +196,13 @@ def polygon(n_sides: int = 360, radius: float = 50.0, feed: float = 1000.0):
 def corpus(quick: bool) -> None:
     """LinuxCNC's trajectory-planner programs the decoder accepts, one line each: deviation vs P + Q, axis limits."""
     from console.gcode import decode_file
+    from console.offline.axis_limits import axis_acceleration_limits, axis_velocity_limits
     prof = load_profile("bench-mill-mm")
     start = tuple(prof.sim.axes[a].start for a in "xyz")
     root = STELLABEE.parents[1]
     files = sorted(root.rglob("*.ngc"))
     files = [f for f in files if f.stat().st_size < (5_000 if quick else 1_000_000)]   # stellabee1: above
-    vel = {a: prof.axes[a].max_feed or max(prof.max_feed, prof.rapid_feed) for a in "xyz"}   # 0: no axis limit
-    acc = {a: prof.axes[a].max_accel for a in "xyz"}
+    vel, acc = axis_velocity_limits(prof), axis_acceleration_limits(prof)
     ran, refused, bad = 0, [], 0
     t0 = time.process_time()
     print(f"  {'program':52s} {'P + Q':>6s} {'deviation':>9s} {'dev/tol':>7s} {'vel/lim':>7s} {'acc/lim':>7s} "

@@ -5,6 +5,7 @@ from pathlib import Path
 import pytest
 
 from console.gcode import decode_file
+from console.offline.axis_limits import limits_exceeded
 from console.offline.reference import planner_figures
 from console.profile import load_profile
 
@@ -32,7 +33,4 @@ def test_corpus_program_stays_within_its_tolerance_and_limits(name):
     got = planner_figures(prof, prog.blocks, start)
     assert got["samples"] > 0
     assert got["max_path_deviation"] <= got["tolerance"] + 1e-9
-    limits = {a: prof.axes[a].max_accel for a in "xyz"}
-    assert all(got["path_acceleration"][a] <= limits[a] * (1 + 1e-6) for a in "xyz"), got["path_acceleration"]
-    fastest = {a: prof.axes[a].max_feed or max(prof.max_feed, prof.rapid_feed) for a in "xyz"}   # 0: no axis limit
-    assert all(got["path_velocity"][a] <= fastest[a] * (1 + 1e-6) for a in "xyz"), got["path_velocity"]
+    assert limits_exceeded(prof, got["path_velocity"], got["path_acceleration"]) == []

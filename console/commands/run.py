@@ -65,6 +65,8 @@ def _verify(args, profile, start):
         print(f"{args.file}:{e.line}:{e.col}: {e.code} {e.message}", file=sys.stderr)
     if not report.ok:
         raise CliError(f"{len(report.program.errors)} error(s) in the program: not run", EXIT_REFUSED)
+    if report.missing_axis_moves:
+        raise CliError("the program turns an axis this machine does not have: not run", EXIT_REFUSED)
     if not report.within_soft_limits:
         raise CliError("the program leaves the soft limits: not run", EXIT_REFUSED)
     if len(report.program.blocks) == 0:

@@ -119,6 +119,18 @@ class _ProgressBar:
         return Console(file=sys.stderr).status(text)
 
 
+def _why_not_inside(report) -> str:
+    """What keeps a verified program from starting: an axis the machine lacks, the offsets, or both."""
+    why = []
+    if report.missing_axis_moves:
+        first = report.missing_axis_moves[0]
+        why.append(f"it turns an axis this machine does not have (line {first.line}): it cannot run here")
+    if report.offset_limit_hits or not why:
+        why.append("it leaves the soft limits with these offsets: it will not start until a work offset brings "
+                   "it inside")
+    return "; and ".join(why)
+
+
 def _print_report(report) -> None:
     data = report.to_json()
     out = sys.stdout
@@ -131,8 +143,7 @@ def _print_report(report) -> None:
     elif data["within_soft_limits"]:
         out.write("OK: no errors, inside the soft limits\n")
     else:
-        out.write("OK: no errors, but it leaves the soft limits with these offsets: it will not start "
-                  "until a work offset brings it inside\n")
+        out.write(f"OK: no errors, but {_why_not_inside(report)}\n")
     out.write(f"  {data['lines']} lines, {data['blocks']} blocks, dialect {data['dialect']}, units {data['units']}\n")
     if report.program.dialect_source == "detected":
         out.write(f"  dialect {data['dialect']} detected: {report.program.dialect_reason}\n")

@@ -30,6 +30,16 @@ class VerifyReport:
     def warnings(self) -> list[GcodeError]:
         return self.program.warnings + self.limit_warnings
 
+    @property
+    def missing_axis_moves(self) -> list[GcodeError]:
+        """The decoder's W005s: A/B/C moves (rotary.py). No offset brings them inside: the program cannot run here."""
+        return [w for w in self.program.warnings if w.code == "W005"]
+
+    @property
+    def offset_limit_hits(self) -> list[GcodeError]:
+        """X/Y/Z outside the soft limits with the offsets it was verified with: a work offset may bring it inside."""
+        return [w for w in self.limit_warnings if w.code == "W005"]
+
     def to_json(self) -> dict:
         p = self.program
         blocks = len(p.blocks) if self.block_count is None else self.block_count

@@ -33,7 +33,11 @@ def program_problem(report) -> str:
         more = f" (+{len(errors) - 1} more)" if len(errors) > 1 else ""
         return f"{len(errors)} error(s): line {first.line}: {first.code} {first.message}{more}"
     if not report.within_soft_limits:
-        hits = [w for w in getattr(report, "limit_warnings", ()) if w.code == "W005"]
+        missing = getattr(report, "missing_axis_moves", ())
+        if missing:   # no offset fixes this one: say so, with the axis and the line
+            first = missing[0]
+            return f"cannot run on this machine: line {first.line}: {first.message.split(':')[0]}, an axis it does not have"
+        hits = getattr(report, "offset_limit_hits", ())
         if hits:   # name the axis and the line: the machinist knows which offset to fix
             first = hits[0]
             more = f" (+{len(hits) - 1} more)" if len(hits) > 1 else ""

@@ -70,6 +70,13 @@ def test_run_refuses_leaving_soft_limits(capsys):
     assert code == 1 and "soft limits" in err and "W005" in err
 
 
+def test_run_refuses_an_axis_the_machine_lacks_and_says_so(capsys, tmp_path):
+    turns = tmp_path / "turns.ngc"
+    turns.write_text("G20 G90\nG1 X0.1 F10\nG1 A90\nM2\n")
+    code, out, err = _run(capsys, turns, "--dialect", "ngc", "--virtual")
+    assert code == 1 and "turns an axis this machine does not have: not run" in err and "W005" in err
+
+
 def test_run_missing_file_and_bad_card_are_usage_errors(capsys, program):
     code, _, err = _run(capsys, "/nonexistent/prog.ngc", "--virtual")
     assert code == 2 and "no such file" in err

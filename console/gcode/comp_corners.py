@@ -10,10 +10,10 @@ from __future__ import annotations
 import math
 
 from console.gcode.errors import BlockError
+from console.gcode.records import CENTER as _CENTER, DIRECTION as _DIR, END as _END
 
 LEFT, RIGHT = 1, 2
 HALF_PI = math.pi / 2
-_END, _DIR, _CENTER = 5, 2, 6           # record tuple fields (records.rec)
 
 
 def turns_inside(side: int, turn: int) -> bool:

@@ -17,11 +17,11 @@ from dataclasses import dataclass, replace
 from console.gcode.canon import Kind
 from console.gcode.comp_corners import HALF_PI, LEFT, RIGHT, arc_to_arc, arc_to_line, line_to_arc, turns_inside
 from console.gcode.errors import BlockError
+from console.gcode.records import CENTER as _CENTER, DIRECTION as _DIR, END as _END, KIND as _KIND, TURNS as _TURNS
 from console.gcode.records import rec as _rec
 
 SMALL = 0.05                  # LinuxCNC TOLERANCE_CONCAVE_CORNER, radians
 TOLERANCE_EQUAL = 0.0001
-_END, _KIND, _DIR, _TURNS, _CENTER = 5, 0, 2, 3, 6      # record tuple fields (records.rec)
 
 
 @dataclass(frozen=True)

@@ -7,6 +7,11 @@ import numpy as np
 from console.gcode.canon import BLOCK_DTYPE, Kind
 
 
+# the fields of a record tuple, by index (rec builds them in BLOCK_DTYPE's order)
+KIND, DIRECTION, TURNS, END, CENTER = (BLOCK_DTYPE.names.index(n) for n in ("kind", "direction", "turns", "end",
+                                                                          "center"))
+
+
 def rec(kind: Kind, st, line: int, *, end=None, center=(0.0, 0.0, 0.0), feed: float = 0.0,
         p: float = 0.0, direction: int = 0, turns: int = 0) -> tuple:
     """One record; non-motion blocks carry the current position as their end."""

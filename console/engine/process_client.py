@@ -123,6 +123,9 @@ class ProcessClient(ClientBase):
             self._wait_ready()
             # the engine is pinned now: our threads (and those started later, which inherit it) keep off its CPU
             self._off_cpu.enter_context(off_the_cpu_of(self.proc.pid))
+            # its first status (published before READY): a later read that finds the seqlock busy (the
+            # engine stopped inside a publish) keeps this one until the watch says the engine is lost
+            self.status()
         except BaseException:              # nobody will call close() on a client that did not start
             if child is not None:
                 child.close()
@@ -277,7 +280,8 @@ class ProcessClient(ClientBase):
         if snap is None:                      # closed, or the writer kept the seqlock busy
             last = self._last_status
             if last is None:
-                return Status(engine_alive=False, fault=self._lost or "engine not started")
+                return Status(engine_alive=False, fault=self._lost or ("engine status unreadable" if self.proc
+                                                                       is not None else "engine not started"))
             if self._lost:
                 return dataclasses.replace(last, engine_alive=False, enabled=False, fault=self._lost)
             return last

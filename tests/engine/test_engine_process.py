@@ -89,6 +89,31 @@ def test_engine_process_never_loads_control_or_textual():
     assert out.stdout.strip() == ""
 
 
+def test_a_status_caught_mid_update_is_not_read_as_engine_not_started(profile):
+    """The engine stopped inside its publish (CI caught a SIGSTOP there): the seqlock stays busy. The client
+    has read a status since the engine started, so it keeps that one until its watch says the engine is lost."""
+    import os
+    import signal
+    from console.engine.ipc import HEAD, TAIL
+    client = connect(profile, "sim", virtual=False)
+    try:
+        os.kill(client.proc.pid, signal.SIGSTOP)
+        ctrl = client.shm.ctrl
+        tail = int(ctrl[TAIL])
+        try:
+            ctrl[HEAD] = tail + 1                    # as the engine leaves it between its two seqlock words
+            first = client.status()
+            assert first.engine_alive and first.fault != "engine not started"
+            assert _wait(client, lambda s: not s.engine_alive, 5.0)
+            assert client.status().fault.startswith("engine lost: no heartbeat")
+        finally:
+            ctrl[HEAD] = tail
+            os.kill(client.proc.pid, signal.SIGCONT)
+        assert _wait(client, lambda s: s.engine_alive, 5.0)
+    finally:
+        client.close()
+
+
 def test_stalled_engine_is_reported_and_recovery_noticed(profile):
     import os
     import signal

@@ -123,7 +123,8 @@ MAY_LOSE_THE_LINK = {"all"}
 @pytest.mark.parametrize("name", MESSY if FULL else ("replay", "all"))
 def test_a_messy_link_moves_nothing_from_old_frames(name, tally):
     to_host, to_card = MESSY[name]
-    rig = Rig(to_host, to_card, seed=hash(name) & 0xFFFF)
+    seed = hash(name) & 0xFFFF          # hash() differs per process: the seed is named when a check fails
+    rig = Rig(to_host, to_card, seed=seed)
     try:
         st = _home_and_run(rig.client)
         counts = rig.proxy.counts()
@@ -138,8 +139,8 @@ def test_a_messy_link_moves_nothing_from_old_frames(name, tally):
     tally["stale_discarded"] += stats["stale"]
     if st.state == S.FAULT:
         tally["faults_latched"] += 1
-    assert "following error" not in st.fault, (st.fault, counts, stats)
-    assert lost == 0
+    assert "following error" not in st.fault, (seed, st.fault, counts, stats)
+    assert lost == 0, (seed, counts, stats)
     if st.state == S.FAULT and name in MAY_LOSE_THE_LINK:
         assert st.fault.startswith("card lost: card link lost") and st.dac == (0, 0, 0) and not st.enabled
         return

@@ -22,6 +22,7 @@ CANDIDATES = ("python3", "python3.11", "python3.12", "python3.13", "python3.14",
               "/usr/bin/python3", "/usr/local/bin/python3")
 MIN_VERSION = (3, 11)
 PROBE_TIMEOUT_S = 60.0
+ROUNDS = 3                    # each usable candidate is timed this many times, in turn with the others
 
 # Run by each candidate: its version, whether it can make a venv with pip, and the probe's best CPU time.
 PROBE = r"""
@@ -106,15 +107,25 @@ def measure(path: str) -> Row:
     return Row(path, real.strip(), version, float(us), "")
 
 
-def table() -> list[Row]:
-    """Every candidate measured now, each interpreter once (two names for one are one row)."""
+def table(rounds: int = ROUNDS) -> list[Row]:
+    """Every candidate measured now, each interpreter once (two names for one are one row).
+
+    The usable ones are timed again, in turn, `rounds` times in all, and each keeps its best: a burst of
+    load on the host during one candidate's turn must not hand the choice to another.
+    """
     rows, seen = [], set()
     for path in candidates():
         row = measure(path)
         if row.real not in seen:
             seen.add(row.real)
             rows.append(row)
+    for _ in range(rounds - 1):
+        rows = [_better(row, measure(row.path)) if row.us is not None else row for row in rows]
     return rows
+
+
+def _better(row: Row, again: Row) -> Row:
+    return again if again.us is not None and again.us < row.us else row
 
 
 def fastest(rows: list[Row]) -> str | None:
@@ -123,7 +134,8 @@ def fastest(rows: list[Row]) -> str | None:
 
 
 def describe(rows: list[Row], chosen: str | None) -> list[str]:
-    lines = ["interpreters on this PC, the engine-like probe's CPU per sample (best of 7, lower is better):"]
+    lines = [f"interpreters on this PC, the engine-like probe's CPU per sample (best of 7 x {ROUNDS} rounds, "
+             "lower is better):"]
     best = min((row.us for row in rows if row.us is not None), default=None)
     for row in rows:
         mark = "  <- chosen" if row.path == chosen else ""

@@ -78,3 +78,18 @@ def test_main_prints_only_the_choice_on_stdout(monkeypatch, capsys):
     monkeypatch.setattr(pick, "table", lambda: [_row("/old", "3.9.2", None, "older than 3.11")])
     assert pick.main() == 1
     assert capsys.readouterr().out == ""
+
+
+def test_a_burst_of_load_during_one_turn_does_not_decide(tmp_path, monkeypatch):
+    """The faster interpreter, slowed once by the host, is still chosen: the rounds keep each one's best."""
+    count = tmp_path / "calls"
+    bursty = _fake(tmp_path, "bursty", f'n=$(cat {count} 2>/dev/null || echo 0); echo $((n + 1)) > {count}\n'
+                                       'if [ "$n" = 0 ]; then us=9.0; else us=1.0; fi\n'
+                                       'echo "3 11 1 $us 3.11.2 /usr/bin/python3.11"')
+    steady = _fake(tmp_path, "steady", 'echo "3 11 1 2.0 3.11.7 /opt/python3.11"')
+    monkeypatch.setattr(pick, "candidates", lambda: [bursty, steady])
+    rows = pick.table(rounds=3)
+    assert [row.us for row in rows] == [1.0, 2.0]
+    assert pick.fastest(rows) == bursty
+    count.unlink()
+    assert pick.fastest(pick.table(rounds=1)) == steady    # one turn each: the burst would have decided

@@ -24,6 +24,9 @@ from console.motion.speed import stop_speed_blu
 
 PLAN_SHARE = 0.9            # the plan decelerates at 90% of the limit: the sample steps round up to it
 MAX_AHEAD = 4000            # pieces queued ahead at most (memory; a horizon this fine is never reached)
+# a corner whose blend arc would be shorter than this (BLU) is kept sharp, its speed held to the jump limit:
+# after a sub-micron line (CAM round-off) the arc had a radius near 0 and a sample jumped across it unbudgeted
+MIN_BLEND_BLU = 1e-3
 MIN_AHEAD = 3               # pieces queued from the current one at least: a corner is known before its blend
                             # starts, however long the line before it (else a line longer than the horizon
                             # learnt of its corner too late to cut it, and crawled through it)
@@ -118,7 +121,7 @@ class Run:
             current = prev is self.pieces[self.i]
             keep_blu = prev.L - d / lim.blu
             # never cut a line back behind the position already reached on it
-            if d > 0.0 and (keep_blu > self.s + 1e-6 if current else keep_blu >= 0.0):
+            if d > MIN_BLEND_BLU * lim.blu and (keep_blu > self.s + 1e-6 if current else keep_blu >= 0.0):
                 arc = BlendArc(corner, u1, u2, d, theta)
                 if arc.r > 0.0 and arc.length > 0.0:
                     self._shorten(prev, corner, u1, d)
@@ -223,6 +226,8 @@ class Run:
             vj = min(pc.target, nxt.target, self._reach(pc, nxt, j + 1 == n - 1))
             if pc.jump and pc.jump < vj:
                 vj = pc.jump
+            if nxt.jump and nxt.jump < vj and nxt.L < vj:
+                vj = nxt.jump            # nxt is shorter than this sample's step: the crossing may pass its corner
             if not full and j < n_old - 1 and vj == pc.vend:
                 break
             pc.vend = vj

@@ -10,6 +10,9 @@ from console.offline.contour import MOTION, _block_error, block_groups, block_st
 from console.offline.result import per_axis
 
 ARC = int(Kind.ARC)
+# a move shorter than this (units) does not move: the planner drops such pieces and blends across them
+# (a CAM round-off line of 6.5e-14 mm in a corner was measured as the only move before the next block)
+ZERO_LENGTH = 1e-9
 
 
 def path_deviation(blocks, start, block_index, path_ref) -> float:
@@ -35,14 +38,15 @@ def path_deviation(blocks, start, block_index, path_ref) -> float:
 def _previous_real_move(blocks, starts) -> np.ndarray:
     """For each block, the last motion block before it that moves (-1: none).
 
-    An arc that ends where it starts is a full circle, which moves; a line or rapid to where it is does not.
+    An arc that ends where it starts is a full circle, which moves; a line or rapid to where it is (within
+    ZERO_LENGTH) does not.
     """
     prev = np.full(len(blocks), -1, dtype=np.int64)
     last = -1
     for i, b in enumerate(blocks):
         prev[i] = last
         kind = int(b["kind"])
-        if kind in MOTION and (kind == ARC or np.any(np.asarray(b["end"], dtype=float) != starts[i])):
+        if kind in MOTION and (kind == ARC or np.linalg.norm(np.asarray(b["end"], dtype=float) - starts[i]) > ZERO_LENGTH):
             last = i
     return prev
 

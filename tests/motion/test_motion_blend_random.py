@@ -63,3 +63,17 @@ def check_run(moves, tol) -> tuple:
     assert np.all(axis_acceleration(path, prof.sample_hz, START) <= acc * (1 + 1e-6))
     assert planner.samples == count_samples(prof, blocks, START)
     return prof, blocks, planner.samples
+
+
+def test_a_sub_micron_line_in_a_corner_keeps_the_limits_and_the_path():
+    """Found by hypothesis in CI: CAM round-off lines (1.2e-7 and 6.5e-14 mm) between two lines at right angles.
+
+    The first broke the y acceleration limit by 10% (a blend arc of radius ~0 that one sample jumped across
+    with no jump budget); the second read as 0.21 mm off the path (the reference measured the samples after
+    it against the round-off line instead of the line before it, which the planner blends from).
+    """
+    for moves in ([("line", -1.0, 0.0, 0.0, 200.0), ("line", -1.192092896e-07, 0.0, 0.0, 200.0),
+                   ("line", 0.0, 1.0, 0.0, 200.0)],
+                  [("line", 0.0, 1.0, 0.0, 200.0), ("line", 0.0, 6.515233353297223e-14, 0.0, 200.0),
+                   ("line", 1.0, 0.0, 0.0, 200.0)]):
+        check_run(moves, 0.0625)

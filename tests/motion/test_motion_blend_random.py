@@ -13,6 +13,7 @@ from blend_helpers import (axis_acceleration, axis_velocity, limited_profile, li
 from console.gcode.canon import Block, Kind, Plane, blocks_to_array
 from console.motion import Planner
 from console.motion.estimate import count_samples
+from console.motion.trapezoid import MIN_DELTA_BLU
 
 START = (100.0, 80.0, -20.0)
 coord = st.floats(-2.0, 2.0, allow_nan=False)
@@ -50,13 +51,25 @@ def test_random_g64_program_stays_within_p_and_every_axis_limit(moves, tol):
     check_run(moves, tol)
 
 
+def _moved_to(blocks, blu: float) -> tuple:
+    """Where the moves take the tool: the last block's end, unless the last lines are shorter than MIN_DELTA_BLU (1e-9 BLU,
+    1e-12 mm here), which the planner takes as no move (stream.py); hypothesis found a program of only such a line.
+    """
+    pos = tuple(START)
+    for b in blocks:
+        kind = int(b["kind"])
+        if kind == int(Kind.ARC) or (kind == int(Kind.LINE) and math.dist(b["end"], pos) / blu >= MIN_DELTA_BLU):
+            pos = tuple(b["end"])
+    return pos
+
+
 def check_run(moves, tol) -> tuple:
     """Run `moves` in G64 P tol: the end point exactly, within P, inside every axis limit, counted; (prof, blocks, n)."""
     prof = limited_profile(tol=0.05)
-    blocks, end = build(moves, tol)
+    blocks, _end = build(moves, tol)
     planner = Planner(prof, blocks, START)
     path, _, idx = record(planner)
-    assert tuple(path[-1] if len(path) else START) == end
+    assert tuple(path[-1] if len(path) else START) == _moved_to(blocks, prof.blu)
     feed, acc = limits_of(prof)
     assert path_deviation(blocks, START, idx, path) <= tol * (1 + 1e-9) + 1e-9
     assert np.all(axis_velocity(path, prof.sample_hz) <= feed * (1 + 1e-9))

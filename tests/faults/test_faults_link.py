@@ -70,7 +70,8 @@ class Rig:
 
     def setpoints_lost(self) -> int:
         """Setpoints the card applied differently from what the host sent, plus ticks neither applied nor
-        counted missing by the card (up to the last applied tick: later ones may still be on the wire).
+        counted missing by the card (from its first applied tick to its last: later ones may still be on the
+        wire, earlier ones came before the card had a tick to count a gap from).
 
         The logs' ticks are the frames' 16 bits, unwrapped here (both logs are in order: the card applies
         no older frame), so a run past 65,536 samples compares each tick with itself, not its namesake."""
@@ -79,8 +80,10 @@ class Rig:
         log = list(self.emu.applied_log)     # the card's thread may still append: one snapshot
         applied = dict(zip(_unwrapped(t for t, _, _ in log), ((dac, en) for _, dac, en in log)))
         wrong = sum(1 for tick, value in applied.items() if sent.get(tick) != value)
-        last = max(applied) if applied else -1
-        unseen = sum(1 for tick in sent if tick <= last and tick not in applied)
+        # between the first and the last applied tick: a frame lost before the card's first one is a gap the
+        # card cannot see (it has no tick before it to count from; seed 2714 drops tick 0)
+        first, last = (min(applied), max(applied)) if applied else (0, -1)
+        unseen = sum(1 for tick in sent if first <= tick <= last and tick not in applied)
         return wrong + max(0, unseen - self.emu.rx_missing)
 
 

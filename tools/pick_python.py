@@ -100,11 +100,12 @@ def measure(path: str) -> Row:
         first = next((line.strip() for line in done.stderr.splitlines() if line.strip()), "no output")
         return Row(path, path, "?", None, f"does not run: {first}")
     major, minor, venv_ok, us, version, real = done.stdout.split(maxsplit=5)
+    real = real.strip()                       # the path may hold spaces: the rest of the line, once
     if (int(major), int(minor)) < MIN_VERSION:
         return Row(path, real, version, None, f"older than {'.'.join(map(str, MIN_VERSION))}")
     if venv_ok != "1":
         return Row(path, real, version, None, "cannot make a venv with pip (no ensurepip)")
-    return Row(path, real.strip(), version, float(us), "")
+    return Row(path, real, version, float(us), "")
 
 
 def table(rounds: int = ROUNDS) -> list[Row]:

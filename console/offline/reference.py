@@ -46,7 +46,8 @@ def _previous_real_move(blocks, starts) -> np.ndarray:
     for i, b in enumerate(blocks):
         prev[i] = last
         kind = int(b["kind"])
-        if kind in MOTION and (kind == ARC or np.linalg.norm(np.asarray(b["end"], dtype=float) - starts[i]) > ZERO_LENGTH):
+        if kind in MOTION and (kind == ARC
+                               or np.linalg.norm(np.asarray(b["end"], dtype=float) - starts[i]) > ZERO_LENGTH):
             last = i
     return prev
 
